@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.25)
+project(mpsoil VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(MPSOIL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MPSOIL_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(MPSOIL_WERROR "Treat warnings as errors" OFF)
+
+include(cmake/warnings.cmake)
+include(cmake/version.cmake)
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+add_subdirectory(src)
+add_subdirectory(apps/mpsoil)
+
+if(MPSOIL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MPSOIL_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

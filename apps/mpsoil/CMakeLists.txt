@@ -1,0 +1,3 @@
+file(GLOB MPSOIL_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(mpsoil ${MPSOIL_APP_SOURCES})
+target_link_libraries(mpsoil PRIVATE mpsoil_lib CLI11::CLI11 mpsoil_warnings)

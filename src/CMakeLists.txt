@@ -1,0 +1,10 @@
+# The mpsoil library: everything but main(). Each module is a folder; the
+# flow runs scenario -> geometry/particles -> neighbors -> mps -> physics ->
+# solvers -> measure -> output, with the laboratory tests on top.
+file(GLOB_RECURSE MPSOIL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(mpsoil_lib STATIC ${MPSOIL_SOURCES})
+target_include_directories(mpsoil_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(mpsoil_lib
+  PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen PkgConfig::TOMLPP
+  PRIVATE mpsoil_warnings)
+set_target_properties(mpsoil_lib PROPERTIES OUTPUT_NAME mpsoil)

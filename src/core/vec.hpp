@@ -1,0 +1,18 @@
+#pragma once
+// Small fixed-size vector used at interfaces (geometry, scenario). Hot loops
+// work on the structure-of-arrays in ParticleSet instead. In 2-D the third
+// component is zero and ignored, so one code path serves both dimensions.
+#include <array>
+#include <cmath>
+
+namespace mpsoil {
+
+using Vec3 = std::array<double, 3>;
+
+inline Vec3 operator+(const Vec3& a, const Vec3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+inline Vec3 operator-(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+inline Vec3 operator*(double s, const Vec3& a) { return {s * a[0], s * a[1], s * a[2]}; }
+inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+
+}  // namespace mpsoil

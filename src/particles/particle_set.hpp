@@ -1,0 +1,62 @@
+#pragma once
+// All per-particle state, as a structure of arrays: each field is one
+// contiguous vector, so a loop over particles streams only the fields it
+// needs. The neighbour search reorders particles by cell for locality; the
+// stable `id` survives every reordering and is what output and restarts use.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/vec.hpp"
+
+namespace mpsoil {
+
+// What a particle does in the discretisation (SPEC §3).
+enum class ParticleRole : std::uint8_t {
+  Fluid = 0,  // moves with the flow (water, soil)
+  Wall = 1,   // rigid boundary particle that takes part in the pressure solve
+  Dummy = 2,  // rigid boundary particle that only completes the number density
+};
+
+const char* to_string(ParticleRole role);
+
+class ParticleSet {
+ public:
+  explicit ParticleSet(int dimension = 3);
+
+  int dimension() const { return dimension_; }
+  std::size_t size() const { return id.size(); }
+  bool empty() const { return id.empty(); }
+
+  void reserve(std::size_t n);
+  // Appends one particle at rest with zero pressure; returns its index.
+  std::size_t add(const Vec3& position, ParticleRole role, std::uint16_t material,
+                  std::uint16_t body);
+
+  Vec3 position(std::size_t i) const { return {x[i], y[i], z[i]}; }
+  Vec3 velocity(std::size_t i) const { return {vx[i], vy[i], vz[i]}; }
+
+  // Reorders every field so that new index k holds old particle order[k].
+  // `order` must be a permutation of 0..size()-1.
+  void permute(std::span<const std::uint32_t> order);
+
+  std::size_t count(ParticleRole role) const;
+  // Bytes held by the particle arrays (capacity, not size).
+  std::size_t memory_bytes() const;
+
+  // Positions [m] and velocities [m/s]; z and vz stay 0 in 2-D.
+  std::vector<double> x, y, z;
+  std::vector<double> vx, vy, vz;
+  std::vector<double> pressure;        // [Pa]
+  std::vector<double> number_density;  // n_i [-], SPEC §3
+  std::vector<std::uint32_t> id;       // stable particle id, 0-based
+  std::vector<std::uint16_t> material; // index into the scenario's material list
+  std::vector<std::uint16_t> body;     // index into the scenario's body list
+  std::vector<ParticleRole> role;
+
+ private:
+  int dimension_;
+};
+
+}  // namespace mpsoil
