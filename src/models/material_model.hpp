@@ -1,0 +1,38 @@
+#pragma once
+// Constitutive models, one file per model, chosen by name per material in
+// the scenario (SPlisHSPlasH style). Each model declares its parameters once
+// in a Schema; parsing, validation, defaults and docs all come from it.
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "params/param_values.hpp"
+
+namespace mpsoil {
+
+// The viscous response of a material: apparent viscosity as a function of
+// the shear-rate magnitude gamma_dot = sqrt(2 D:D) (SPEC §2).
+class MaterialModel {
+ public:
+  virtual ~MaterialModel() = default;
+  virtual std::string_view name() const = 0;
+  // Apparent dynamic viscosity [Pa*s] at the given shear rate [1/s].
+  virtual double viscosity(double shear_rate) const = 0;
+  // The largest viscosity the model can return; bounds the explicit step.
+  virtual double max_viscosity() const = 0;
+};
+
+struct ModelInfo {
+  std::string name;
+  std::string doc;
+  const params::Schema& (*schema)();
+  std::unique_ptr<MaterialModel> (*create)(const params::ParamValues&);
+};
+
+// Every model compiled in; the order is the order of the docs.
+std::span<const ModelInfo> material_models();
+const ModelInfo* find_material_model(std::string_view name);
+
+}  // namespace mpsoil

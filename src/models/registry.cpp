@@ -1,0 +1,24 @@
+// The list of material models. Registration is explicit (not by static
+// initialisers) so that a model in a static library is never dropped by the
+// linker.
+#include <array>
+
+#include "models/material_model.hpp"
+#include "models/newtonian.hpp"
+
+namespace mpsoil {
+
+std::span<const ModelInfo> material_models() {
+  static const std::array models = {
+      ModelInfo{"newtonian", "Newtonian fluid (water)", &NewtonianModel::schema, &NewtonianModel::create},
+  };
+  return models;
+}
+
+const ModelInfo* find_material_model(std::string_view name) {
+  for (const auto& m : material_models())
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
+}  // namespace mpsoil

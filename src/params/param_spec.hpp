@@ -1,0 +1,81 @@
+#pragma once
+// One declaration per parameter: name, kind, unit, default, range and doc.
+// That declaration alone drives parsing, validation, defaults, the listing
+// of `mpsoil check` and the generated reference in docs/scenario.md.
+#include <limits>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "units/units.hpp"
+
+namespace mpsoil::params {
+
+enum class Kind {
+  Real,        // a number or a string with a unit, converted to SI
+  Integer,     // a whole number
+  Boolean,     // true / false
+  Choice,      // one string out of `choices`
+  Text,        // any string (names, paths)
+  Vector,      // one real per spatial dimension (2 or 3), each with optional unit
+  ChoiceList,  // a list of strings out of `choices`
+};
+
+using Value = std::variant<double, long long, bool, std::string, std::vector<double>, std::vector<std::string>>;
+
+struct Range {
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool min_inclusive = true;
+  bool max_inclusive = true;
+
+  bool contains(double v) const;
+  bool bounded() const;
+  std::string str() const;  // "[2, 4.5]", "> 0", ...
+};
+
+struct ParamSpec {
+  std::string key;
+  Kind kind = Kind::Real;
+  units::Dimension dimension;   // Real and Vector only
+  std::optional<Value> value;   // default; nullopt: required, unless `default_note` explains
+  std::optional<Value> value_2d;  // a different default for 2-D scenarios
+  Range range;                   // Real, Integer and each Vector component
+  std::vector<std::string> choices;  // Choice and ChoiceList
+  std::string doc;
+  std::string default_note;  // for defaults derived at load ("bounding box of the bodies")
+
+  bool required() const { return !value && default_note.empty(); }
+};
+
+// A table of parameters: a scenario section, a material model, a body shape.
+struct Schema {
+  std::string name;  // e.g. "simulation", "materials.<name> (model newtonian)"
+  std::string doc;
+  std::vector<ParamSpec> params;
+
+  const ParamSpec* find(std::string_view key) const;
+  std::vector<std::string> keys() const;
+};
+
+// Builders that keep declarations short and readable.
+ParamSpec real(std::string key, units::Dimension dim, std::optional<double> def, Range range, std::string doc);
+ParamSpec integer(std::string key, std::optional<long long> def, Range range, std::string doc);
+ParamSpec boolean(std::string key, bool def, std::string doc);
+ParamSpec choice(std::string key, std::optional<std::string> def, std::vector<std::string> choices, std::string doc);
+ParamSpec text(std::string key, std::optional<std::string> def, std::string doc);
+ParamSpec vector(std::string key, units::Dimension dim, std::optional<std::vector<double>> def, std::string doc);
+ParamSpec choice_list(std::string key, std::vector<std::string> def, std::vector<std::string> choices,
+                      std::string doc);
+
+Range at_least(double v);
+Range greater_than(double v);
+Range between(double lo, double hi);
+
+// The name of a kind as shown in messages and docs ("number", "integer", ...).
+std::string kind_name(const ParamSpec& spec);
+// A value rendered for messages, docs and `mpsoil check`, in SI units.
+std::string format_value(const ParamSpec& spec, const Value& value);
+
+}  // namespace mpsoil::params

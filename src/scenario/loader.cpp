@@ -1,0 +1,280 @@
+#include "scenario/loader.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "params/closest.hpp"
+#include "params/toml_parse.hpp"
+#include "scenario/overrides.hpp"
+#include "scenario/schema.hpp"
+
+namespace mpsoil {
+
+namespace {
+
+using params::ParamValues;
+using params::ParseContext;
+
+Vec3 to_vec3(const std::vector<double>& v) {
+  Vec3 r{0.0, 0.0, 0.0};
+  for (std::size_t i = 0; i < v.size() && i < 3; ++i) r[i] = v[i];
+  return r;
+}
+
+const toml::table* sub_table(const toml::table& root, std::string_view key, const std::string& file) {
+  const toml::node* n = root.get(key);
+  if (!n) return nullptr;
+  if (!n->is_table())
+    throw InputError(params::location_of(n->source()), fmt::format("'{}' must be a table ([{}])", key, key));
+  (void)file;
+  return n->as_table();
+}
+
+int read_dimension(const toml::table& sim) {
+  const auto* spec = scenario_schema::simulation().find("dimension");
+  const toml::node* n = sim.get("dimension");
+  if (!n)
+    throw InputError(params::location_of(sim.source()), "[simulation]: the required key 'dimension' is missing (2 or 3)");
+  ParseContext ctx{.dimension = 3, .label = "[simulation]"};
+  return static_cast<int>(std::get<long long>(params::parse_value(*n, *spec, ctx)));
+}
+
+MaterialSpec load_material(const std::string& name, const toml::table& user, int dimension) {
+  // A preset supplies defaults; the user's keys override them.
+  toml::table merged;
+  if (const toml::node* p = user.get("preset")) {
+    const auto* spec = scenario_schema::material_common().find("preset");
+    ParseContext ctx{.dimension = dimension, .label = fmt::format("[materials.{}]", name)};
+    const std::string preset = std::get<std::string>(params::parse_value(*p, *spec, ctx));
+    for (const auto& pr : scenario_schema::material_presets()) {
+      if (pr.name == preset) merged = toml::parse(pr.toml, fmt::format("preset '{}'", preset));
+    }
+  }
+  for (auto&& [k, v] : user) merged.insert_or_assign(k, v);
+
+  const auto& common = scenario_schema::material_common();
+  ParseContext ctx{.dimension = dimension, .label = fmt::format("[materials.{}]", name)};
+  std::string model = "newtonian";
+  if (const toml::node* m = merged.get("model")) model = std::get<std::string>(params::parse_value(*m, *common.find("model"), ctx));
+  const ModelInfo* info = find_material_model(model);
+
+  // The table's schema: common keys, then the model's own.
+  params::Schema schema = common;
+  schema.name = fmt::format("materials.{} (model {})", name, model);
+  for (const auto& p : info->schema().params) schema.params.push_back(p);
+  ctx.unknown_key_hint = [&](std::string_view key) -> std::string {
+    for (const auto& other : material_models()) {
+      if (other.name != model && other.schema().find(key))
+        return fmt::format(" ('{}' is a parameter of model '{}', but this material uses model '{}')", key, other.name, model);
+    }
+    return {};
+  };
+
+  ParamValues values = params::parse_table(merged, schema, ctx);
+  values.set_table_location(params::location_of(user.source()));
+  MaterialSpec m;
+  m.name = name;
+  m.model = model;
+  m.where = params::location_of(user.source());
+  if (!values.has("density"))
+    throw InputError(m.where, fmt::format("[materials.{}]: the required key 'density' is missing (a density [kg/m^3]); "
+                                          "give it, or start from a preset ({})",
+                                          name, fmt::join(scenario_schema::material_preset_names(), ", ")));
+  m.density = values.real("density");
+  m.surface_tension = values.real("surface_tension");
+  m.instance = info->create(values);
+  m.model_params = std::move(values);
+  return m;
+}
+
+unsigned parse_open_faces(const std::vector<std::string>& faces) {
+  unsigned mask = 0;
+  for (const auto& f : faces) {
+    const int axis = f[1] - 'x';
+    mask |= 1u << (2 * axis + (f[0] == '+' ? 1 : 0));
+  }
+  return mask;
+}
+
+BodySpec load_body(const toml::table& t, const Scenario& sc, std::size_t index) {
+  const SourceLocation where = params::location_of(t.source());
+  const std::string label0 = fmt::format("body #{}", index + 1);
+  const toml::node* shape_node = t.get("shape");
+  if (!shape_node)
+    throw InputError(where, fmt::format("{}: the required key 'shape' is missing; allowed: {}", label0,
+                                        fmt::join(scenario_schema::shape_names(), ", ")));
+  ParseContext ctx{.dimension = sc.dimension, .label = label0};
+  const std::string shape =
+      std::get<std::string>(params::parse_value(*shape_node, *scenario_schema::body_common().find("shape"), ctx));
+  if (const toml::node* n = t.get("name"); n && n->is_string()) ctx.label = fmt::format("body '{}'", n->as_string()->get());
+  ctx.unknown_key_hint = [&](std::string_view key) -> std::string {
+    for (const auto& other : scenario_schema::shape_names()) {
+      if (other != shape && scenario_schema::shape_keys(other).find(key))
+        return fmt::format(" ('{}' is a key of shape '{}', but this body is a '{}')", key, other, shape);
+    }
+    return {};
+  };
+  const auto& schema = scenario_schema::body(shape);
+  const ParamValues v = params::parse_table(t, schema, ctx);
+
+  BodySpec b;
+  b.where = where;
+  b.name = v.string("name");
+  const std::string& role = v.string("role");
+  b.role = role == "fluid" ? BodyRole::Fluid : role == "fixed_wall" ? BodyRole::FixedWall : BodyRole::MovingWall;
+  const std::string& material = v.string("material");
+  std::vector<std::string> names;
+  for (const auto& m : sc.materials) names.push_back(m.name);
+  auto it = std::find(names.begin(), names.end(), material);
+  if (it == names.end())
+    throw InputError(v.where("material"),
+                     fmt::format("{}: material '{}' is not defined{}; defined materials: {}", ctx.label, material,
+                                 params::did_you_mean(material, names), names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", "))));
+  b.material = static_cast<std::size_t>(it - names.begin());
+
+  b.shape = shape == "box" ? ShapeKind::Box : shape == "cylinder" ? ShapeKind::Cylinder : ShapeKind::Sphere;
+  if (b.shape == ShapeKind::Box) {
+    b.min = to_vec3(v.vector("min"));
+    b.max = to_vec3(v.vector("max"));
+    for (int a = 0; a < sc.dimension; ++a)
+      if (!(b.min[a] < b.max[a]))
+        throw InputError(v.where("max"), fmt::format("{}: max must exceed min on every axis; on axis {} min = {} m, max = {} m",
+                                                     ctx.label, "xyz"[a], b.min[a], b.max[a]));
+  } else {
+    b.center = to_vec3(v.vector("center"));
+    b.radius = v.real("radius");
+    if (b.shape == ShapeKind::Cylinder) {
+      b.height = v.real("height");
+      b.axis = v.string("axis")[0] - 'x';
+    }
+  }
+
+  const bool is_wall = b.role != BodyRole::Fluid;
+  const std::string& wall = v.string("wall");
+  b.wall_form = wall == "container" ? WallForm::Container : WallForm::Solid;
+  b.open_faces = parse_open_faces(v.list("open_faces"));
+  b.wall_layers = static_cast<int>(v.integer("wall_layers"));
+  if (!is_wall) {
+    for (const char* key : {"wall", "open_faces", "wall_layers", "dummy_layers"})
+      if (!v.is_default(key) && v.has(key))
+        throw InputError(v.where(key), fmt::format("{}: '{}' applies to walls only, and this body's role is 'fluid'", ctx.label, key));
+  }
+  if (b.wall_form == WallForm::Container && b.shape != ShapeKind::Box)
+    throw InputError(v.where("wall"), fmt::format("{}: wall = \"container\" needs shape = \"box\" (got '{}')", ctx.label, shape));
+  if (b.wall_form != WallForm::Container && !v.list("open_faces").empty())
+    throw InputError(v.where("open_faces"), fmt::format("{}: open_faces applies to wall = \"container\" only", ctx.label));
+  for (const auto& f : v.list("open_faces"))
+    if (f[1] - 'x' >= sc.dimension)
+      throw InputError(v.where("open_faces"), fmt::format("{}: face '{}' does not exist in a {}-D scenario", ctx.label, f, sc.dimension));
+
+  const double r_max = std::max(sc.radius_number_density, sc.radius_laplacian) / sc.spacing;
+  b.dummy_layers = v.has("dummy_layers") ? static_cast<int>(v.integer("dummy_layers"))
+                                         : std::max(0, static_cast<int>(std::floor(r_max + 1e-9)) - b.wall_layers);
+  b.velocity = v.has("velocity") ? to_vec3(v.vector("velocity")) : Vec3{0, 0, 0};
+  if (b.role == BodyRole::FixedWall && norm(b.velocity) > 0.0)
+    throw InputError(v.where("velocity"), fmt::format("{}: a fixed_wall cannot have a velocity; use role = \"moving_wall\"", ctx.label));
+  return b;
+}
+
+}  // namespace
+
+Scenario load_scenario_text(std::string_view text, const std::string& source_name,
+                            const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(params::location_of(e.source()), fmt::format("invalid TOML: {}", e.description()));
+  }
+  apply_overrides(root, overrides);
+
+  Scenario sc;
+  sc.source_text = std::string(text);
+  sc.name = std::filesystem::path(source_name).stem().string();
+
+  for (auto&& [k, v] : root) {
+    const std::string key(k.str());
+    const auto& allowed = scenario_schema::top_level_sections();
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+      throw InputError(params::location_of(k.source()),
+                       fmt::format("unknown section '{}'{}; valid sections: {}", key, params::did_you_mean(key, allowed),
+                                   fmt::join(allowed, ", ")));
+  }
+
+  const toml::table* sim = sub_table(root, "simulation", source_name);
+  if (!sim) throw InputError(SourceLocation{source_name}, "the [simulation] section is missing (it needs at least dimension, particle_spacing and end_time)");
+  sc.dimension = read_dimension(*sim);
+  const int dim = sc.dimension;
+
+  auto parse_section = [&](const params::Schema& schema) {
+    const toml::table empty;
+    const toml::table* t = sub_table(root, schema.name, source_name);
+    ParamValues v = params::parse_table(t ? *t : empty, schema, ParseContext{.dimension = dim, .label = fmt::format("[{}]", schema.name)});
+    if (!t) v.set_table_location(SourceLocation{source_name});
+    sc.sections.emplace_back(schema.name, v);
+    return v;
+  };
+
+  const ParamValues simv = parse_section(scenario_schema::simulation());
+  sc.spacing = simv.real("particle_spacing");
+  sc.end_time = simv.real("end_time");
+  sc.threads = static_cast<int>(simv.integer("threads"));
+  if (simv.has("gravity")) {
+    sc.gravity = to_vec3(simv.vector("gravity"));
+  } else {
+    sc.gravity = {0, 0, 0};
+    sc.gravity[static_cast<std::size_t>(dim - 1)] = -9.81;
+  }
+
+  const ParamValues mpsv = parse_section(scenario_schema::mps());
+  sc.radius_number_density = mpsv.real("radius_number_density") * sc.spacing;
+  sc.radius_laplacian = mpsv.real("radius_laplacian") * sc.spacing;
+
+  const ParamValues outv = parse_section(scenario_schema::output());
+  sc.frame_interval = outv.has("frame_interval") ? outv.real("frame_interval") : sc.end_time / 50.0;
+
+  if (const toml::table* mats = sub_table(root, "materials", source_name)) {
+    for (auto&& [k, v] : *mats) {
+      const std::string name(k.str());
+      if (!v.is_table())
+        throw InputError(params::location_of(k.source()),
+                         fmt::format("materials.{} must be a table: [materials.{}] with model, density, ...", name, name));
+      sc.materials.push_back(load_material(name, *v.as_table(), dim));
+    }
+  }
+
+  const toml::node* bodies = root.get("bodies");
+  if (!bodies) throw InputError(SourceLocation{source_name}, "no bodies: add at least one [[bodies]] table");
+  const toml::array* arr = bodies->as_array();
+  if (!arr || !arr->is_array_of_tables())
+    throw InputError(params::location_of(bodies->source()), "'bodies' must be an array of tables: write each body as [[bodies]]");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    BodySpec b = load_body(*arr->get(i)->as_table(), sc, i);
+    if (!names.insert(b.name).second)
+      throw InputError(b.where, fmt::format("body name '{}' is used twice; names must be unique", b.name));
+    sc.bodies.push_back(std::move(b));
+  }
+  return sc;
+}
+
+Scenario load_scenario_file(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot open the scenario file ({})", path.string(), std::strerror(errno)));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  Scenario sc = load_scenario_text(ss.str(), path.string(), overrides);
+  sc.source_path = path;
+  return sc;
+}
+
+}  // namespace mpsoil

@@ -1,0 +1,79 @@
+#pragma once
+// A scenario after loading: validated, in SI units, with every default
+// resolved. Everything downstream (geometry, solver, output) reads this and
+// never the TOML file.
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/vec.hpp"
+#include "models/material_model.hpp"
+#include "params/param_values.hpp"
+
+namespace mpsoil {
+
+struct MaterialSpec {
+  std::string name;
+  std::string model;       // registered model name, e.g. "newtonian"
+  double density = 0.0;    // [kg/m^3]
+  double surface_tension = 0.0;  // [N/m]
+  params::ParamValues model_params;  // the model's own parameters
+  std::shared_ptr<const MaterialModel> instance;
+  SourceLocation where;
+};
+
+enum class ShapeKind { Box, Cylinder, Sphere };
+enum class BodyRole { Fluid, FixedWall, MovingWall };
+enum class WallForm { Solid, Container };
+
+const char* to_string(ShapeKind k);
+const char* to_string(BodyRole r);
+
+struct BodySpec {
+  std::string name;
+  ShapeKind shape = ShapeKind::Box;
+  BodyRole role = BodyRole::Fluid;
+  std::size_t material = 0;  // index into Scenario::materials
+  // Box: lower and upper corner.
+  Vec3 min{}, max{};
+  // Cylinder: centre of the base, axis (0 = x, 1 = y, 2 = z), radius, height.
+  // Sphere: centre and radius.
+  Vec3 center{};
+  int axis = 2;
+  double radius = 0.0;
+  double height = 0.0;
+  // Walls: solid body, or a container around the box (walls outside it).
+  WallForm wall_form = WallForm::Solid;
+  unsigned open_faces = 0;  // container faces left open: bit 2*axis (-), 2*axis+1 (+)
+  int wall_layers = 1;
+  int dummy_layers = 2;
+  Vec3 velocity{};  // initial velocity (fluid) or prescribed velocity (moving wall)
+  SourceLocation where;
+};
+
+struct Scenario {
+  std::filesystem::path source_path;  // empty for a built-in scenario
+  std::string source_text;            // the input, verbatim, for run.json
+  std::string name;                   // scenario stem, used for default output folders
+
+  int dimension = 3;
+  double spacing = 0.0;               // l0 [m]
+  double end_time = 0.0;              // [s]
+  Vec3 gravity{};                     // [m/s^2]
+  int threads = 0;                    // 0: all cores
+  double radius_number_density = 0.0; // absolute [m] (number density and gradient)
+  double radius_laplacian = 0.0;      // absolute [m]
+  double frame_interval = 0.0;        // [s]
+  std::vector<MaterialSpec> materials;
+  std::vector<BodySpec> bodies;
+
+  // Every section's resolved values (SI), by section name, for `check` and run.json.
+  std::vector<std::pair<std::string, params::ParamValues>> sections;
+
+  nlohmann::json resolved_json() const;
+};
+
+}  // namespace mpsoil

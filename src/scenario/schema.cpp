@@ -1,0 +1,195 @@
+#include "scenario/schema.hpp"
+
+#include <array>
+#include <map>
+#include <stdexcept>
+
+#include "models/material_model.hpp"
+
+namespace mpsoil::scenario_schema {
+
+using namespace params;
+namespace u = units;
+
+const Schema& simulation() {
+  static const Schema s{
+      .name = "simulation",
+      .doc = "What is simulated: dimension, particle size, duration, body force.",
+      .params = {
+          integer("dimension", std::nullopt, between(2, 3), "spatial dimension: 2 (plane) or 3"),
+          real("particle_spacing", u::kLength, std::nullopt, greater_than(0.0),
+               "initial particle spacing l0: the lattice on which every body is filled"),
+          real("end_time", u::kTime, std::nullopt, greater_than(0.0), "simulated time at which the run ends"),
+          [] {
+            auto p = vector("gravity", u::kAcceleration, std::nullopt,
+                            "body force per unit mass, one component per axis");
+            p.default_note = "9.81 m/s^2 downwards along the last axis (-y in 2-D, -z in 3-D)";
+            return p;
+          }(),
+          integer("threads", 0, at_least(0), "OpenMP threads for this run; 0 uses every core"),
+      }};
+  return s;
+}
+
+const Schema& mps() {
+  static const Schema s{
+      .name = "mps",
+      .doc = "MPS discretisation (SPEC §3): influence radii as multiples of the particle spacing l0.",
+      .params = {
+          real("radius_number_density", u::kDimensionless, 2.1, between(2.0, 5.0),
+               "influence radius of the number density and the gradient, in units of l0"),
+          [] {
+            auto p = real("radius_laplacian", u::kDimensionless, 3.1, between(2.0, 5.0),
+                          "influence radius of the Laplacian (viscosity, pressure Poisson), in units of l0");
+            p.value_2d = Value{4.0};
+            return p;
+          }(),
+      }};
+  return s;
+}
+
+const Schema& output() {
+  static const Schema s{
+      .name = "output",
+      .doc = "What is written to the output folder.",
+      .params = {
+          [] {
+            auto p = real("frame_interval", u::kTime, std::nullopt, greater_than(0.0),
+                          "simulated time between two particle frames (VTU)");
+            p.default_note = "end_time / 50";
+            return p;
+          }(),
+      }};
+  return s;
+}
+
+namespace {
+std::vector<std::string> model_names() {
+  std::vector<std::string> v;
+  for (const auto& m : material_models()) v.push_back(m.name);
+  return v;
+}
+}  // namespace
+
+std::vector<std::string> material_preset_names() {
+  std::vector<std::string> v;
+  for (const auto& p : material_presets()) v.push_back(p.name);
+  return v;
+}
+
+const Schema& material_common() {
+  static const Schema s{
+      .name = "materials.<name>",
+      .doc = "A material, referenced by name from bodies. The model's own keys follow the common ones.",
+      .params = {
+          [] {
+            auto p = choice("preset", std::nullopt, material_preset_names(),
+                            "start from a built-in material; keys given in the table override it");
+            p.default_note = "none";
+            return p;
+          }(),
+          choice("model", "newtonian", model_names(), "constitutive model, see the model sections below"),
+          [] {
+            auto p = real("density", u::kDensity, std::nullopt, greater_than(0.0), "mass density rho");
+            p.default_note = "required unless a preset gives it";
+            return p;
+          }(),
+          real("surface_tension", u::kSurfaceTension, 0.0, at_least(0.0), "surface tension coefficient sigma"),
+      }};
+  return s;
+}
+
+std::span<const MaterialPreset> material_presets() {
+  static const std::array presets = {
+      MaterialPreset{"water", "water at 20 °C (paper Table 1; viscosity not given there)",
+                     "model = \"newtonian\"\ndensity = 1000.0\nviscosity = 1.0e-3\nsurface_tension = 0.10\n"},
+  };
+  return presets;
+}
+
+const std::vector<std::string>& shape_names() {
+  static const std::vector<std::string> v = {"box", "cylinder", "sphere"};
+  return v;
+}
+
+const std::vector<std::string>& top_level_sections() {
+  static const std::vector<std::string> v = {"simulation", "mps", "output", "materials", "bodies"};
+  return v;
+}
+
+const Schema& body_common() {
+  static const Schema s{
+      .name = "bodies",
+      .doc = "An array of tables ([[bodies]]): each a shape filled with particles (a fluid or soil body) or "
+             "made a rigid wall of wall and dummy particles.",
+      .params = {
+          text("name", std::nullopt, "unique name of the body (used in messages, output and --set)"),
+          choice("role", std::nullopt, {"fluid", "fixed_wall", "moving_wall"},
+                 "fluid: filled with moving particles; fixed_wall / moving_wall: rigid boundary"),
+          text("material", std::nullopt, "name of a [materials.<name>] table"),
+          choice("shape", std::nullopt, shape_names(), "geometry of the body; its keys are listed below"),
+          choice("wall", "solid", {"solid", "container"},
+                 "walls only: 'solid' puts the layers inside the shape; 'container' builds a tank outside "
+                 "a box (the box is the tank's inside)"),
+          choice_list("open_faces", {}, {"-x", "+x", "-y", "+y", "-z", "+z"},
+                      "container walls only: faces of the box left open (e.g. [\"+z\"] for an open top)"),
+          integer("wall_layers", 1, between(1, 5), "walls only: layers that take part in the pressure solve"),
+          [] {
+            auto p = integer("dummy_layers", std::nullopt, between(0, 8),
+                             "walls only: further layers that only complete the number density");
+            p.default_note = "enough for the largest radius: floor(radius) - wall_layers";
+            return p;
+          }(),
+          [] {
+            auto p = vector("velocity", u::kVelocity, std::nullopt,
+                            "fluid: initial velocity; moving_wall: prescribed constant velocity");
+            p.default_note = "zero";
+            return p;
+          }(),
+      }};
+  return s;
+}
+
+const Schema& shape_keys(std::string_view shape) {
+  static const Schema box{
+      .name = "box",
+      .doc = "Axis-aligned box.",
+      .params = {vector("min", u::kLength, std::nullopt, "lower corner"),
+                 vector("max", u::kLength, std::nullopt, "upper corner")}};
+  static const Schema cylinder{
+      .name = "cylinder",
+      .doc = "Circular cylinder. In 2-D a cylinder whose axis lies in the plane is its axial section "
+             "(a rectangle 2*radius wide), so the same scenario gives the plane-strain counterpart.",
+      .params = {vector("center", u::kLength, std::nullopt, "centre of the base (the end with the lower axial coordinate)"),
+                 real("radius", u::kLength, std::nullopt, greater_than(0.0), "radius"),
+                 real("height", u::kLength, std::nullopt, greater_than(0.0), "length along the axis"),
+                 [] {
+                   auto p = choice("axis", "z", {"x", "y", "z"}, "axis direction");
+                   p.value_2d = Value{std::string("y")};
+                   return p;
+                 }()}};
+  static const Schema sphere{.name = "sphere",
+                             .doc = "Sphere (a disk in 2-D).",
+                             .params = {vector("center", u::kLength, std::nullopt, "centre"),
+                                        real("radius", u::kLength, std::nullopt, greater_than(0.0), "radius")}};
+  if (shape == "box") return box;
+  if (shape == "cylinder") return cylinder;
+  if (shape == "sphere") return sphere;
+  throw std::logic_error("unknown shape");
+}
+
+const Schema& body(std::string_view shape) {
+  static const std::map<std::string, Schema, std::less<>> merged = [] {
+    std::map<std::string, Schema, std::less<>> m;
+    for (const auto& name : shape_names()) {
+      Schema s = body_common();
+      s.name = "bodies (shape " + name + ")";
+      for (const auto& p : shape_keys(name).params) s.params.push_back(p);
+      m.emplace(name, std::move(s));
+    }
+    return m;
+  }();
+  return merged.find(shape)->second;
+}
+
+}  // namespace mpsoil::scenario_schema

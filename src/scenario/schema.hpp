@@ -1,0 +1,38 @@
+#pragma once
+// The declarations of every scenario section. This is the single source of
+// the scenario format: the loader, `mpsoil check` and docs/scenario.md all
+// read it.
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "params/param_spec.hpp"
+
+namespace mpsoil::scenario_schema {
+
+const params::Schema& simulation();
+const params::Schema& mps();
+const params::Schema& output();
+// Keys common to every material; the chosen model adds its own.
+const params::Schema& material_common();
+// Keys of a body with the given shape ("box", "cylinder", "sphere"):
+// the common body keys followed by the shape's own.
+const params::Schema& body(std::string_view shape);
+const params::Schema& body_common();
+const params::Schema& shape_keys(std::string_view shape);
+
+const std::vector<std::string>& shape_names();
+const std::vector<std::string>& top_level_sections();
+
+// Built-in materials that a [materials.NAME] table can start from with
+// `preset = "..."`; each is a TOML snippet of that table's keys.
+struct MaterialPreset {
+  std::string name;
+  std::string doc;
+  std::string toml;
+};
+std::span<const MaterialPreset> material_presets();
+std::vector<std::string> material_preset_names();
+
+}  // namespace mpsoil::scenario_schema
