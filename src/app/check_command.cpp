@@ -1,0 +1,72 @@
+// `mpsoil check`: validate a scenario and show what a run would use, without
+// running it: resolved values (defaults marked), particles per body, the MPS
+// lattice constants and an estimate of the memory.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "app/commands.hpp"
+#include "app/load_input.hpp"
+#include "app/run_setup.hpp"
+#include "mps/lattice.hpp"
+#include "setup/particle_setup.hpp"
+
+namespace mpsoil::app {
+
+namespace {
+
+void print_values(const std::string& title, const params::ParamValues& v, int indent) {
+  if (!title.empty()) fmt::print("{:{}}{}\n", "", indent, title);
+  std::size_t width = 0;
+  for (const auto& k : v.keys()) width = std::max(width, k.size());
+  for (const auto& k : v.keys()) {
+    const auto* spec = v.schema()->find(k);
+    fmt::print("{:{}}  {:<{}} = {}{}\n", "", indent, k, width, params::format_value(*spec, v.get(k)),
+               v.is_default(k) ? "   (default)" : "");
+  }
+}
+
+}  // namespace
+
+int check_command(const ScenarioInput& input) {
+  const Scenario sc = load_input(input);
+  const std::string src = input.path ? input.path->string() : std::string("built-in default case");
+  fmt::print("scenario {} is valid ({}-D, {} materials, {} bodies)\n\n", src, sc.dimension, sc.materials.size(),
+             sc.bodies.size());
+  for (const auto& [name, values] : sc.sections) print_values(fmt::format("[{}]", name), values, 0);
+  fmt::print("  resolved: gravity = [{:g}] m/s^2, frame_interval = {:g} s\n\n",
+             fmt::join(std::vector<double>(sc.gravity.begin(), sc.gravity.begin() + sc.dimension), ", "),
+             sc.frame_interval);
+  for (const auto& m : sc.materials) print_values(fmt::format("[materials.{}]", m.name), m.model_params, 0);
+
+  const ParticleSetup setup = build_particles(sc);
+  fmt::print("\nbodies:\n  {:<16} {:<12} {:<9} {:>10} {:>10} {:>10}\n", "name", "role", "shape", "fluid", "wall", "dummy");
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < sc.bodies.size(); ++i) {
+    const auto& c = setup.bodies[i];
+    fmt::print("  {:<16} {:<12} {:<9} {:>10} {:>10} {:>10}\n", c.name, to_string(sc.bodies[i].role),
+               to_string(sc.bodies[i].shape), c.fluid, c.wall, c.dummy);
+    total += c.total();
+  }
+  fmt::print("  {:<16} {:<12} {:<9} {:>32}\n", "total", "", "", total);
+  if (setup.removed_overlaps) fmt::print("  ({} fluid particles inside solid walls were removed)\n", setup.removed_overlaps);
+
+  const double l0 = sc.spacing;
+  const LatticeConstants nd = lattice_constants(sc.dimension, l0, sc.radius_number_density);
+  const LatticeConstants lap = lattice_constants(sc.dimension, l0, sc.radius_laplacian);
+  fmt::print("\nMPS constants (l0 = {:g} m):\n", l0);
+  fmt::print("  number density / gradient: R = {:g} l0 = {:g} m, n0 = {:.6g}, {} neighbours\n",
+             sc.radius_number_density / l0, sc.radius_number_density, nd.n0, nd.neighbours);
+  fmt::print("  Laplacian:                 R = {:g} l0 = {:g} m, n0 = {:.6g}, lambda = {:.6g} l0^2 = {:.6g} m^2, {} neighbours\n",
+             sc.radius_laplacian / l0, sc.radius_laplacian, lap.n0, lap.lambda / (l0 * l0), lap.lambda, lap.neighbours);
+
+  const MemoryEstimate mem = estimate_memory(sc, total);
+  fmt::print("\nmemory estimate: {:.1f} MiB ({:.0f} bytes per particle: particles {:.0f}, neighbour list {:.0f}, grid {:.0f})\n",
+             mem.total_bytes() / 1048576.0, mem.total_bytes() / std::max<double>(1.0, double(total)),
+             mem.particles / std::max<double>(1.0, double(total)), mem.neighbor_list / std::max<double>(1.0, double(total)),
+             mem.grid / std::max<double>(1.0, double(total)));
+  return kExitSuccess;
+}
+
+}  // namespace mpsoil::app

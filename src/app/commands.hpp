@@ -1,0 +1,32 @@
+#pragma once
+// Sub-commands of the mpsoil CLI. Each returns a process exit code and
+// throws InputError / RuntimeFailure, which the CLI maps to codes 2 / 1.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mpsoil::app {
+
+struct ScenarioInput {
+  std::optional<std::filesystem::path> path;  // none: the built-in default case
+  std::vector<std::string> overrides;          // --set path=value
+};
+
+struct RunOptions {
+  ScenarioInput input;
+  std::optional<std::filesystem::path> out_dir;  // default: out/<scenario name>
+  bool force = false;   // allow writing into an existing output folder
+  bool quiet = false;   // no progress output
+  int threads = 0;      // 0: the scenario's setting
+};
+
+int run_command(const RunOptions& options);
+int check_command(const ScenarioInput& input);
+int docs_command(const std::string& topic);
+
+// The built-in default case that `mpsoil` with no arguments runs.
+const char* default_scenario_toml();
+inline constexpr const char* kDefaultScenarioName = "demo_tank_2d";
+
+}  // namespace mpsoil::app

@@ -1,0 +1,79 @@
+#include "scenario/scenario.hpp"
+
+namespace mpsoil {
+
+const char* to_string(ShapeKind k) {
+  switch (k) {
+    case ShapeKind::Box: return "box";
+    case ShapeKind::Cylinder: return "cylinder";
+    case ShapeKind::Sphere: return "sphere";
+  }
+  return "?";
+}
+
+const char* to_string(BodyRole r) {
+  switch (r) {
+    case BodyRole::Fluid: return "fluid";
+    case BodyRole::FixedWall: return "fixed_wall";
+    case BodyRole::MovingWall: return "moving_wall";
+  }
+  return "?";
+}
+
+namespace {
+nlohmann::json to_json(const params::ParamValues& v) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& key : v.keys()) {
+    std::visit([&](const auto& x) { j[key] = x; }, v.get(key));
+  }
+  return j;
+}
+}  // namespace
+
+nlohmann::json Scenario::resolved_json() const {
+  nlohmann::json j;
+  j["name"] = name;
+  for (const auto& [section, values] : sections) j[section] = to_json(values);
+  // Defaults derived at load time are written out resolved.
+  j["simulation"]["gravity"] = std::vector<double>(gravity.begin(), gravity.begin() + dimension);
+  j["output"]["frame_interval"] = frame_interval;
+  j["mps"]["radius_number_density_m"] = radius_number_density;
+  j["mps"]["radius_laplacian_m"] = radius_laplacian;
+  for (const auto& m : materials) {
+    nlohmann::json jm = to_json(m.model_params);
+    jm["model"] = m.model;
+    jm.erase("preset");
+    j["materials"][m.name] = jm;
+  }
+  j["bodies"] = nlohmann::json::array();
+  for (const auto& b : bodies) {
+    nlohmann::json jb;
+    jb["name"] = b.name;
+    jb["role"] = to_string(b.role);
+    jb["shape"] = to_string(b.shape);
+    jb["material"] = materials.at(b.material).name;
+    auto vec = [&](const Vec3& v) { return std::vector<double>(v.begin(), v.begin() + dimension); };
+    if (b.shape == ShapeKind::Box) {
+      jb["min"] = vec(b.min);
+      jb["max"] = vec(b.max);
+    } else {
+      jb["center"] = vec(b.center);
+      jb["radius"] = b.radius;
+      if (b.shape == ShapeKind::Cylinder) {
+        jb["height"] = b.height;
+        jb["axis"] = std::string(1, static_cast<char>('x' + b.axis));
+      }
+    }
+    if (b.role != BodyRole::Fluid) {
+      jb["wall"] = b.wall_form == WallForm::Solid ? "solid" : "container";
+      jb["open_faces_mask"] = b.open_faces;
+      jb["wall_layers"] = b.wall_layers;
+      jb["dummy_layers"] = b.dummy_layers;
+    }
+    jb["velocity"] = vec(b.velocity);
+    j["bodies"].push_back(jb);
+  }
+  return j;
+}
+
+}  // namespace mpsoil
