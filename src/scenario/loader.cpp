@@ -67,10 +67,7 @@ MaterialSpec load_material(const std::string& name, const toml::table& user, int
   if (const toml::node* m = merged.get("model")) model = std::get<std::string>(params::parse_value(*m, *common.find("model"), ctx));
   const ModelInfo* info = find_material_model(model);
 
-  // The table's schema: common keys, then the model's own.
-  params::Schema schema = common;
-  schema.name = fmt::format("materials.{} (model {})", name, model);
-  for (const auto& p : info->schema().params) schema.params.push_back(p);
+  const params::Schema& schema = scenario_schema::material(model);
   ctx.unknown_key_hint = [&](std::string_view key) -> std::string {
     for (const auto& other : material_models()) {
       if (other.name != model && other.schema().find(key))

@@ -99,6 +99,20 @@ const Schema& material_common() {
   return s;
 }
 
+const Schema& material(std::string_view model) {
+  static const std::map<std::string, Schema, std::less<>> merged = [] {
+    std::map<std::string, Schema, std::less<>> m;
+    for (const auto& info : material_models()) {
+      Schema s = material_common();
+      s.name = "materials.<name> (model " + info.name + ")";
+      for (const auto& p : info.schema().params) s.params.push_back(p);
+      m.emplace(info.name, std::move(s));
+    }
+    return m;
+  }();
+  return merged.find(model)->second;
+}
+
 std::span<const MaterialPreset> material_presets() {
   static const std::array presets = {
       MaterialPreset{"water", "water at 20 °C (paper Table 1; viscosity not given there)",

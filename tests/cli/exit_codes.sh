@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# The CLI's documented exit codes and messages: 0 success, 2 bad usage or
+# input (with file, line and key), 1 runtime failure; no overwrite without
+# --force.
+set -uo pipefail
+bin=$1; src=$2
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+expect() {  # expect CODE PATTERN -- command...
+  local code=$1 pattern=$2; shift 3
+  local out; out=$("$@" 2>&1); local rc=$?
+  [[ $rc == "$code" ]] || fail "exit $rc (expected $code) from: $* -> $out"
+  [[ -z $pattern ]] || grep -qE -- "$pattern" <<<"$out" || fail "output of '$*' lacks /$pattern/: $out"
+}
+
+expect 0 "Usage" -- "$bin" --help
+expect 0 "^mpsoil [0-9]+\.[0-9]+\.[0-9]+" -- "$bin" --version
+expect 2 "" -- "$bin" --no-such-flag
+expect 2 "" -- "$bin" run
+expect 2 "cannot open the scenario file" -- "$bin" check "$tmp/missing.toml"
+
+cat > "$tmp/typo.toml" <<'T'
+[simulation]
+dimension = 2
+particle_spacing = "10 mm"
+end_tme = "1 s"
+T
+expect 2 "typo.toml:4:1: unknown key 'end_tme' .*did you mean 'end_time'" -- "$bin" check "$tmp/typo.toml"
+expect 2 "--set simulation.particle_spacing=-1.*out of range" -- "$bin" check "$src/examples/tank_2d.toml" --set simulation.particle_spacing=-1
+expect 0 "total" -- "$bin" check "$src/examples/tank_2d.toml"
+expect 0 "n0 = 14.4186" -- "$bin" check "$src/examples/uct_specimen_3d.toml"
+
+expect 0 "" -- "$bin" run "$src/examples/tank_2d.toml" --out "$tmp/run" --quiet
+[[ -f $tmp/run/run.json && -f $tmp/run/particles.pvd && -f $tmp/run/log.csv ]] || fail "run output missing"
+cp "$tmp/run/run.json" "$tmp/before.json"
+expect 2 "already holds results.*--force" -- "$bin" run "$src/examples/tank_2d.toml" --out "$tmp/run" --quiet
+cmp -s "$tmp/run/run.json" "$tmp/before.json" || fail "a refused run changed existing results"
+touch "$tmp/run/notes.txt"
+expect 0 "" -- "$bin" run "$src/examples/tank_2d.toml" --out "$tmp/run" --quiet --force
+[[ -f $tmp/run/notes.txt ]] || fail "--force removed a file that mpsoil did not write"
+
+# An output folder that cannot be created is a runtime failure (exit 1).
+touch "$tmp/plainfile"
+expect 1 "cannot create the output folder" -- "$bin" run "$src/examples/tank_2d.toml" --out "$tmp/plainfile/sub" --quiet
+echo "exit codes as documented"

@@ -1,0 +1,187 @@
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "core/error.hpp"
+#include "scenario/loader.hpp"
+
+using namespace mpsoil;
+
+namespace {
+
+const char* kBase = R"([simulation]
+dimension = 2
+particle_spacing = "10 mm"
+end_time = "2 s"
+
+[materials.water]
+preset = "water"
+
+[[bodies]]
+name = "column"
+role = "fluid"
+material = "water"
+shape = "box"
+min = [0.0, 0.0]
+max = [0.2, "400 mm"]
+
+[[bodies]]
+name = "tank"
+role = "fixed_wall"
+material = "water"
+shape = "box"
+wall = "container"
+open_faces = ["+y"]
+min = [0.0, 0.0]
+max = [0.8, 0.6]
+)";
+
+// The message of the InputError that loading `text` throws ("" if none).
+std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    load_scenario_text(text, "case.toml", overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void expect_contains(const std::string& msg, const std::string& part) {
+  EXPECT_NE(msg.find(part), std::string::npos) << "message: " << msg << "\nexpected to contain: " << part;
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return s.replace(pos, from.size(), to);
+}
+
+}  // namespace
+
+TEST(ScenarioLoader, ResolvesUnitsDefaultsAndPresets) {
+  const Scenario sc = load_scenario_text(kBase, "case.toml");
+  EXPECT_EQ(sc.dimension, 2);
+  EXPECT_DOUBLE_EQ(sc.spacing, 0.01);
+  EXPECT_DOUBLE_EQ(sc.end_time, 2.0);
+  EXPECT_DOUBLE_EQ(sc.gravity[1], -9.81);  // default: down the last axis
+  EXPECT_DOUBLE_EQ(sc.gravity[0], 0.0);
+  EXPECT_DOUBLE_EQ(sc.radius_laplacian, 0.04);  // 2-D default 4.0 l0
+  EXPECT_DOUBLE_EQ(sc.radius_number_density, 0.021);
+  EXPECT_DOUBLE_EQ(sc.frame_interval, 2.0 / 50.0);
+  ASSERT_EQ(sc.materials.size(), 1u);
+  EXPECT_EQ(sc.materials[0].model, "newtonian");
+  EXPECT_DOUBLE_EQ(sc.materials[0].density, 1000.0);
+  EXPECT_DOUBLE_EQ(sc.materials[0].instance->viscosity(1.0), 1e-3);
+  ASSERT_EQ(sc.bodies.size(), 2u);
+  EXPECT_DOUBLE_EQ(sc.bodies[0].max[1], 0.4);
+  EXPECT_EQ(sc.bodies[1].wall_form, WallForm::Container);
+  EXPECT_EQ(sc.bodies[1].open_faces, 1u << 3);  // +y
+  EXPECT_EQ(sc.bodies[1].wall_layers, 1);
+  EXPECT_EQ(sc.bodies[1].dummy_layers, 3);  // floor(4.0) - 1
+  const auto j = sc.resolved_json();
+  EXPECT_DOUBLE_EQ(j["simulation"]["particle_spacing"].get<double>(), 0.01);
+  EXPECT_EQ(j["bodies"][1]["name"], "tank");
+}
+
+TEST(ScenarioLoader, ThreeDimensionalDefaults) {
+  std::string text = replace(kBase, "dimension = 2", "dimension = 3");
+  text = replace(text, "min = [0.0, 0.0]\nmax = [0.2, \"400 mm\"]", "min = [0.0, 0.0, 0.0]\nmax = [0.2, 0.2, 0.4]");
+  text = replace(text, "open_faces = [\"+y\"]\nmin = [0.0, 0.0]\nmax = [0.8, 0.6]",
+                 "open_faces = [\"+z\"]\nmin = [0.0, 0.0, 0.0]\nmax = [0.8, 0.2, 0.6]");
+  const Scenario sc = load_scenario_text(text, "case.toml");
+  EXPECT_DOUBLE_EQ(sc.gravity[2], -9.81);
+  EXPECT_DOUBLE_EQ(sc.radius_laplacian, 0.031);
+  EXPECT_EQ(sc.bodies[1].dummy_layers, 2);
+}
+
+TEST(ScenarioLoader, UnknownKeyNamesFileLineAndClosestKey) {
+  const std::string msg = error_of(replace(kBase, "end_time", "end_tme"));
+  expect_contains(msg, "case.toml:4:");
+  expect_contains(msg, "unknown key 'end_tme'");
+  expect_contains(msg, "did you mean 'end_time'");
+}
+
+TEST(ScenarioLoader, UnknownSectionIsAnError) {
+  const std::string msg = error_of(std::string(kBase) + "\n[outptu]\nframe_interval = 1\n");
+  expect_contains(msg, "unknown section 'outptu'");
+  expect_contains(msg, "did you mean 'output'");
+}
+
+TEST(ScenarioLoader, KeyOfAnotherShapeIsExplained) {
+  const std::string msg = error_of(replace(kBase, "min = [0.0, 0.0]\nmax = [0.2, \"400 mm\"]", "radius = 0.1\nmin = [0.0, 0.0]\nmax = [0.2, 0.4]"));
+  expect_contains(msg, "'radius' is a key of shape 'cylinder'");
+  expect_contains(msg, "body 'column'");
+}
+
+TEST(ScenarioLoader, WrongTypeNamesKeyValueAndExpectation) {
+  const std::string msg = error_of(replace(kBase, "end_time = \"2 s\"", "end_time = true"));
+  expect_contains(msg, "case.toml:4:");
+  expect_contains(msg, "end_time");
+  expect_contains(msg, "boolean true");
+  expect_contains(msg, "time (s)");
+}
+
+TEST(ScenarioLoader, OutOfRangeNamesTheAllowedRange) {
+  std::string msg = error_of(replace(kBase, "end_time = \"2 s\"", "end_time = \"-2 s\""));
+  expect_contains(msg, "out of range");
+  expect_contains(msg, "> 0 s");
+  msg = error_of(replace(kBase, "dimension = 2", "dimension = 4"));
+  expect_contains(msg, "dimension");
+  expect_contains(msg, "[2, 3]");
+  msg = error_of(std::string(kBase) + "\n[mps]\nradius_laplacian = 1.5\n");
+  expect_contains(msg, "radius_laplacian");
+  expect_contains(msg, "[2, 5]");
+}
+
+TEST(ScenarioLoader, WrongUnitIsRejected) {
+  const std::string msg = error_of(replace(kBase, "\"10 mm\"", "\"10 kPa\""));
+  expect_contains(msg, "particle_spacing");
+  expect_contains(msg, "pressure");
+  expect_contains(msg, "length");
+}
+
+TEST(ScenarioLoader, VectorNeedsOneComponentPerDimension) {
+  const std::string msg = error_of(replace(kBase, "max = [0.2, \"400 mm\"]", "max = [0.2, 0.4, 0.1]"));
+  expect_contains(msg, "expected 2 components");
+}
+
+TEST(ScenarioLoader, MissingRequiredKeyAndUnknownMaterial) {
+  expect_contains(error_of(replace(kBase, "end_time = \"2 s\"\n", "")), "required key 'end_time' is missing");
+  expect_contains(error_of(replace(kBase, "material = \"water\"\nshape = \"box\"\nmin", "material = \"watr\"\nshape = \"box\"\nmin")),
+                  "material 'watr' is not defined (did you mean 'water'?)");
+  expect_contains(error_of(replace(kBase, "preset = \"water\"", "model = \"newtonian\"")), "'density' is missing");
+}
+
+TEST(ScenarioLoader, BadChoiceSuggestsTheClosest) {
+  const std::string msg = error_of(replace(kBase, "role = \"fluid\"", "role = \"fluidd\""));
+  expect_contains(msg, "\"fluidd\" is not allowed (did you mean 'fluid'?)");
+  expect_contains(msg, "fixed_wall");
+}
+
+TEST(ScenarioLoader, GeometryAndRoleConsistency) {
+  expect_contains(error_of(replace(kBase, "max = [0.2, \"400 mm\"]", "max = [-0.2, 0.4]")), "max must exceed min");
+  expect_contains(error_of(replace(kBase, "role = \"fixed_wall\"", "role = \"fluid\"")), "applies to walls only");
+  expect_contains(error_of(replace(kBase, "name = \"tank\"", "name = \"column\"")), "used twice");
+  expect_contains(error_of(replace(kBase, "open_faces = [\"+y\"]", "open_faces = [\"+z\"]")), "does not exist in a 2-D");
+}
+
+TEST(ScenarioLoader, InvalidTomlReportsLine) {
+  const std::string msg = error_of("[simulation]\ndimension = = 2\n");
+  expect_contains(msg, "case.toml:2");
+  expect_contains(msg, "invalid TOML");
+}
+
+TEST(ScenarioLoader, OverridesGoThroughTheSameChecks) {
+  const Scenario sc = load_scenario_text(kBase, "case.toml",
+                                         {"simulation.end_time=5 s", "materials.water.viscosity=2e-3",
+                                          "bodies.column.max=[0.3, 0.5]", "mps.radius_laplacian=3.1"});
+  EXPECT_DOUBLE_EQ(sc.end_time, 5.0);
+  EXPECT_DOUBLE_EQ(sc.materials[0].instance->viscosity(0.0), 2e-3);
+  EXPECT_DOUBLE_EQ(sc.bodies[0].max[0], 0.3);
+  EXPECT_DOUBLE_EQ(sc.radius_laplacian, 0.031);
+
+  expect_contains(error_of(kBase, {"simulation.end_tim=5"}), "did you mean 'end_time'");
+  expect_contains(error_of(kBase, {"simulation.end_time=-5"}), "--set simulation.end_time=-5");
+  expect_contains(error_of(kBase, {"bodies.colum.max=[1,1]"}), "no body named 'colum' (did you mean 'column'?)");
+  expect_contains(error_of(kBase, {"end_time"}), "expected path=value");
+}
