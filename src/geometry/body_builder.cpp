@@ -227,18 +227,7 @@ std::size_t remove_fluid_inside(ParticleSet& particles, const Shape& solid) {
   const auto removed = static_cast<std::size_t>(std::count(remove.begin(), remove.end(), 1));
   if (removed == 0) return 0;
 
-  ParticleSet kept(particles.dimension());
-  kept.reserve(n - removed);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (remove[i]) continue;
-    const std::size_t j = kept.add(particles.position(i), particles.role[i], particles.material[i], particles.body[i]);
-    kept.vx[j] = particles.vx[i];
-    kept.vy[j] = particles.vy[i];
-    kept.vz[j] = particles.vz[i];
-    kept.pressure[j] = particles.pressure[i];
-    kept.number_density[j] = particles.number_density[i];
-  }
-  particles = std::move(kept);
+  particles.erase_flagged(remove);
   return removed;
 }
 

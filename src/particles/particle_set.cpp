@@ -19,11 +19,7 @@ ParticleSet::ParticleSet(int dimension) : dimension_(dimension) {
 }
 
 void ParticleSet::reserve(std::size_t n) {
-  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &pressure, &number_density}) v->reserve(n);
-  id.reserve(n);
-  material.reserve(n);
-  body.reserve(n);
-  role.reserve(n);
+  for_each_field([n](auto& v) { v.reserve(n); });
 }
 
 std::size_t ParticleSet::add(const Vec3& p, ParticleRole r, std::uint16_t mat, std::uint16_t bod) {
@@ -43,28 +39,27 @@ std::size_t ParticleSet::add(const Vec3& p, ParticleRole r, std::uint16_t mat, s
   return i;
 }
 
-namespace {
-template <class T>
-void apply_order(std::vector<T>& v, std::span<const std::uint32_t> order, std::vector<T>& scratch) {
-  scratch.resize(v.size());
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(v.size());
-#pragma omp parallel for schedule(static) if (n > 65536)
-  for (std::ptrdiff_t k = 0; k < n; ++k) scratch[static_cast<std::size_t>(k)] = v[order[static_cast<std::size_t>(k)]];
-  v.swap(scratch);
-}
-}  // namespace
-
 void ParticleSet::permute(std::span<const std::uint32_t> order) {
   if (order.size() != size()) throw std::invalid_argument("ParticleSet::permute: order has the wrong size");
-  std::vector<double> d;
-  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &pressure, &number_density}) apply_order(*v, order, d);
-  std::vector<std::uint32_t> u32;
-  apply_order(id, order, u32);
-  std::vector<std::uint16_t> u16;
-  apply_order(material, order, u16);
-  apply_order(body, order, u16);
-  std::vector<ParticleRole> r;
-  apply_order(role, order, r);
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(size());
+  for_each_field([&](auto& v) {
+    std::remove_reference_t<decltype(v)> sorted(v.size());
+#pragma omp parallel for schedule(static) if (n > 65536)
+    for (std::ptrdiff_t k = 0; k < n; ++k) sorted[static_cast<std::size_t>(k)] = v[order[static_cast<std::size_t>(k)]];
+    v.swap(sorted);
+  });
+}
+
+void ParticleSet::erase_flagged(std::span<const unsigned char> remove) {
+  if (remove.size() != size()) throw std::invalid_argument("ParticleSet::erase_flagged: flags have the wrong size");
+  const std::size_t n = size();
+  for_each_field([&](auto& v) {
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!remove[i]) v[kept++] = v[i];
+    v.resize(kept);
+  });
+  for (std::size_t i = 0; i < id.size(); ++i) id[i] = static_cast<std::uint32_t>(i);
 }
 
 std::size_t ParticleSet::count(ParticleRole r) const {
@@ -73,10 +68,7 @@ std::size_t ParticleSet::count(ParticleRole r) const {
 
 std::size_t ParticleSet::memory_bytes() const {
   std::size_t bytes = 0;
-  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &pressure, &number_density}) bytes += v->capacity() * sizeof(double);
-  bytes += id.capacity() * sizeof(std::uint32_t);
-  bytes += (material.capacity() + body.capacity()) * sizeof(std::uint16_t);
-  bytes += role.capacity() * sizeof(ParticleRole);
+  for_each_field([&](const auto& v) { bytes += v.capacity() * sizeof(v[0]); });
   return bytes;
 }
 

@@ -41,6 +41,25 @@ class ParticleSet {
   // `order` must be a permutation of 0..size()-1.
   void permute(std::span<const std::uint32_t> order);
 
+  // Removes the particles whose flag in `remove` is non-zero, keeping the
+  // order of the rest. Ids are renumbered 0..size()-1 in that order, so they
+  // stay dense (ids are assigned at set-up, before any step).
+  void erase_flagged(std::span<const unsigned char> remove);
+
+  // Calls f(vector&) for every per-particle field. Every operation that must
+  // touch all fields (reorder, erase, reserve, checkpoint) goes through
+  // this, so a new field is added in one place only.
+  template <class F>
+  void for_each_field(F&& f) {
+    f(x), f(y), f(z), f(vx), f(vy), f(vz), f(pressure), f(number_density);
+    f(id), f(material), f(body), f(role);
+  }
+  template <class F>
+  void for_each_field(F&& f) const {
+    f(x), f(y), f(z), f(vx), f(vy), f(vz), f(pressure), f(number_density);
+    f(id), f(material), f(body), f(role);
+  }
+
   std::size_t count(ParticleRole role) const;
   // Bytes held by the particle arrays (capacity, not size).
   std::size_t memory_bytes() const;

@@ -27,3 +27,17 @@ TEST(ParticleSet, TwoDimensionalIgnoresZ) {
   EXPECT_EQ(ps.z[0], 0.0);
   EXPECT_THROW(ParticleSet(4), std::invalid_argument);
 }
+
+TEST(ParticleSet, EraseFlaggedKeepsOrderAndRenumbers) {
+  ParticleSet ps(2);
+  for (int i = 0; i < 6; ++i) ps.add({double(i), 0, 0}, ParticleRole::Fluid, std::uint16_t(i), 0);
+  ps.pressure[4] = 7.0;
+  const std::vector<unsigned char> remove = {1, 0, 0, 1, 0, 0};
+  ps.erase_flagged(remove);
+  ASSERT_EQ(ps.size(), 4u);
+  EXPECT_DOUBLE_EQ(ps.x[2], 4.0);
+  EXPECT_DOUBLE_EQ(ps.pressure[2], 7.0);
+  EXPECT_EQ(ps.material[2], 4);
+  for (std::size_t i = 0; i < ps.size(); ++i) EXPECT_EQ(ps.id[i], i);
+  ps.for_each_field([&](const auto& v) { EXPECT_EQ(v.size(), 4u); });
+}
