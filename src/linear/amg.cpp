@@ -1,0 +1,561 @@
+#include "linear/amg.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <fmt/format.h>
+#include <stdexcept>
+
+#include "core/error.hpp"
+#include "linear/kernels.hpp"
+
+namespace mpsoil::linear {
+
+namespace {
+
+// Largest coarse level factorised densely (8 * n^2 bytes: 72 MB at 3000).
+constexpr std::size_t kMaxDenseCoarse = 3000;
+// Coarsening that keeps more than this fraction of the unknowns has stalled.
+constexpr double kStallRatio = 0.85;
+// Chebyshev degree used as the coarsest "solve" when coarsening stalled above
+// kMaxDenseCoarse unknowns (never on the MPS matrices, but setup must not fail).
+constexpr int kCoarseChebyshevDegree = 8;
+
+// Strong part of the matrix graph, with the matrix values (not the strength
+// measure), and the sum of the weak off-diagonal entries of every row, which
+// the filtered matrix lumps onto its diagonal.
+struct StrongGraph {
+  std::vector<Offset> rp;
+  std::vector<Index> ci;
+  std::vector<double> va;
+  std::vector<double> weak_sum;
+};
+
+StrongGraph strength_graph(const CsrMatrix& a, std::span<const double> diag, double theta) {
+  const std::size_t n = a.rows();
+  const auto rp = a.row_ptr();
+  const auto ci = a.col();
+  const auto va = a.val();
+  std::vector<double> inv_sqrt(n), smax(n);
+  const auto nn = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < nn; ++i) inv_sqrt[static_cast<std::size_t>(i)] = 1.0 / std::sqrt(diag[static_cast<std::size_t>(i)]);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < nn; ++i) {
+    double m = 0.0;
+    for (Offset k = rp[i]; k < rp[i + 1]; ++k)
+      if (ci[k] != static_cast<Index>(i)) m = std::max(m, std::abs(va[k]) * inv_sqrt[ci[k]]);
+    smax[static_cast<std::size_t>(i)] = m * inv_sqrt[static_cast<std::size_t>(i)];
+  }
+  auto strong = [&](std::size_t i, Offset k) {
+    const Index j = ci[k];
+    if (j == i) return false;
+    const double s = std::abs(va[k]) * inv_sqrt[i] * inv_sqrt[j];
+    return s > 0.0 && s >= theta * smax[i] && s >= theta * smax[j];
+  };
+  StrongGraph g;
+  g.rp.assign(n + 1, 0);
+  g.weak_sum.assign(n, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < nn; ++i) {
+    Offset c = 0;
+    for (Offset k = rp[i]; k < rp[i + 1]; ++k)
+      if (strong(static_cast<std::size_t>(i), k)) ++c;
+    g.rp[static_cast<std::size_t>(i) + 1] = c;
+  }
+  for (std::size_t i = 0; i < n; ++i) g.rp[i + 1] += g.rp[i];
+  g.ci.resize(g.rp[n]);
+  g.va.resize(g.rp[n]);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < nn; ++i) {
+    Offset q = g.rp[static_cast<std::size_t>(i)];
+    double weak = 0.0;
+    for (Offset k = rp[i]; k < rp[i + 1]; ++k) {
+      if (ci[k] == static_cast<Index>(i)) continue;
+      if (strong(static_cast<std::size_t>(i), k)) {
+        g.ci[q] = ci[k];
+        g.va[q] = va[k];
+        ++q;
+      } else {
+        weak += va[k];
+      }
+    }
+    g.weak_sum[static_cast<std::size_t>(i)] = weak;
+  }
+  return g;
+}
+
+// Vanek's greedy aggregation. Returns the aggregate of every row and the
+// number of aggregates. Every row is aggregated (a row without strong
+// connections becomes its own aggregate, so P keeps its mode).
+std::vector<Index> aggregate(const StrongGraph& g, std::span<const double> diag, std::size_t& count) {
+  const std::size_t n = g.weak_sum.size();
+  constexpr Index kNone = 0xFFFFFFFFu;
+  std::vector<Index> agg(n, kNone);
+  Index next = 0;
+  // Phase 1: a row none of whose strong neighbours is taken seeds an
+  // aggregate of itself and those neighbours. On a lattice in row order
+  // this tiles the domain with near-cubic aggregates.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (agg[i] != kNone || g.rp[i] == g.rp[i + 1]) continue;
+    bool free = true;
+    for (Offset k = g.rp[i]; k < g.rp[i + 1] && free; ++k) free = agg[g.ci[k]] == kNone;
+    if (!free) continue;
+    agg[i] = next;
+    for (Offset k = g.rp[i]; k < g.rp[i + 1]; ++k) agg[g.ci[k]] = next;
+    ++next;
+  }
+  // Phase 2: the rest join the phase-1 aggregate of their strongest
+  // neighbour (judged on the phase-1 state, so there is no chaining).
+  const std::vector<Index> phase1 = agg;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (agg[i] != kNone) continue;
+    double best = 0.0;
+    for (Offset k = g.rp[i]; k < g.rp[i + 1]; ++k) {
+      const Index j = g.ci[k];
+      if (phase1[j] == kNone) continue;
+      const double s = std::abs(g.va[k]) / std::sqrt(diag[j]);
+      if (s > best) {
+        best = s;
+        agg[i] = phase1[j];
+      }
+    }
+  }
+  // Phase 3: what is left forms aggregates with its free strong neighbours.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (agg[i] != kNone) continue;
+    agg[i] = next;
+    for (Offset k = g.rp[i]; k < g.rp[i + 1]; ++k)
+      if (agg[g.ci[k]] == kNone) agg[g.ci[k]] = next;
+    ++next;
+  }
+  count = next;
+  return agg;
+}
+
+// Deterministic start vector for the power iterations: a hash of the index
+// mapped to [-1, 1] (rough, so it has a component along the top eigenvector;
+// the constant vector would be nearly in the null space).
+double start_value(std::size_t i) {
+  std::uint64_t z = i + 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * (2.0 / 9007199254740992.0) - 1.0;
+}
+
+// Largest eigenvalue of D^-1 A for SPD A, from `iterations` steps of
+// Jacobi-preconditioned CG on a pseudo-random right-hand side: the CG
+// coefficients define the Lanczos tridiagonal matrix, whose largest
+// eigenvalue converges to lambda_max much faster than a power iteration (on
+// the random two-state viscosity fields, 15 power steps came out more than
+// 10 % low, which made the Chebyshev smoother amplify the top modes and the
+// V-cycle indefinite). The estimate is still a lower bound, hence the safety
+// factor where it is used. matvec(x, y) computes y = A x.
+template <class MatVec>
+double estimate_lambda_max(std::size_t n, std::span<const double> diag, int iterations, MatVec&& matvec) {
+  if (n == 0) return 1.0;
+  const int k_max = std::clamp(iterations, 1, static_cast<int>(std::min<std::size_t>(n, 200)));
+  std::vector<double> x(n, 0.0), r(n), z(n), p(n), q(n);
+  for (std::size_t i = 0; i < n; ++i) r[i] = start_value(i);
+  auto dot_n = [&](const std::vector<double>& u, const std::vector<double>& v) {
+    return chunked_sum(n, [&](std::size_t b, std::size_t e) {
+      double acc = 0.0;
+      for (std::size_t i = b; i < e; ++i) acc += u[i] * v[i];
+      return acc;
+    });
+  };
+  for (std::size_t i = 0; i < n; ++i) z[i] = r[i] / diag[i];
+  p = z;
+  double rz = dot_n(r, z);
+  std::vector<double> alphas, betas;
+  for (int k = 0; k < k_max && rz > 0.0; ++k) {
+    matvec(std::span<const double>(p), std::span<double>(q));
+    const double pq = dot_n(p, q);
+    if (!(pq > 0.0)) break;
+    const double alpha = rz / pq;
+    for (std::size_t i = 0; i < n; ++i) {
+      r[i] -= alpha * q[i];
+      z[i] = r[i] / diag[i];
+    }
+    const double rz_new = dot_n(r, z);
+    const double beta = rz_new / rz;
+    alphas.push_back(alpha);
+    betas.push_back(beta);
+    rz = rz_new;
+    if (!(rz > 0.0)) break;
+    for (std::size_t i = 0; i < n; ++i) p[i] = z[i] + beta * p[i];
+  }
+  const auto m = static_cast<Eigen::Index>(alphas.size());
+  if (m == 0) return 1.0;
+  Eigen::MatrixXd t = Eigen::MatrixXd::Zero(m, m);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const auto uj = static_cast<std::size_t>(j);
+    t(j, j) = 1.0 / alphas[uj] + (j > 0 ? betas[uj - 1] / alphas[uj - 1] : 0.0);
+    if (j + 1 < m) {
+      const double off = std::sqrt(betas[uj]) / alphas[uj];
+      t(j, j + 1) = off;
+      t(j + 1, j) = off;
+    }
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(t, Eigen::EigenvaluesOnly);
+  const double lambda = es.eigenvalues().maxCoeff();
+  return lambda > 0.0 && std::isfinite(lambda) ? lambda : 1.0;
+}
+
+// Smoothed prolongator P = (I - w D_f^-1 A_f) P_tent.
+CsrMatrix smoothed_prolongator(const StrongGraph& g, std::span<const double> diag, const std::vector<Index>& agg,
+                               std::size_t n_agg, double damping, int eigen_iterations) {
+  const std::size_t n = diag.size();
+  // Diagonal of the filtered matrix: weak entries lumped on the diagonal,
+  // so A_f has A's row sums and the filtered smoothing keeps constants.
+  std::vector<double> df(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v = diag[i] + g.weak_sum[i];
+    df[i] = v > 0.0 ? v : diag[i];
+  }
+  const double lambda = estimate_lambda_max(n, df, eigen_iterations, [&](std::span<const double> x, std::span<double> y) {
+    const auto nn = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < nn; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      double s = df[ui] * x[ui];
+      for (Offset k = g.rp[ui]; k < g.rp[ui + 1]; ++k) s += g.va[k] * x[g.ci[k]];
+      y[ui] = s;
+    }
+  });
+  const double w = damping / lambda;
+
+  CsrMatrix p;
+  p.begin_assembly(n, n_agg);
+  const auto nn = static_cast<std::int64_t>(n);
+  // Row i couples to the aggregates of i and of its strong neighbours (a
+  // handful), so a linear scan of the row's own entries dedups them.
+#pragma omp parallel
+  {
+    std::vector<Index> cols;
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < nn; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      cols.assign(1, agg[ui]);
+      for (Offset k = g.rp[ui]; k < g.rp[ui + 1]; ++k) {
+        const Index c = agg[g.ci[k]];
+        if (std::find(cols.begin(), cols.end(), c) == cols.end()) cols.push_back(c);
+      }
+      p.set_row_size(ui, cols.size());
+    }
+  }
+  p.finish_sizes();
+#pragma omp parallel
+  {
+    std::vector<Index> cols;
+    std::vector<double> vals;
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < nn; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      cols.assign(1, agg[ui]);
+      vals.assign(1, 1.0 - w);  // (1 - w d_f/d_f) on the row's own aggregate
+      const double scale = w / df[ui];
+      for (Offset k = g.rp[ui]; k < g.rp[ui + 1]; ++k) {
+        const Index c = agg[g.ci[k]];
+        const auto it = std::find(cols.begin(), cols.end(), c);
+        if (it == cols.end()) {
+          cols.push_back(c);
+          vals.push_back(-scale * g.va[k]);
+        } else {
+          vals[static_cast<std::size_t>(it - cols.begin())] -= scale * g.va[k];
+        }
+      }
+      auto rc = p.row_cols_mut(ui);
+      auto rv = p.row_vals_mut(ui);
+      std::copy(cols.begin(), cols.end(), rc.begin());
+      std::copy(vals.begin(), vals.end(), rv.begin());
+    }
+  }
+  p.sort_rows();
+  return p;
+}
+
+void positive_diagonal(const CsrMatrix& a, std::vector<double>& d, std::size_t level) {
+  d.resize(a.rows());
+  a.diagonal(d);
+  for (std::size_t i = 0; i < d.size(); ++i)
+    if (!(d[i] > 0.0) || !std::isfinite(d[i]))
+      throw RuntimeFailure(
+          fmt::format("amg: level {} row {} has diagonal {}; the matrix is not SPD", level, i, d[i]));
+}
+
+// r <- r - A d, one pass (row i reads d, writes only r_i).
+void residual_update(const CsrMatrix& a, std::span<const double> d, std::span<double> r) {
+  const Offset* __restrict rp = a.row_ptr().data();
+  const Index* __restrict ci = a.col().data();
+  const double* __restrict va = a.val().data();
+  const double* __restrict dp = d.data();
+  double* __restrict rr = r.data();
+  const auto n = static_cast<std::int64_t>(a.rows());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    double s = 0.0;
+    for (Offset k = rp[i]; k < rp[i + 1]; ++k) s += va[k] * dp[ci[k]];
+    rr[i] -= s;
+  }
+}
+
+// r <- b - A x, one pass.
+void residual(const CsrMatrix& a, std::span<const double> b, std::span<const double> x, std::span<double> r) {
+  const Offset* __restrict rp = a.row_ptr().data();
+  const Index* __restrict ci = a.col().data();
+  const double* __restrict va = a.val().data();
+  const double* __restrict xp = x.data();
+  const double* __restrict bp = b.data();
+  double* __restrict rr = r.data();
+  const auto n = static_cast<std::int64_t>(a.rows());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    double s = bp[i];
+    for (Offset k = rp[i]; k < rp[i + 1]; ++k) s -= va[k] * xp[ci[k]];
+    rr[i] = s;
+  }
+}
+
+// x <- x + P y
+void prolongate_add(const CsrMatrix& p, std::span<const double> y, std::span<double> x) {
+  const Offset* __restrict rp = p.row_ptr().data();
+  const Index* __restrict ci = p.col().data();
+  const double* __restrict va = p.val().data();
+  const auto n = static_cast<std::int64_t>(p.rows());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    double s = 0.0;
+    for (Offset k = rp[i]; k < rp[i + 1]; ++k) s += va[k] * y[ci[k]];
+    x[static_cast<std::size_t>(i)] += s;
+  }
+}
+
+}  // namespace
+
+struct AmgPreconditioner::Coarse {
+  bool dense = false;
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  Eigen::VectorXd v;
+};
+
+AmgPreconditioner::AmgPreconditioner(AmgSettings settings) : settings_(settings), coarse_(std::make_unique<Coarse>()) {
+  if (!(settings_.strength_threshold >= 0.0 && settings_.strength_threshold <= 1.0))
+    throw InputError("amg: strength_threshold must lie in [0, 1]");
+  if (settings_.smoother_degree < 1) throw InputError("amg: smoother_degree must be at least 1");
+  if (!(settings_.chebyshev_ratio > 1.0)) throw InputError("amg: chebyshev_ratio must exceed 1");
+  if (!(settings_.eigen_safety >= 1.0)) throw InputError("amg: eigen_safety must be at least 1");
+  if (settings_.max_levels < 1) throw InputError("amg: max_levels must be at least 1");
+}
+
+AmgPreconditioner::~AmgPreconditioner() = default;
+
+std::size_t AmgPreconditioner::rows() const { return levels_.empty() ? 0 : levels_.front().a->rows(); }
+
+std::size_t AmgPreconditioner::level_rows(int l) const { return levels_.at(static_cast<std::size_t>(l)).a->rows(); }
+
+double AmgPreconditioner::operator_complexity() const {
+  if (levels_.empty() || levels_.front().a->nnz() == 0) return 0.0;
+  double total = 0.0;
+  for (const Level& lev : levels_) total += static_cast<double>(lev.a->nnz());
+  return total / static_cast<double>(levels_.front().a->nnz());
+}
+
+std::string AmgPreconditioner::describe() const {
+  std::string sizes;
+  for (const Level& lev : levels_) sizes += (sizes.empty() ? "" : "/") + std::to_string(lev.a->rows());
+  return fmt::format("amg: {} levels ({}), operator complexity {:.3f}", levels_.size(), sizes, operator_complexity());
+}
+
+std::size_t AmgPreconditioner::memory_bytes() const {
+  std::size_t bytes = 0;
+  for (std::size_t l = 0; l < levels_.size(); ++l) {
+    const Level& lev = levels_[l];
+    if (l > 0) bytes += lev.a_owned.memory_bytes();
+    bytes += lev.p.memory_bytes() + lev.r.memory_bytes();
+    bytes += (lev.inv_diag.size() + lev.x.size() + lev.b.size() + lev.res.size() + lev.d.size()) *
+             sizeof(double);
+  }
+  bytes += static_cast<std::size_t>(coarse_->llt.matrixLLT().size()) * sizeof(double);
+  return bytes;
+}
+
+void AmgPreconditioner::build_smoother(Level& lev) const {
+  const std::size_t n = lev.a->rows();
+  std::vector<double> diag;
+  positive_diagonal(*lev.a, diag, static_cast<std::size_t>(&lev - levels_.data()));
+  lev.lambda_max = estimate_lambda_max(n, diag, settings_.eigen_iterations,
+                                       [&](std::span<const double> x, std::span<double> y) { lev.a->spmv(x, y); });
+  lev.inv_diag.resize(n);
+  for (std::size_t i = 0; i < n; ++i) lev.inv_diag[i] = 1.0 / diag[i];
+  lev.res.resize(n);
+  lev.d.resize(n);
+  if (&lev != levels_.data()) {
+    lev.x.resize(n);
+    lev.b.resize(n);
+  }
+}
+
+void AmgPreconditioner::build_coarse() {
+  Level& last = levels_.back();
+  const std::size_t n = last.a->rows();
+  coarse_->dense = n <= kMaxDenseCoarse;
+  if (!coarse_->dense) {
+    coarse_->llt = Eigen::LLT<Eigen::MatrixXd>();
+    return;
+  }
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto cols = last.a->row_cols(i);
+    const auto vals = last.a->row_vals(i);
+    for (std::size_t k = 0; k < cols.size(); ++k)
+      m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(cols[k])) = vals[k];
+  }
+  // Symmetrise the rounding of the Galerkin product before factorising.
+  m = (0.5 * (m + m.transpose())).eval();
+  coarse_->llt.compute(m);
+  if (coarse_->llt.info() != Eigen::Success)
+    throw RuntimeFailure(fmt::format("amg: coarsest matrix ({} rows) is not positive definite", n));
+  coarse_->v.resize(static_cast<Eigen::Index>(n));
+}
+
+void AmgPreconditioner::finish_levels() {
+  for (std::size_t l = 0; l + 1 < levels_.size(); ++l) build_smoother(levels_[l]);
+  Level& last = levels_.back();
+  if (last.a->rows() > kMaxDenseCoarse) {
+    build_smoother(last);
+  } else if (levels_.size() > 1) {
+    last.x.resize(last.a->rows());
+    last.b.resize(last.a->rows());
+  }
+  build_coarse();
+}
+
+void AmgPreconditioner::setup(const CsrMatrix& a) {
+  if (a.rows() != a.cols()) throw std::invalid_argument("amg: matrix is not square");
+  levels_.clear();
+  // Levels hold pointers to their own a_owned: reserve so that growing the
+  // vector never moves them.
+  levels_.reserve(static_cast<std::size_t>(settings_.max_levels));
+  levels_.emplace_back();
+  levels_[0].a = &a;
+  while (levels_.size() < static_cast<std::size_t>(settings_.max_levels)) {
+    Level& lev = levels_.back();
+    const std::size_t n = lev.a->rows();
+    if (n <= settings_.coarse_size) break;
+    std::vector<double> diag;
+    positive_diagonal(*lev.a, diag, levels_.size() - 1);
+    const StrongGraph g = strength_graph(*lev.a, diag, settings_.strength_threshold);
+    std::size_t n_agg = 0;
+    const std::vector<Index> agg = aggregate(g, diag, n_agg);
+    if (n_agg == 0 || static_cast<double>(n_agg) > kStallRatio * static_cast<double>(n)) break;
+    lev.p = smoothed_prolongator(g, diag, agg, n_agg, settings_.prolongator_damping, settings_.eigen_iterations);
+    lev.r = lev.p.transpose();
+    CsrMatrix ac = multiply(lev.r, multiply(*lev.a, lev.p));
+    levels_.emplace_back();
+    levels_.back().a_owned = std::move(ac);
+    levels_.back().a = &levels_.back().a_owned;
+  }
+  finish_levels();
+}
+
+void AmgPreconditioner::update(const CsrMatrix& a) {
+  if (levels_.empty() || a.rows() != rows() || a.cols() != a.rows()) {
+    setup(a);
+    return;
+  }
+  levels_[0].a = &a;
+  for (std::size_t l = 0; l + 1 < levels_.size(); ++l)
+    levels_[l + 1].a_owned = multiply(levels_[l].r, multiply(*levels_[l].a, levels_[l].p));
+  finish_levels();
+}
+
+void AmgPreconditioner::rebind(const CsrMatrix& a) {
+  if (levels_.empty()) throw std::logic_error("amg: rebind before setup");
+  if (a.rows() != rows() || a.cols() != a.rows())
+    throw std::invalid_argument("amg: rebind to a matrix of another size; call setup");
+  levels_[0].a = &a;
+}
+
+void AmgPreconditioner::chebyshev(Level& lev, std::span<const double> b, std::span<double> x, bool zero_guess,
+                                  bool want_residual, int degree) {
+  // Chebyshev iteration for D^-1 A on [hi/ratio, hi] (Saad, "Iterative
+  // methods", Alg. 12.1, with the Jacobi preconditioner). The upper end is
+  // raised by eigen_safety because the Lanczos estimate is a lower bound;
+  // the lower end only sets which part of the spectrum is damped (the rest
+  // is the coarse grid's job).
+  const std::size_t n = lev.a->rows();
+  const double hi = settings_.eigen_safety * lev.lambda_max;
+  const double lo = hi / settings_.chebyshev_ratio;
+  const double theta = 0.5 * (hi + lo);
+  const double delta = 0.5 * (hi - lo);
+  const double sigma = theta / delta;
+  double rho = 1.0 / sigma;
+  std::span<double> r(lev.res);
+  std::span<double> d(lev.d);
+  const double* __restrict dinv = lev.inv_diag.data();
+  const auto nn = static_cast<std::int64_t>(n);
+  if (zero_guess) {
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < nn; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      r[u] = b[u];
+      d[u] = dinv[u] * b[u] / theta;
+      x[u] = d[u];
+    }
+  } else {
+    residual(*lev.a, b, x, r);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < nn; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      d[u] = dinv[u] * r[u] / theta;
+      x[u] += d[u];
+    }
+  }
+  for (int k = 1; k < degree; ++k) {
+    residual_update(*lev.a, d, r);
+    const double rho_new = 1.0 / (2.0 * sigma - rho);
+    const double c1 = rho_new * rho;
+    const double c2 = 2.0 * rho_new / delta;
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < nn; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      d[u] = c1 * d[u] + c2 * dinv[u] * r[u];
+      x[u] += d[u];
+    }
+    rho = rho_new;
+  }
+  if (want_residual) residual_update(*lev.a, d, r);
+}
+
+void AmgPreconditioner::vcycle(std::size_t l, std::span<const double> b, std::span<double> x) {
+  Level& lev = levels_[l];
+  if (l + 1 == levels_.size()) {
+    if (coarse_->dense) {
+      const auto n = static_cast<Eigen::Index>(b.size());
+      for (Eigen::Index i = 0; i < n; ++i) coarse_->v[i] = b[static_cast<std::size_t>(i)];
+      coarse_->llt.matrixL().solveInPlace(coarse_->v);
+      coarse_->llt.matrixU().solveInPlace(coarse_->v);
+      for (Eigen::Index i = 0; i < n; ++i) x[static_cast<std::size_t>(i)] = coarse_->v[i];
+    } else {
+      chebyshev(lev, b, x, true, false, kCoarseChebyshevDegree);
+    }
+    return;
+  }
+  Level& next = levels_[l + 1];
+  chebyshev(lev, b, x, true, true, settings_.smoother_degree);
+  lev.r.spmv(lev.res, next.b);
+  vcycle(l + 1, next.b, next.x);
+  prolongate_add(lev.p, next.x, x);
+  chebyshev(lev, b, x, false, false, settings_.smoother_degree);
+}
+
+void AmgPreconditioner::apply(std::span<const double> r, std::span<double> z) {
+  if (levels_.empty()) throw std::logic_error("amg: apply before setup");
+  if (r.size() != rows() || z.size() != rows()) throw std::invalid_argument("amg: apply size mismatch");
+  vcycle(0, r, z);
+}
+
+}  // namespace mpsoil::linear

@@ -1,0 +1,239 @@
+#include "linear/csr_matrix.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace mpsoil::linear {
+
+CsrMatrix::CsrMatrix(std::size_t rows, std::size_t cols) : rows_(rows), cols_(cols), row_ptr_(rows + 1, 0) {}
+
+CsrMatrix::CsrMatrix(std::size_t rows, std::size_t cols, std::vector<Offset> row_ptr, std::vector<Index> col,
+                     std::vector<double> val)
+    : rows_(rows), cols_(cols), row_ptr_(std::move(row_ptr)), col_(std::move(col)), val_(std::move(val)) {
+  if (row_ptr_.size() != rows_ + 1) throw std::invalid_argument("CsrMatrix: row_ptr must have rows + 1 entries");
+  if (row_ptr_.front() != 0 || row_ptr_.back() != col_.size() || col_.size() != val_.size())
+    throw std::invalid_argument("CsrMatrix: row_ptr, col and val sizes disagree");
+  for (std::size_t i = 0; i < rows_; ++i)
+    if (row_ptr_[i + 1] < row_ptr_[i]) throw std::invalid_argument("CsrMatrix: row_ptr is not monotone");
+  for (Index c : col_)
+    if (c >= cols_) throw std::invalid_argument("CsrMatrix: column index out of range");
+}
+
+void CsrMatrix::begin_assembly(std::size_t rows, std::size_t cols) {
+  if (cols > std::size_t{0xFFFFFFFFu}) throw std::invalid_argument("CsrMatrix: more than 2^32-1 columns");
+  rows_ = rows;
+  cols_ = cols;
+  row_ptr_.assign(rows + 1, 0);
+}
+
+void CsrMatrix::finish_sizes() {
+  // Sequential prefix sum: one pass over rows+1 integers costs about a
+  // millisecond at 1e6 rows, far below the parallel fill that follows.
+  for (std::size_t i = 0; i < rows_; ++i) row_ptr_[i + 1] += row_ptr_[i];
+  const std::size_t nnz = row_ptr_[rows_];
+  col_.resize(nnz);
+  val_.resize(nnz);
+}
+
+void CsrMatrix::sort_rows() {
+  const auto n = static_cast<std::int64_t>(rows_);
+#pragma omp parallel
+  {
+    std::vector<std::pair<Index, double>> tmp;
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+      const Offset b = row_ptr_[i], e = row_ptr_[i + 1];
+      if (std::is_sorted(col_.begin() + static_cast<std::ptrdiff_t>(b), col_.begin() + static_cast<std::ptrdiff_t>(e)))
+        continue;
+      tmp.clear();
+      for (Offset k = b; k < e; ++k) tmp.emplace_back(col_[k], val_[k]);
+      // Stable, so duplicates keep their fill order (deterministic).
+      std::stable_sort(tmp.begin(), tmp.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+      for (Offset k = b; k < e; ++k) {
+        col_[k] = tmp[k - b].first;
+        val_[k] = tmp[k - b].second;
+      }
+    }
+  }
+}
+
+void CsrMatrix::check_structure() const {
+  if (row_ptr_.size() != rows_ + 1 || row_ptr_.front() != 0 || row_ptr_.back() != col_.size() ||
+      col_.size() != val_.size())
+    throw std::invalid_argument("CsrMatrix: inconsistent array sizes");
+  for (std::size_t i = 0; i < rows_; ++i) {
+    if (row_ptr_[i + 1] < row_ptr_[i]) throw std::invalid_argument("CsrMatrix: row_ptr is not monotone");
+    for (Offset k = row_ptr_[i]; k < row_ptr_[i + 1]; ++k) {
+      if (col_[k] >= cols_)
+        throw std::invalid_argument("CsrMatrix: row " + std::to_string(i) + " has a column out of range");
+      if (k > row_ptr_[i] && col_[k] <= col_[k - 1])
+        throw std::invalid_argument("CsrMatrix: row " + std::to_string(i) + " is unsorted or has a duplicate");
+    }
+  }
+}
+
+void CsrMatrix::spmv(std::span<const double> x, std::span<double> y) const {
+  if (x.size() != cols_ || y.size() != rows_) throw std::invalid_argument("CsrMatrix::spmv: size mismatch");
+  const Offset* __restrict rp = row_ptr_.data();
+  const Index* __restrict ci = col_.data();
+  const double* __restrict va = val_.data();
+  const double* __restrict xp = x.data();
+  double* __restrict yp = y.data();
+  const auto n = static_cast<std::int64_t>(rows_);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    double s = 0.0;
+    for (Offset k = rp[i]; k < rp[i + 1]; ++k) s += va[k] * xp[ci[k]];
+    yp[i] = s;
+  }
+}
+
+std::vector<double> CsrMatrix::diagonal() const {
+  std::vector<double> d(rows_);
+  diagonal(d);
+  return d;
+}
+
+void CsrMatrix::diagonal(std::span<double> d) const {
+  if (rows_ != cols_ || d.size() != rows_) throw std::invalid_argument("CsrMatrix::diagonal: not square or bad size");
+  const auto n = static_cast<std::int64_t>(rows_);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    double v = 0.0;
+    for (Offset k = row_ptr_[i]; k < row_ptr_[i + 1]; ++k)
+      if (col_[k] == static_cast<Index>(i)) v += val_[k];
+    d[static_cast<std::size_t>(i)] = v;
+  }
+}
+
+std::ptrdiff_t CsrMatrix::find(std::size_t i, std::size_t j) const {
+  const auto b = col_.begin() + static_cast<std::ptrdiff_t>(row_ptr_[i]);
+  const auto e = col_.begin() + static_cast<std::ptrdiff_t>(row_ptr_[i + 1]);
+  const auto it = std::lower_bound(b, e, static_cast<Index>(j));
+  if (it == e || *it != j) return -1;
+  return it - col_.begin();
+}
+
+double CsrMatrix::at(std::size_t i, std::size_t j) const {
+  const std::ptrdiff_t k = find(i, j);
+  return k < 0 ? 0.0 : val_[static_cast<std::size_t>(k)];
+}
+
+bool CsrMatrix::is_symmetric(double rel_tol) const {
+  if (rows_ != cols_) return false;
+  const auto n = static_cast<std::int64_t>(rows_);
+  bool ok = true;
+#pragma omp parallel for schedule(static) reduction(&& : ok)
+  for (std::int64_t i = 0; i < n; ++i) {
+    for (Offset k = row_ptr_[i]; k < row_ptr_[i + 1]; ++k) {
+      const double a = val_[k];
+      const double b = at(col_[k], static_cast<std::size_t>(i));
+      if (std::abs(a - b) > rel_tol * std::max(std::abs(a), std::abs(b))) ok = false;
+    }
+  }
+  return ok;
+}
+
+CsrMatrix CsrMatrix::transpose() const {
+  std::vector<Offset> rp(cols_ + 1, 0);
+  for (Index c : col_) ++rp[c + 1];
+  for (std::size_t j = 0; j < cols_; ++j) rp[j + 1] += rp[j];
+  std::vector<Index> ci(col_.size());
+  std::vector<double> va(val_.size());
+  std::vector<Offset> next(rp.begin(), rp.end() - 1);
+  // Rows visited in ascending order, so every transposed row comes out sorted.
+  for (std::size_t i = 0; i < rows_; ++i) {
+    for (Offset k = row_ptr_[i]; k < row_ptr_[i + 1]; ++k) {
+      const Offset p = next[col_[k]]++;
+      ci[p] = static_cast<Index>(i);
+      va[p] = val_[k];
+    }
+  }
+  return CsrMatrix(cols_, rows_, std::move(rp), std::move(ci), std::move(va));
+}
+
+std::size_t CsrMatrix::memory_bytes() const {
+  return row_ptr_.size() * sizeof(Offset) + col_.size() * sizeof(Index) + val_.size() * sizeof(double);
+}
+
+CsrMatrix multiply(const CsrMatrix& a, const CsrMatrix& b) {
+  if (a.cols() != b.rows()) throw std::invalid_argument("multiply: inner dimensions differ");
+  const std::size_t m = a.rows();
+  const std::size_t nc = b.cols();
+  const auto arp = a.row_ptr();
+  const auto aci = a.col();
+  const auto ava = a.val();
+  const auto brp = b.row_ptr();
+  const auto bci = b.col();
+  const auto bva = b.val();
+
+  CsrMatrix c;
+  c.begin_assembly(m, nc);
+  const auto mm = static_cast<std::int64_t>(m);
+  // Symbolic pass: count distinct columns of every row with a per-thread
+  // marker array (marker[j] == row means "already counted in this row").
+#pragma omp parallel
+  {
+    std::vector<std::int64_t> marker(nc, -1);
+#pragma omp for schedule(dynamic, 256)
+    for (std::int64_t i = 0; i < mm; ++i) {
+      std::size_t count = 0;
+      for (Offset ka = arp[i]; ka < arp[i + 1]; ++ka) {
+        const Index k = aci[ka];
+        for (Offset kb = brp[k]; kb < brp[k + 1]; ++kb) {
+          const Index j = bci[kb];
+          if (marker[j] != i) {
+            marker[j] = i;
+            ++count;
+          }
+        }
+      }
+      c.set_row_size(static_cast<std::size_t>(i), count);
+    }
+  }
+  c.finish_sizes();
+  // Numeric pass: accumulate in a dense per-thread array, in the order of
+  // A's row, then write the row sorted by column.
+#pragma omp parallel
+  {
+    std::vector<std::int64_t> pos(nc, -1);
+    std::vector<double> acc;
+    std::vector<Index> cols;
+#pragma omp for schedule(dynamic, 256)
+    for (std::int64_t i = 0; i < mm; ++i) {
+      cols.clear();
+      acc.clear();
+      for (Offset ka = arp[i]; ka < arp[i + 1]; ++ka) {
+        const Index k = aci[ka];
+        const double av = ava[ka];
+        for (Offset kb = brp[k]; kb < brp[k + 1]; ++kb) {
+          const Index j = bci[kb];
+          if (pos[j] < 0) {
+            pos[j] = static_cast<std::int64_t>(cols.size());
+            cols.push_back(j);
+            acc.push_back(av * bva[kb]);
+          } else {
+            acc[static_cast<std::size_t>(pos[j])] += av * bva[kb];
+          }
+        }
+      }
+      auto rc = c.row_cols_mut(static_cast<std::size_t>(i));
+      auto rv = c.row_vals_mut(static_cast<std::size_t>(i));
+      std::copy(cols.begin(), cols.end(), rc.begin());
+      std::sort(rc.begin(), rc.end());
+      for (std::size_t q = 0; q < rc.size(); ++q) {
+        rv[q] = acc[static_cast<std::size_t>(pos[rc[q]])];
+      }
+      for (Index j : cols) pos[j] = -1;
+    }
+  }
+  return c;
+}
+
+}  // namespace mpsoil::linear

@@ -1,0 +1,123 @@
+#pragma once
+// Compressed sparse row matrix for the per-step MPS systems (SPEC §3-§4):
+// the pressure Poisson equation and the backward-Euler viscosity. Each row
+// belongs to one particle (diagonal + neighbours), so rows are assembled
+// independently and in parallel: first every row's length is known (the
+// neighbour count), then a prefix sum fixes where each row starts, then every
+// row is filled by whichever thread owns it. No locks, no atomics, and the
+// result does not depend on the number of threads.
+//
+// Column indices are 32-bit: 4e9 unknowns is far beyond a 24 GiB machine,
+// and a 1e6-particle 3-D Laplacian (R = 3.1 l0, 123 entries a row) already
+// holds 1.2e8 entries, where 4 bytes a column instead of 8 saves 0.5 GB of
+// memory traffic per spmv. Row offsets are 64-bit because nnz can exceed
+// 2^32 long before the row count does.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace mpsoil::linear {
+
+using Index = std::uint32_t;    // row / column index
+using Offset = std::uint64_t;   // position in col/val
+
+class CsrMatrix {
+ public:
+  CsrMatrix() = default;
+
+  // Empty rows x cols matrix (all rows of length zero).
+  CsrMatrix(std::size_t rows, std::size_t cols);
+
+  // Takes ready arrays. Checks sizes and column bounds; throws
+  // std::invalid_argument if they are inconsistent.
+  CsrMatrix(std::size_t rows, std::size_t cols, std::vector<Offset> row_ptr, std::vector<Index> col,
+            std::vector<double> val);
+
+  std::size_t rows() const { return rows_; }
+  std::size_t cols() const { return cols_; }
+  std::size_t nnz() const { return col_.size(); }
+
+  std::span<const Offset> row_ptr() const { return row_ptr_; }
+  std::span<const Index> col() const { return col_; }
+  std::span<const double> val() const { return val_; }
+  // Values may be changed in place (same pattern, new coefficients), which is
+  // how a caller refreshes a matrix whose neighbour graph did not change.
+  std::span<double> val() { return val_; }
+
+  std::span<const Index> row_cols(std::size_t i) const {
+    return {col_.data() + row_ptr_[i], col_.data() + row_ptr_[i + 1]};
+  }
+  std::span<const double> row_vals(std::size_t i) const {
+    return {val_.data() + row_ptr_[i], val_.data() + row_ptr_[i + 1]};
+  }
+
+  // ---- Parallel assembly --------------------------------------------------
+  // 1. begin_assembly(rows, cols): sizes the row-length array.
+  // 2. set_row_size(i, n) for every row (any order, any thread).
+  // 3. finish_sizes(): prefix sum; allocates col/val (values uninitialised
+  //    semantics: they are zero, but every slot is expected to be written).
+  // 4. row_cols_mut(i) / row_vals_mut(i): each row's slots, filled by any
+  //    thread that owns row i (rows never overlap).
+  // 5. optionally sort_rows() if the fill order was not ascending.
+  // Memory of a previous assembly is reused when the sizes fit, so
+  // re-assembling every step does not reallocate.
+  void begin_assembly(std::size_t rows, std::size_t cols);
+  void set_row_size(std::size_t i, std::size_t n) { row_ptr_[i + 1] = static_cast<Offset>(n); }
+  void finish_sizes();
+  std::span<Index> row_cols_mut(std::size_t i) { return {col_.data() + row_ptr_[i], col_.data() + row_ptr_[i + 1]}; }
+  std::span<double> row_vals_mut(std::size_t i) {
+    return {val_.data() + row_ptr_[i], val_.data() + row_ptr_[i + 1]};
+  }
+  // Sorts every row by column (parallel over rows). Duplicate columns are
+  // kept as they are; check_structure() reports them.
+  void sort_rows();
+
+  // Throws std::invalid_argument if row_ptr is not monotone, a column is out
+  // of range, or a row is not strictly ascending (unsorted or duplicated).
+  void check_structure() const;
+
+  // ---- Kernels --------------------------------------------------------------
+  // y = A x (parallel over rows; each y_i is summed in row order, so the
+  // result is bitwise independent of the thread count). x and y must not
+  // alias.
+  void spmv(std::span<const double> x, std::span<double> y) const;
+
+  // Diagonal entries (zero where a row stores none). Requires rows == cols.
+  std::vector<double> diagonal() const;
+  void diagonal(std::span<double> d) const;
+
+  // Position of column j in row i, or -1 if absent (binary search: rows must
+  // be sorted).
+  std::ptrdiff_t find(std::size_t i, std::size_t j) const;
+
+  // Entry (i, j) or 0 if not stored (rows must be sorted).
+  double at(std::size_t i, std::size_t j) const;
+
+  // True if the pattern and values are symmetric to a relative tolerance:
+  // |a_ij - a_ji| <= rel_tol * max(|a_ij|, |a_ji|) for every stored entry,
+  // with a missing mirror entry counted as 0. Meant for tests and debug
+  // checks; O(nnz log(row length)).
+  bool is_symmetric(double rel_tol = 1e-12) const;
+
+  // Transpose (parallel-free counting sort; deterministic).
+  CsrMatrix transpose() const;
+
+  // Bytes held by the three arrays.
+  std::size_t memory_bytes() const;
+
+ private:
+  std::size_t rows_ = 0;
+  std::size_t cols_ = 0;
+  std::vector<Offset> row_ptr_{0};
+  std::vector<Index> col_;
+  std::vector<double> val_;
+};
+
+// Sparse product C = A B (Gustavson, parallel over rows of A with one dense
+// accumulator per thread). Rows of C come out sorted. Deterministic and
+// independent of the thread count: each C_ij is summed in the order of A's
+// row i. Used by the multigrid setup (Galerkin products).
+CsrMatrix multiply(const CsrMatrix& a, const CsrMatrix& b);
+
+}  // namespace mpsoil::linear

@@ -1,0 +1,453 @@
+// Tests of src/linear: CSR assembly and kernels, the MPS model matrices,
+// PCG with every preconditioner (true residual, direct-solve agreement,
+// non-convergence, warm start, b = 0, determinism, setup reuse).
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "linear/amg.hpp"
+#include "linear/csr_matrix.hpp"
+#include "linear/kernels.hpp"
+#include "linear/pcg.hpp"
+#include "linear/preconditioner.hpp"
+#include "linear/test_problems.hpp"
+
+namespace ml = mpsoil::linear;
+
+namespace {
+
+// Independent (sequential, long double) ||b - A x|| / ||b||.
+double true_relative_residual(const ml::CsrMatrix& a, const std::vector<double>& b, const std::vector<double>& x) {
+  long double rr = 0, bb = 0;
+  for (std::size_t i = 0; i < a.rows(); ++i) {
+    long double s = b[i];
+    const auto c = a.row_cols(i);
+    const auto v = a.row_vals(i);
+    for (std::size_t k = 0; k < c.size(); ++k) s -= static_cast<long double>(v[k]) * x[c[k]];
+    rr += s * s;
+    bb += static_cast<long double>(b[i]) * b[i];
+  }
+  return static_cast<double>(std::sqrt(rr / bb));
+}
+
+std::vector<double> direct_solve(const ml::CsrMatrix& a, const std::vector<double>& b) {
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(a.nnz());
+  for (std::size_t i = 0; i < a.rows(); ++i) {
+    const auto c = a.row_cols(i);
+    const auto v = a.row_vals(i);
+    for (std::size_t k = 0; k < c.size(); ++k)
+      t.emplace_back(static_cast<int>(i), static_cast<int>(c[k]), v[k]);
+  }
+  Eigen::SparseMatrix<double> m(static_cast<int>(a.rows()), static_cast<int>(a.cols()));
+  m.setFromTriplets(t.begin(), t.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(m);
+  EXPECT_EQ(ldlt.info(), Eigen::Success);
+  const Eigen::VectorXd bv = Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size()));
+  const Eigen::VectorXd x = ldlt.solve(bv);
+  return {x.data(), x.data() + x.size()};
+}
+
+double relative_difference(const std::vector<double>& x, const std::vector<double>& y) {
+  double d = 0, n = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    d += (x[i] - y[i]) * (x[i] - y[i]);
+    n += y[i] * y[i];
+  }
+  return std::sqrt(d / n);
+}
+
+struct Kind {
+  std::string name;
+  ml::ProblemKind kind;
+  int dim;
+  ml::ViscosityField field;
+};
+
+const std::vector<Kind>& kinds() {
+  static const std::vector<Kind> k = {
+      {"pressure2d", ml::ProblemKind::pressure, 2, ml::ViscosityField::uniform},
+      {"pressure3d", ml::ProblemKind::pressure, 3, ml::ViscosityField::uniform},
+      {"viscosityUniform3d", ml::ProblemKind::viscosity, 3, ml::ViscosityField::uniform},
+      {"viscosityBlob3d", ml::ProblemKind::viscosity, 3, ml::ViscosityField::blob},
+      {"viscosityRandom3d", ml::ProblemKind::viscosity, 3, ml::ViscosityField::random_half},
+      {"viscosityRandom2d", ml::ProblemKind::viscosity, 2, ml::ViscosityField::random_half},
+  };
+  return k;
+}
+
+// Small enough for a direct solve, large enough for AMG to build 2+ levels.
+ml::TestProblem small_problem(const Kind& k, std::size_t unknowns = 3000) {
+  return ml::make_problem(ml::lattice_for(k.kind, k.dim, unknowns, k.field));
+}
+
+// A random sparse matrix assembled through the parallel API, rows filled in
+// reverse column order so that sort_rows() has work to do.
+ml::CsrMatrix random_matrix(std::size_t rows, std::size_t cols, std::vector<std::vector<double>>& dense,
+                            unsigned seed) {
+  std::mt19937 gen(seed);
+  dense.assign(rows, std::vector<double>(cols, 0.0));
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::size_t j = 0; j < cols; ++j)
+      if (gen() % 4 == 0 || (i == j)) dense[i][j] = static_cast<double>(gen() % 1000) / 100.0 - 5.0;
+  ml::CsrMatrix a;
+  a.begin_assembly(rows, cols);
+#pragma omp parallel for
+  for (std::size_t i = 0; i < rows; ++i) {
+    std::size_t c = 0;
+    for (std::size_t j = 0; j < cols; ++j) c += dense[i][j] != 0.0;
+    a.set_row_size(i, c);
+  }
+  a.finish_sizes();
+#pragma omp parallel for
+  for (std::size_t i = 0; i < rows; ++i) {
+    auto rc = a.row_cols_mut(i);
+    auto rv = a.row_vals_mut(i);
+    std::size_t q = 0;
+    for (std::size_t j = cols; j-- > 0;)
+      if (dense[i][j] != 0.0) {
+        rc[q] = static_cast<ml::Index>(j);
+        rv[q++] = dense[i][j];
+      }
+  }
+  a.sort_rows();
+  return a;
+}
+
+}  // namespace
+
+// ---- CSR ---------------------------------------------------------------------
+
+TEST(LinearCsr, AssemblySpmvDiagonalAgainstDense) {
+  std::vector<std::vector<double>> d;
+  const ml::CsrMatrix a = random_matrix(37, 29, d, 7);
+  EXPECT_NO_THROW(a.check_structure());
+  std::vector<double> x(29), y(37);
+  for (std::size_t j = 0; j < x.size(); ++j) x[j] = std::sin(1.0 + double(j));
+  a.spmv(x, y);
+  for (std::size_t i = 0; i < 37; ++i) {
+    double s = 0;
+    for (std::size_t j = 0; j < 29; ++j) s += d[i][j] * x[j];
+    EXPECT_NEAR(y[i], s, 1e-12 * (1 + std::abs(s)));
+    for (std::size_t j = 0; j < 29; ++j) EXPECT_EQ(a.at(i, j), d[i][j]);
+  }
+  std::vector<std::vector<double>> ds;
+  const ml::CsrMatrix sq = random_matrix(20, 20, ds, 3);
+  const auto diag = sq.diagonal();
+  for (std::size_t i = 0; i < 20; ++i) EXPECT_EQ(diag[i], ds[i][i]);
+  EXPECT_THROW(a.spmv(y, x), std::invalid_argument);
+}
+
+TEST(LinearCsr, TransposeMultiplyAndSymmetry) {
+  std::vector<std::vector<double>> da, db;
+  const ml::CsrMatrix a = random_matrix(15, 11, da, 11);
+  const ml::CsrMatrix b = random_matrix(11, 13, db, 12);
+  const ml::CsrMatrix at = a.transpose();
+  EXPECT_NO_THROW(at.check_structure());
+  for (std::size_t i = 0; i < 15; ++i)
+    for (std::size_t j = 0; j < 11; ++j) EXPECT_EQ(at.at(j, i), da[i][j]);
+  const ml::CsrMatrix c = ml::multiply(a, b);
+  EXPECT_NO_THROW(c.check_structure());
+  for (std::size_t i = 0; i < 15; ++i)
+    for (std::size_t j = 0; j < 13; ++j) {
+      double s = 0;
+      for (std::size_t k = 0; k < 11; ++k) s += da[i][k] * db[k][j];
+      EXPECT_NEAR(c.at(i, j), s, 1e-12 * (1 + std::abs(s)));
+    }
+  const ml::CsrMatrix ata = ml::multiply(at, a);
+  EXPECT_TRUE(ata.is_symmetric(1e-12));
+  EXPECT_FALSE(a.is_symmetric());
+  ml::CsrMatrix bad = ata;
+  bad.val()[1] += 1.0;
+  EXPECT_FALSE(bad.is_symmetric(1e-12));
+}
+
+TEST(LinearCsr, RejectsBadStructure) {
+  EXPECT_THROW(ml::CsrMatrix(2, 2, {0, 1}, {0}, {1.0}), std::invalid_argument);
+  EXPECT_THROW(ml::CsrMatrix(1, 2, {0, 1}, {5}, {1.0}), std::invalid_argument);
+  const ml::CsrMatrix dup(1, 2, {0, 2}, {1, 1}, {1.0, 2.0});
+  EXPECT_THROW(dup.check_structure(), std::invalid_argument);
+}
+
+// ---- Model matrices ---------------------------------------------------------
+
+TEST(LinearTestProblems, LatticeConstantsMatchSpecTable) {
+  struct Row {
+    int d;
+    double r, n0, lambda;
+    int nb;
+  };
+  for (const Row& row : {Row{2, 2.1, 6.5397, 1.3884, 12}, Row{2, 3.1, 18.9764, 2.4485, 28},
+                         Row{3, 2.1, 14.4186, 1.7017, 32}, Row{3, 3.1, 54.3212, 3.2434, 122}}) {
+    const ml::LatticeSums s = ml::lattice_sums(row.d, row.r);
+    EXPECT_NEAR(s.n0, row.n0, 5e-5) << row.d << " " << row.r;
+    EXPECT_NEAR(s.lambda, row.lambda, 5e-5);
+    EXPECT_EQ(s.neighbours, row.nb);
+  }
+}
+
+TEST(LinearTestProblems, MatricesAreSymmetricDiagonallyDominantMMatrices) {
+  for (const Kind& k : kinds()) {
+    const ml::TestProblem tp = small_problem(k, 1500);
+    SCOPED_TRACE(tp.name);
+    EXPECT_NO_THROW(tp.a.check_structure());
+    EXPECT_TRUE(tp.a.is_symmetric(1e-14));
+    EXPECT_EQ(tp.b.size(), tp.a.rows());
+    const std::size_t full_row = static_cast<std::size_t>(ml::lattice_sums(k.dim, k.dim == 3 ? 3.1 : 4.0).neighbours) + 1;
+    std::size_t max_row = 0;
+    for (std::size_t i = 0; i < tp.a.rows(); ++i) {
+      const auto c = tp.a.row_cols(i);
+      const auto v = tp.a.row_vals(i);
+      max_row = std::max(max_row, c.size());
+      double diag = 0, off = 0;
+      for (std::size_t q = 0; q < c.size(); ++q) {
+        if (c[q] == i) diag = v[q];
+        else {
+          EXPECT_LT(v[q], 0.0);
+          off += -v[q];
+        }
+      }
+      EXPECT_GT(diag, 0.0);
+      EXPECT_GE(diag, off * (1 - 1e-12));
+    }
+    EXPECT_EQ(max_row, full_row);
+  }
+}
+
+TEST(LinearTestProblems, PressureLaplacianIsExactForQuadratics) {
+  // Row i of -A applied to p = x^2 (interior rows, away from every face)
+  // is the MPS Laplacian of x^2, which is 2 on the lattice (SPEC §3).
+  ml::ProblemSpec s;
+  s.dim = 3;
+  s.nx = s.ny = s.nz = 12;
+  s.dirichlet_layers = 4;
+  const ml::TestProblem tp = ml::make_problem(s);
+  std::vector<double> p(tp.a.rows()), y(tp.a.rows());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double x = double(i % 12);
+    p[i] = x * x;
+  }
+  tp.a.spmv(p, y);
+  const std::size_t i = 6 + 12 * (6 + 12 * 4);  // 4 layers from the bottom and from the Dirichlet top
+  EXPECT_NEAR(-y[i], 2.0, 1e-12);
+}
+
+// ---- Preconditioner names -------------------------------------------------------
+
+TEST(LinearPreconditioner, ParseAndToStringRoundTrip) {
+  for (const ml::Preconditioner p : ml::all_preconditioners())
+    EXPECT_EQ(ml::parse_preconditioner(ml::to_string(p)), p);
+  EXPECT_EQ(ml::parse_preconditioner("AMG"), ml::Preconditioner::amg);
+  EXPECT_EQ(ml::parse_preconditioner("ichol"), ml::Preconditioner::ic0);
+  EXPECT_EQ(ml::parse_preconditioner("sgs"), ml::Preconditioner::ssor);
+  EXPECT_THROW(ml::parse_preconditioner("ilu"), mpsoil::InputError);
+  EXPECT_EQ(ml::SolverSettings{}.preconditioner, ml::Preconditioner::amg);
+}
+
+TEST(LinearPreconditioner, EveryOperatorIsSymmetricPositiveDefinite) {
+  // CG needs M^-1 SPD: (u, M^-1 v) = (v, M^-1 u) and (u, M^-1 u) > 0.
+  const ml::TestProblem tp = small_problem(kinds()[4], 4000);  // random two-state viscosity
+  std::vector<double> u(tp.b), v(tp.b.size()), mu(tp.b.size()), mv(tp.b.size());
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::cos(0.37 * double(i));
+  for (const ml::Preconditioner p : ml::all_preconditioners()) {
+    SCOPED_TRACE(ml::to_string(p));
+    auto op = ml::make_preconditioner(p);
+    op->setup(tp.a);
+    op->apply(u, mu);
+    op->apply(v, mv);
+    const double uMv = ml::dot(u, mv), vMu = ml::dot(v, mu);
+    EXPECT_NEAR(uMv, vMu, 1e-10 * std::sqrt(ml::dot(u, mu) * ml::dot(v, mv)));
+    EXPECT_GT(ml::dot(u, mu), 0.0);
+    EXPECT_GT(ml::dot(v, mv), 0.0);
+  }
+}
+
+TEST(LinearAmg, BuildsAHierarchyWithLowComplexity) {
+  const ml::TestProblem tp = ml::make_problem(ml::lattice_for(ml::ProblemKind::pressure, 3, 10000));
+  ml::AmgPreconditioner amg;
+  amg.setup(tp.a);
+  EXPECT_GE(amg.levels(), 2);
+  EXPECT_LT(amg.level_rows(amg.levels() - 1), 3000u);
+  EXPECT_LT(amg.operator_complexity(), 1.5);
+  EXPECT_NE(amg.describe().find("levels"), std::string::npos);
+}
+
+// ---- PCG ------------------------------------------------------------------------
+
+class LinearPcgEach : public ::testing::TestWithParam<std::tuple<int, ml::Preconditioner>> {};
+
+TEST_P(LinearPcgEach, SolvesToToleranceAndMatchesDirectSolve) {
+  const Kind& k = kinds()[static_cast<std::size_t>(std::get<0>(GetParam()))];
+  const ml::Preconditioner p = std::get<1>(GetParam());
+  const ml::TestProblem tp = small_problem(k);
+  ml::SolverSettings s;
+  s.preconditioner = p;
+  s.max_iterations = 5000;
+  ml::PcgSolver solver(s);
+  solver.setup(tp.a);
+  std::vector<double> x(tp.b.size(), 0.0);
+  const ml::SolveResult r = solver.solve(tp.a, tp.b, x);
+  EXPECT_TRUE(r.converged) << tp.name << " iterations " << r.iterations << " residual " << r.relative_residual;
+  EXPECT_LE(r.relative_residual, 1e-8);
+  EXPECT_GT(r.iterations, 0);
+  EXPECT_LE(true_relative_residual(tp.a, tp.b, x), 1.0001e-8);
+
+  // Tighter solve against the direct solution (the error is bounded by the
+  // condition number times the residual, so compare at a small residual).
+  s.tolerance = 1e-12;
+  solver.set_settings(s);
+  const ml::SolveResult r2 = solver.solve(tp.a, tp.b, x);
+  EXPECT_TRUE(r2.converged) << r2.relative_residual;
+  EXPECT_LT(relative_difference(x, direct_solve(tp.a, tp.b)), 1e-7);
+}
+
+std::string each_name(const ::testing::TestParamInfo<LinearPcgEach::ParamType>& info) {
+  return kinds()[static_cast<std::size_t>(std::get<0>(info.param))].name + "_" +
+         ml::to_string(std::get<1>(info.param));
+}
+
+INSTANTIATE_TEST_SUITE_P(Linear, LinearPcgEach,
+                         ::testing::Combine(::testing::Range(0, 6),
+                                            ::testing::Values(ml::Preconditioner::jacobi, ml::Preconditioner::ssor,
+                                                              ml::Preconditioner::ic0, ml::Preconditioner::amg)),
+                         each_name);
+
+TEST(LinearPcg, NonConvergenceIsReportedWithoutThrowing) {
+  const ml::TestProblem tp = small_problem(kinds()[1]);
+  ml::SolverSettings s;
+  s.preconditioner = ml::Preconditioner::jacobi;
+  s.max_iterations = 3;
+  std::vector<double> x(tp.b.size(), 0.0);
+  ml::SolveResult r;
+  EXPECT_NO_THROW(r = ml::solve_pcg(tp.a, tp.b, x, s));
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.iterations, 3);
+  EXPECT_TRUE(std::isfinite(r.relative_residual));
+  EXPECT_GT(r.relative_residual, s.tolerance);
+  EXPECT_NEAR(r.relative_residual, true_relative_residual(tp.a, tp.b, x), 1e-12);
+}
+
+TEST(LinearPcg, IndefiniteMatrixIsABreakdownNotAThrow) {
+  // diag(1, -1, 1, -1, ...): CG meets p.Ap <= 0 and stops.
+  const std::size_t n = 10;
+  std::vector<ml::Offset> rp(n + 1);
+  std::vector<ml::Index> ci(n);
+  std::vector<double> va(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    rp[i + 1] = i + 1;
+    ci[i] = static_cast<ml::Index>(i);
+    va[i] = i % 2 ? -1.0 : 1.0;
+  }
+  const ml::CsrMatrix a(n, n, rp, ci, va);
+  std::vector<double> b(n, 1.0), x(n, 0.0);
+  ml::SolverSettings s;
+  s.preconditioner = ml::Preconditioner::none;
+  ml::SolveResult r;
+  EXPECT_NO_THROW(r = ml::solve_pcg(a, b, x, s));
+  EXPECT_FALSE(r.converged);
+  // A preconditioner that needs a positive diagonal refuses at setup.
+  s.preconditioner = ml::Preconditioner::jacobi;
+  EXPECT_THROW(ml::solve_pcg(a, b, x, s), mpsoil::RuntimeFailure);
+}
+
+TEST(LinearPcg, WarmStartFromTheSolutionTakesAtMostOneIteration) {
+  for (const ml::Preconditioner p : ml::all_preconditioners()) {
+    if (p == ml::Preconditioner::none) continue;
+    const ml::TestProblem tp = small_problem(kinds()[3]);
+    ml::SolverSettings s;
+    s.preconditioner = p;
+    s.tolerance = 1e-11;
+    ml::PcgSolver solver(s);
+    std::vector<double> x(tp.b.size(), 0.0);
+    ASSERT_TRUE(solver.solve(tp.a, tp.b, x).converged);
+    s.tolerance = 1e-8;
+    solver.set_settings(s);
+    const ml::SolveResult r = solver.solve(tp.a, tp.b, x);
+    EXPECT_TRUE(r.converged);
+    EXPECT_LE(r.iterations, 1) << ml::to_string(p);
+    // Exact solution: zero iterations.
+    std::vector<double> xd = direct_solve(tp.a, tp.b);
+    const ml::SolveResult rd = solver.solve(tp.a, tp.b, xd);
+    EXPECT_EQ(rd.iterations, 0);
+  }
+}
+
+TEST(LinearPcg, ZeroRightHandSideGivesZero) {
+  const ml::TestProblem tp = small_problem(kinds()[0], 500);
+  std::vector<double> b(tp.b.size(), 0.0), x(tp.b.size(), 3.0);
+  const ml::SolveResult r = ml::solve_pcg(tp.a, b, x);
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_EQ(r.relative_residual, 0.0);
+  for (double v : x) EXPECT_EQ(v, 0.0);
+}
+
+TEST(LinearPcg, SizeMismatchThrows) {
+  const ml::TestProblem tp = small_problem(kinds()[0], 500);
+  std::vector<double> x(tp.b.size() + 1, 0.0);
+  EXPECT_THROW(ml::solve_pcg(tp.a, tp.b, x), std::invalid_argument);
+}
+
+TEST(LinearPcg, DeterministicBitwise) {
+  const ml::TestProblem tp = small_problem(kinds()[4], 6000);
+  const int threads = omp_get_max_threads();
+  for (const ml::Preconditioner p : ml::all_preconditioners()) {
+    SCOPED_TRACE(ml::to_string(p));
+    ml::SolverSettings s;
+    s.preconditioner = p;
+    s.max_iterations = 3000;
+    std::vector<double> x1(tp.b.size(), 0.0), x2(tp.b.size(), 0.0);
+    const auto r1 = ml::solve_pcg(tp.a, tp.b, x1, s);
+    const auto r2 = ml::solve_pcg(tp.a, tp.b, x2, s);
+    EXPECT_EQ(r1.iterations, r2.iterations);
+    EXPECT_EQ(std::memcmp(x1.data(), x2.data(), x1.size() * sizeof(double)), 0);
+    // none, jacobi and amg do not depend on the thread count at all.
+    if (p == ml::Preconditioner::none || p == ml::Preconditioner::jacobi || p == ml::Preconditioner::amg) {
+      omp_set_num_threads(1);
+      std::vector<double> x3(tp.b.size(), 0.0);
+      ml::solve_pcg(tp.a, tp.b, x3, s);
+      omp_set_num_threads(threads);
+      EXPECT_EQ(std::memcmp(x1.data(), x3.data(), x1.size() * sizeof(double)), 0);
+    }
+  }
+}
+
+TEST(LinearPcg, ReusedSetupPreconditionsAChangedMatrix) {
+  // Step n's preconditioner on step n+1's matrix: coefficients changed by
+  // up to 10 % as F A F with F = diag(1 + 0.05 sin i) (a congruence, so the
+  // matrix stays SPD; the blob's rows are dominant by only rho/dt, so
+  // independent changes of the entries could make it indefinite).
+  const ml::TestProblem tp = small_problem(kinds()[3], 6000);
+  ml::CsrMatrix a2 = tp.a;
+  auto v = a2.val();
+  for (std::size_t i = 0; i < a2.rows(); ++i) {
+    const auto c = a2.row_cols(i);
+    for (std::size_t q = 0; q < c.size(); ++q)
+      v[a2.row_ptr()[i] + q] *= (1.0 + 0.05 * std::sin(double(i))) * (1.0 + 0.05 * std::sin(double(c[q])));
+  }
+  ASSERT_TRUE(a2.is_symmetric(1e-14));
+  for (const ml::Preconditioner p : {ml::Preconditioner::ic0, ml::Preconditioner::amg}) {
+    ml::SolverSettings s;
+    s.preconditioner = p;
+    ml::PcgSolver solver(s);
+    solver.setup(tp.a);
+    std::vector<double> x(tp.b.size(), 0.0);
+    const auto kept = solver.solve(a2, tp.b, x);
+    EXPECT_TRUE(kept.converged) << ml::to_string(p);
+    EXPECT_LE(true_relative_residual(a2, tp.b, x), 1.0001e-8);
+    solver.update(a2);
+    std::fill(x.begin(), x.end(), 0.0);
+    const auto updated = solver.solve(a2, tp.b, x);
+    EXPECT_TRUE(updated.converged);
+    EXPECT_LE(updated.iterations, kept.iterations + 1);
+  }
+}
