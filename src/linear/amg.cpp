@@ -364,9 +364,14 @@ double AmgPreconditioner::operator_complexity() const {
 }
 
 std::string AmgPreconditioner::describe() const {
-  std::string sizes;
-  for (const Level& lev : levels_) sizes += (sizes.empty() ? "" : "/") + std::to_string(lev.a->rows());
-  return fmt::format("amg: {} levels ({}), operator complexity {:.3f}", levels_.size(), sizes, operator_complexity());
+  std::string sizes, prol;
+  for (const Level& lev : levels_) {
+    sizes += (sizes.empty() ? "" : "/") + std::to_string(lev.a->rows());
+    if (lev.p.rows() > 0)
+      prol += fmt::format("{}{:.1f}", prol.empty() ? "" : "/", double(lev.p.nnz()) / double(lev.p.rows()));
+  }
+  return fmt::format("amg: {} levels ({}), operator complexity {:.3f}, P nnz/row {}", levels_.size(), sizes,
+                     operator_complexity(), prol.empty() ? "-" : prol);
 }
 
 std::size_t AmgPreconditioner::memory_bytes() const {
@@ -384,8 +389,11 @@ std::size_t AmgPreconditioner::memory_bytes() const {
 
 void AmgPreconditioner::build_smoother(Level& lev) const {
   const std::size_t n = lev.a->rows();
+  // The coarsening loop leaves the diagonal in inv_diag (not yet inverted)
+  // so that it is not extracted twice; update() clears it.
   std::vector<double> diag;
-  positive_diagonal(*lev.a, diag, static_cast<std::size_t>(&lev - levels_.data()));
+  if (lev.inv_diag.size() == n) diag.swap(lev.inv_diag);
+  else positive_diagonal(*lev.a, diag, static_cast<std::size_t>(&lev - levels_.data()));
   lev.lambda_max = estimate_lambda_max(n, diag, settings_.eigen_iterations,
                                        [&](std::span<const double> x, std::span<double> y) { lev.a->spmv(x, y); });
   lev.inv_diag.resize(n);
@@ -422,6 +430,9 @@ void AmgPreconditioner::build_coarse() {
 }
 
 void AmgPreconditioner::finish_levels() {
+  // A P is reused from level to level within one setup, but not kept: at
+  // 1e6 unknowns in 3-D it is ~0.5 GB.
+  ap_scratch_ = CsrMatrix();
   for (std::size_t l = 0; l + 1 < levels_.size(); ++l) build_smoother(levels_[l]);
   Level& last = levels_.back();
   if (last.a->rows() > kMaxDenseCoarse) {
@@ -452,8 +463,10 @@ void AmgPreconditioner::setup(const CsrMatrix& a) {
     const std::vector<Index> agg = aggregate(g, diag, n_agg);
     if (n_agg == 0 || static_cast<double>(n_agg) > kStallRatio * static_cast<double>(n)) break;
     lev.p = smoothed_prolongator(g, diag, agg, n_agg, settings_.prolongator_damping, settings_.eigen_iterations);
+    lev.inv_diag = std::move(diag);
     lev.r = lev.p.transpose();
-    CsrMatrix ac = multiply(lev.r, multiply(*lev.a, lev.p));
+    multiply(*lev.a, lev.p, ap_scratch_);
+    CsrMatrix ac = multiply(lev.r, ap_scratch_);
     levels_.emplace_back();
     levels_.back().a_owned = std::move(ac);
     levels_.back().a = &levels_.back().a_owned;
@@ -467,8 +480,11 @@ void AmgPreconditioner::update(const CsrMatrix& a) {
     return;
   }
   levels_[0].a = &a;
-  for (std::size_t l = 0; l + 1 < levels_.size(); ++l)
-    levels_[l + 1].a_owned = multiply(levels_[l].r, multiply(*levels_[l].a, levels_[l].p));
+  for (std::size_t l = 0; l + 1 < levels_.size(); ++l) {
+    multiply(*levels_[l].a, levels_[l].p, ap_scratch_);
+    multiply(levels_[l].r, ap_scratch_, levels_[l + 1].a_owned);
+  }
+  for (Level& lev : levels_) lev.inv_diag.clear();
   finish_levels();
 }
 

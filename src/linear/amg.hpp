@@ -82,6 +82,7 @@ class AmgPreconditioner final : public PreconditionerOp {
   AmgSettings settings_;
   std::vector<Level> levels_;
   std::unique_ptr<Coarse> coarse_;
+  CsrMatrix ap_scratch_;  // A P of the Galerkin products (within one setup)
 };
 
 }  // namespace mpsoil::linear

@@ -13,8 +13,8 @@ namespace mpsoil::linear {
 
 CsrMatrix::CsrMatrix(std::size_t rows, std::size_t cols) : rows_(rows), cols_(cols), row_ptr_(rows + 1, 0) {}
 
-CsrMatrix::CsrMatrix(std::size_t rows, std::size_t cols, std::vector<Offset> row_ptr, std::vector<Index> col,
-                     std::vector<double> val)
+CsrMatrix::CsrMatrix(std::size_t rows, std::size_t cols, Buffer<Offset> row_ptr, Buffer<Index> col,
+                     Buffer<double> val)
     : rows_(rows), cols_(cols), row_ptr_(std::move(row_ptr)), col_(std::move(col)), val_(std::move(val)) {
   if (row_ptr_.size() != rows_ + 1) throw std::invalid_argument("CsrMatrix: row_ptr must have rows + 1 entries");
   if (row_ptr_.front() != 0 || row_ptr_.back() != col_.size() || col_.size() != val_.size())
@@ -141,11 +141,11 @@ bool CsrMatrix::is_symmetric(double rel_tol) const {
 }
 
 CsrMatrix CsrMatrix::transpose() const {
-  std::vector<Offset> rp(cols_ + 1, 0);
+  Buffer<Offset> rp(cols_ + 1, 0);
   for (Index c : col_) ++rp[c + 1];
   for (std::size_t j = 0; j < cols_; ++j) rp[j + 1] += rp[j];
-  std::vector<Index> ci(col_.size());
-  std::vector<double> va(val_.size());
+  Buffer<Index> ci(col_.size());
+  Buffer<double> va(val_.size());
   std::vector<Offset> next(rp.begin(), rp.end() - 1);
   // Rows visited in ascending order, so every transposed row comes out sorted.
   for (std::size_t i = 0; i < rows_; ++i) {
@@ -163,33 +163,42 @@ std::size_t CsrMatrix::memory_bytes() const {
 }
 
 CsrMatrix multiply(const CsrMatrix& a, const CsrMatrix& b) {
+  CsrMatrix c;
+  multiply(a, b, c);
+  return c;
+}
+
+void multiply(const CsrMatrix& a, const CsrMatrix& b, CsrMatrix& c) {
   if (a.cols() != b.rows()) throw std::invalid_argument("multiply: inner dimensions differ");
+  if (&c == &a || &c == &b) throw std::invalid_argument("multiply: output aliases an input");
   const std::size_t m = a.rows();
   const std::size_t nc = b.cols();
-  const auto arp = a.row_ptr();
-  const auto aci = a.col();
-  const auto ava = a.val();
-  const auto brp = b.row_ptr();
-  const auto bci = b.col();
-  const auto bva = b.val();
+  const Offset* __restrict arp = a.row_ptr().data();
+  const Index* __restrict aci = a.col().data();
+  const double* __restrict ava = a.val().data();
+  const Offset* __restrict brp = b.row_ptr().data();
+  const Index* __restrict bci = b.col().data();
+  const double* __restrict bva = b.val().data();
 
-  CsrMatrix c;
+  // Symbolic pass (row lengths) then numeric pass straight into the final
+  // arrays. A one-pass variant with per-thread buffers was measured slower:
+  // growing and copying the buffers (page faults, memmove) cost more than
+  // walking A x B a second time.
   c.begin_assembly(m, nc);
   const auto mm = static_cast<std::int64_t>(m);
-  // Symbolic pass: count distinct columns of every row with a per-thread
-  // marker array (marker[j] == row means "already counted in this row").
 #pragma omp parallel
   {
-    std::vector<std::int64_t> marker(nc, -1);
-#pragma omp for schedule(dynamic, 256)
+    // mark[j] == i: column j already seen in row i.
+    std::vector<std::int64_t> mark(nc, -1);
+#pragma omp for schedule(static)
     for (std::int64_t i = 0; i < mm; ++i) {
       std::size_t count = 0;
       for (Offset ka = arp[i]; ka < arp[i + 1]; ++ka) {
         const Index k = aci[ka];
         for (Offset kb = brp[k]; kb < brp[k + 1]; ++kb) {
           const Index j = bci[kb];
-          if (marker[j] != i) {
-            marker[j] = i;
+          if (mark[j] != i) {
+            mark[j] = i;
             ++count;
           }
         }
@@ -198,42 +207,35 @@ CsrMatrix multiply(const CsrMatrix& a, const CsrMatrix& b) {
     }
   }
   c.finish_sizes();
-  // Numeric pass: accumulate in a dense per-thread array, in the order of
-  // A's row, then write the row sorted by column.
 #pragma omp parallel
   {
-    std::vector<std::int64_t> pos(nc, -1);
-    std::vector<double> acc;
-    std::vector<Index> cols;
-#pragma omp for schedule(dynamic, 256)
+    // Dense accumulator over B's columns plus the marker: the hot loop is
+    // one multiply-add into acc[j] behind a well-predicted branch. Each
+    // C_ij is summed in the order of A's row i, whichever thread owns it.
+    std::vector<std::int64_t> mark(nc, -1);
+    std::vector<double> acc(nc, 0.0);
+#pragma omp for schedule(static)
     for (std::int64_t i = 0; i < mm; ++i) {
-      cols.clear();
-      acc.clear();
+      auto rc = c.row_cols_mut(static_cast<std::size_t>(i));
+      std::size_t q = 0;
       for (Offset ka = arp[i]; ka < arp[i + 1]; ++ka) {
         const Index k = aci[ka];
         const double av = ava[ka];
         for (Offset kb = brp[k]; kb < brp[k + 1]; ++kb) {
           const Index j = bci[kb];
-          if (pos[j] < 0) {
-            pos[j] = static_cast<std::int64_t>(cols.size());
-            cols.push_back(j);
-            acc.push_back(av * bva[kb]);
-          } else {
-            acc[static_cast<std::size_t>(pos[j])] += av * bva[kb];
+          if (mark[j] != i) {
+            mark[j] = i;
+            acc[j] = 0.0;
+            rc[q++] = j;
           }
+          acc[j] += av * bva[kb];
         }
       }
-      auto rc = c.row_cols_mut(static_cast<std::size_t>(i));
-      auto rv = c.row_vals_mut(static_cast<std::size_t>(i));
-      std::copy(cols.begin(), cols.end(), rc.begin());
       std::sort(rc.begin(), rc.end());
-      for (std::size_t q = 0; q < rc.size(); ++q) {
-        rv[q] = acc[static_cast<std::size_t>(pos[rc[q]])];
-      }
-      for (Index j : cols) pos[j] = -1;
+      auto rv = c.row_vals_mut(static_cast<std::size_t>(i));
+      for (std::size_t p = 0; p < rc.size(); ++p) rv[p] = acc[rc[p]];
     }
   }
-  return c;
 }
 
 }  // namespace mpsoil::linear

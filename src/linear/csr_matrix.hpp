@@ -14,13 +14,40 @@
 // 2^32 long before the row count does.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace mpsoil::linear {
 
 using Index = std::uint32_t;    // row / column index
 using Offset = std::uint64_t;   // position in col/val
+
+// Allocator whose resize() leaves new elements uninitialised. A fresh 1e6-row
+// 3-D matrix is 1.5 GB; value-initialising it is a single-threaded memset
+// that costs as much as the parallel fill that overwrites every slot anyway,
+// and it makes the first touch of the pages serial.
+template <class T>
+struct DefaultInitAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = DefaultInitAllocator<U>;
+  };
+  DefaultInitAllocator() = default;
+  template <class U>
+  DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+template <class T>
+using Buffer = std::vector<T, DefaultInitAllocator<T>>;
 
 class CsrMatrix {
  public:
@@ -31,8 +58,7 @@ class CsrMatrix {
 
   // Takes ready arrays. Checks sizes and column bounds; throws
   // std::invalid_argument if they are inconsistent.
-  CsrMatrix(std::size_t rows, std::size_t cols, std::vector<Offset> row_ptr, std::vector<Index> col,
-            std::vector<double> val);
+  CsrMatrix(std::size_t rows, std::size_t cols, Buffer<Offset> row_ptr, Buffer<Index> col, Buffer<double> val);
 
   std::size_t rows() const { return rows_; }
   std::size_t cols() const { return cols_; }
@@ -55,8 +81,8 @@ class CsrMatrix {
   // ---- Parallel assembly --------------------------------------------------
   // 1. begin_assembly(rows, cols): sizes the row-length array.
   // 2. set_row_size(i, n) for every row (any order, any thread).
-  // 3. finish_sizes(): prefix sum; allocates col/val (values uninitialised
-  //    semantics: they are zero, but every slot is expected to be written).
+  // 3. finish_sizes(): prefix sum; allocates col/val, uninitialised: every
+  //    slot must be written.
   // 4. row_cols_mut(i) / row_vals_mut(i): each row's slots, filled by any
   //    thread that owns row i (rows never overlap).
   // 5. optionally sort_rows() if the fill order was not ascending.
@@ -109,9 +135,9 @@ class CsrMatrix {
  private:
   std::size_t rows_ = 0;
   std::size_t cols_ = 0;
-  std::vector<Offset> row_ptr_{0};
-  std::vector<Index> col_;
-  std::vector<double> val_;
+  Buffer<Offset> row_ptr_{0};
+  Buffer<Index> col_;
+  Buffer<double> val_;
 };
 
 // Sparse product C = A B (Gustavson, parallel over rows of A with one dense
@@ -119,5 +145,8 @@ class CsrMatrix {
 // independent of the thread count: each C_ij is summed in the order of A's
 // row i. Used by the multigrid setup (Galerkin products).
 CsrMatrix multiply(const CsrMatrix& a, const CsrMatrix& b);
+// The same into `c`, reusing its memory when large enough (no allocation and
+// no page faults when a product of the same size is recomputed every step).
+void multiply(const CsrMatrix& a, const CsrMatrix& b, CsrMatrix& c);
 
 }  // namespace mpsoil::linear

@@ -86,7 +86,7 @@ const std::vector<Kind>& kinds() {
 }
 
 // Small enough for a direct solve, large enough for AMG to build 2+ levels.
-ml::TestProblem small_problem(const Kind& k, std::size_t unknowns = 3000) {
+ml::TestProblem small_problem(const Kind& k, std::size_t unknowns = 2000) {
   return ml::make_problem(ml::lattice_for(k.kind, k.dim, unknowns, k.field));
 }
 
@@ -339,10 +339,11 @@ TEST(LinearPcg, NonConvergenceIsReportedWithoutThrowing) {
 TEST(LinearPcg, IndefiniteMatrixIsABreakdownNotAThrow) {
   // diag(1, -1, 1, -1, ...): CG meets p.Ap <= 0 and stops.
   const std::size_t n = 10;
-  std::vector<ml::Offset> rp(n + 1);
-  std::vector<ml::Index> ci(n);
-  std::vector<double> va(n);
+  ml::Buffer<ml::Offset> rp(n + 1);
+  ml::Buffer<ml::Index> ci(n);
+  ml::Buffer<double> va(n);
   for (std::size_t i = 0; i < n; ++i) {
+    rp[0] = 0;
     rp[i + 1] = i + 1;
     ci[i] = static_cast<ml::Index>(i);
     va[i] = i % 2 ? -1.0 : 1.0;
@@ -360,9 +361,10 @@ TEST(LinearPcg, IndefiniteMatrixIsABreakdownNotAThrow) {
 }
 
 TEST(LinearPcg, WarmStartFromTheSolutionTakesAtMostOneIteration) {
+  const ml::TestProblem tp = small_problem(kinds()[3]);
+  const std::vector<double> exact = direct_solve(tp.a, tp.b);
   for (const ml::Preconditioner p : ml::all_preconditioners()) {
     if (p == ml::Preconditioner::none) continue;
-    const ml::TestProblem tp = small_problem(kinds()[3]);
     ml::SolverSettings s;
     s.preconditioner = p;
     s.tolerance = 1e-11;
@@ -375,7 +377,7 @@ TEST(LinearPcg, WarmStartFromTheSolutionTakesAtMostOneIteration) {
     EXPECT_TRUE(r.converged);
     EXPECT_LE(r.iterations, 1) << ml::to_string(p);
     // Exact solution: zero iterations.
-    std::vector<double> xd = direct_solve(tp.a, tp.b);
+    std::vector<double> xd = exact;
     const ml::SolveResult rd = solver.solve(tp.a, tp.b, xd);
     EXPECT_EQ(rd.iterations, 0);
   }
