@@ -47,17 +47,23 @@ struct AmgSettings {
   // row (not absolute, as in classic SA) because MPS rows have 20-120
   // neighbours, so every single s_ij is small. Interfaces between soil
   // states (viscosity ratio 5000) are weak by this measure, so aggregates
-  // do not cross them.
-  double strength_threshold = 0.5;
+  // do not cross them. 0.25 keeps the neighbours within 2 l0 (3-D,
+  // R = 3.1 l0): aggregates of ~30 particles, operator complexity ~1.02.
+  // Measured against 0.1 and 0.5 (docs/PERFORMANCE.md): 0.5 doubles the
+  // iterations on 2-D two-state fields, 0.1 coarsens too fast.
+  double strength_threshold = 0.25;
   // Prolongator smoothing P = (I - w D^-1 A_f) P_tent with
-  // w = prolongator_damping / rho(D^-1 A_f).
+  // w = prolongator_damping / lambda_max(D^-1 A_f).
   double prolongator_damping = 4.0 / 3.0;
   // Chebyshev smoother: polynomial degree and the eigenvalue interval
   // [hi / chebyshev_ratio, hi] with hi = eigen_safety * lambda_max(D^-1 A)
   // estimated. The estimate is a lower bound, and a smoother whose interval
   // misses the top of the spectrum amplifies those modes and can make the
   // V-cycle indefinite, which breaks CG; hence the generous margin.
-  int smoother_degree = 2;
+  // Degree 1 (a damped Jacobi step before and after the coarse correction)
+  // was the cheapest per solve on every model matrix: degree 2-3 save 20-40 %
+  // of the iterations but each costs one more spmv on a row of 123 entries.
+  int smoother_degree = 1;
   double chebyshev_ratio = 30.0;
   double eigen_safety = 1.2;
   // CG/Lanczos steps for the lambda_max estimates of D^-1 A.
