@@ -46,6 +46,26 @@ std::vector<std::size_t> make_blocks(std::size_t n, int requested) {
   return start;
 }
 
+// sum_{k in [b, e)} va[k] * x[ci[k]] with four independent partial sums.
+// In a triangular sweep row i+1 needs row i's result, so rows cannot overlap
+// as they do in an spmv, and one running sum makes each row a chain of ~60
+// dependent additions (4 cycles each): measured 3-5x slower than an spmv.
+// Four chains cut that latency by 4; the order is fixed, so the result is
+// still deterministic.
+inline double row_dot(const double* __restrict va, const Index* __restrict ci, const double* __restrict x, Offset b,
+                      Offset e) {
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  Offset k = b;
+  for (; k + 4 <= e; k += 4) {
+    s0 += va[k] * x[ci[k]];
+    s1 += va[k + 1] * x[ci[k + 1]];
+    s2 += va[k + 2] * x[ci[k + 2]];
+    s3 += va[k + 3] * x[ci[k + 3]];
+  }
+  for (; k < e; ++k) s0 += va[k] * x[ci[k]];
+  return (s0 + s1) + (s2 + s3);
+}
+
 class IdentityOp final : public PreconditionerOp {
  public:
   void setup(const CsrMatrix& a) override {
@@ -137,16 +157,12 @@ class SsorOp final : public PreconditionerOp {
       const std::size_t b0 = start_[static_cast<std::size_t>(b)], b1 = start_[static_cast<std::size_t>(b) + 1];
       // Forward: (D/w + L) y = r.
       for (std::size_t i = b0; i < b1; ++i) {
-        double s = r[i];
-        for (Offset k = lo_[i]; k < dg_[i]; ++k) s -= va[k] * z[ci[k]];
-        z[i] = s * dinv[i];
+        z[i] = (r[i] - row_dot(va, ci, z.data(), lo_[i], dg_[i])) * dinv[i];
       }
       // Backward: (D/w + U) z = (D/w) y  =>  z_i = y_i - (w/d_i) sum_{j>i} a_ij z_j.
       for (std::size_t i = b1; i-- > b0;) {
-        double s = 0.0;
         const Offset k0 = (dg_[i] < hi_[i] && ci[dg_[i]] == i) ? dg_[i] + 1 : dg_[i];
-        for (Offset k = k0; k < hi_[i]; ++k) s += va[k] * z[ci[k]];
-        z[i] -= s * dinv[i];
+        z[i] -= row_dot(va, ci, z.data(), k0, hi_[i]) * dinv[i];
       }
       if (scale != 1.0)
         for (std::size_t i = b0; i < b1; ++i) z[i] *= scale;
@@ -244,6 +260,24 @@ class Ic0Op final : public PreconditionerOp {
       }
     }
     pivot_fixes_ = fixes;
+    // U = L^T by rows (diagonal first), so the backward solve gathers like
+    // the forward one. Scattering by rows of L instead was 3x slower than
+    // an spmv: consecutive rows update the same z_j, a chain through memory.
+    urp_.assign(n + 1, 0);
+    for (Index c : ci_) ++urp_[c + 1];
+    for (std::size_t i = 0; i < n; ++i) urp_[i + 1] += urp_[i];
+    uci_.resize(ci_.size());
+    uva_.resize(va_.size());
+    std::vector<Offset> next(urp_.begin(), urp_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      // Row i of L holds columns < i and then i, so U's rows come out with
+      // the diagonal first and ascending columns.
+      for (Offset k = rp_[i]; k < rp_[i + 1]; ++k) {
+        const Offset q = next[ci_[k]]++;
+        uci_[q] = static_cast<Index>(i);
+        uva_[q] = va_[k];
+      }
+    }
   }
 
   void apply(std::span<const double> r, std::span<double> z) override {
@@ -251,6 +285,9 @@ class Ic0Op final : public PreconditionerOp {
     const Index* __restrict lc = ci_.data();
     const double* __restrict lv = va_.data();
     const double* __restrict dinv = inv_diag_.data();
+    const Offset* __restrict up = urp_.data();
+    const Index* __restrict uc = uci_.data();
+    const double* __restrict uv = uva_.data();
     double* __restrict zp = z.data();
     const double* __restrict rr = r.data();
     const auto nb = static_cast<std::int64_t>(start_.size() - 1);
@@ -259,16 +296,12 @@ class Ic0Op final : public PreconditionerOp {
       const std::size_t b0 = start_[static_cast<std::size_t>(b)], b1 = start_[static_cast<std::size_t>(b) + 1];
       // L y = r (gather by rows).
       for (std::size_t i = b0; i < b1; ++i) {
-        double s = rr[i];
-        for (Offset k = lp[i]; k + 1 < lp[i + 1]; ++k) s -= lv[k] * zp[lc[k]];
-        zp[i] = s * dinv[i];
+        zp[i] = (rr[i] - row_dot(lv, lc, zp, lp[i], lp[i + 1] - 1)) * dinv[i];
       }
-      // L^T z = y (scatter by rows of L, last row first).
-      for (std::size_t i = b1; i-- > b0;) {
-        const double zi = zp[i] * dinv[i];
-        zp[i] = zi;
-        for (Offset k = lp[i]; k + 1 < lp[i + 1]; ++k) zp[lc[k]] -= lv[k] * zi;
-      }
+      // L^T z = y (gather by rows of U = L^T, last row first; the
+      // diagonal is the first entry of each row).
+      for (std::size_t i = b1; i-- > b0;)
+        zp[i] = (zp[i] - row_dot(uv, uc, zp, up[i] + 1, up[i + 1])) * dinv[i];
     }
   }
   std::size_t rows() const override { return inv_diag_.size(); }
@@ -278,7 +311,8 @@ class Ic0Op final : public PreconditionerOp {
                        va_.size(), pivot_fixes_);
   }
   std::size_t memory_bytes() const override {
-    return rp_.size() * sizeof(Offset) + ci_.size() * sizeof(Index) + (va_.size() + inv_diag_.size()) * sizeof(double);
+    return (rp_.size() + urp_.size()) * sizeof(Offset) + (ci_.size() + uci_.size()) * sizeof(Index) +
+           (va_.size() + uva_.size() + inv_diag_.size()) * sizeof(double);
   }
 
  private:
@@ -288,6 +322,9 @@ class Ic0Op final : public PreconditionerOp {
   std::vector<Index> ci_;
   std::vector<double> va_;
   std::vector<double> inv_diag_;
+  std::vector<Offset> urp_;
+  std::vector<Index> uci_;
+  std::vector<double> uva_;
   std::int64_t pivot_fixes_ = 0;
 };
 
