@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <fmt/format.h>
@@ -26,18 +27,24 @@ constexpr int kCoarseChebyshevDegree = 8;
 // measure), and the sum of the weak off-diagonal entries of every row, which
 // the filtered matrix lumps onto its diagonal.
 struct StrongGraph {
-  std::vector<Offset> rp;
-  std::vector<Index> ci;
-  std::vector<double> va;
-  std::vector<double> weak_sum;
+  Buffer<Offset> rp;
+  Buffer<Index> ci;
+  Buffer<double> va;
+  Buffer<double> weak_sum;
+  Buffer<double> inv_sqrt, smax;
 };
 
-StrongGraph strength_graph(const CsrMatrix& a, std::span<const double> diag, double theta) {
+// Fills g (its buffers are reused from the previous setup: fresh pages cost
+// more than the arithmetic on this VM, see docs/PERFORMANCE.md).
+void strength_graph(const CsrMatrix& a, std::span<const double> diag, double theta, StrongGraph& g) {
   const std::size_t n = a.rows();
   const auto rp = a.row_ptr();
   const auto ci = a.col();
   const auto va = a.val();
-  std::vector<double> inv_sqrt(n), smax(n);
+  g.inv_sqrt.resize(n);
+  g.smax.resize(n);
+  Buffer<double>& inv_sqrt = g.inv_sqrt;
+  Buffer<double>& smax = g.smax;
   const auto nn = static_cast<std::int64_t>(n);
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < nn; ++i) inv_sqrt[static_cast<std::size_t>(i)] = 1.0 / std::sqrt(diag[static_cast<std::size_t>(i)]);
@@ -54,9 +61,9 @@ StrongGraph strength_graph(const CsrMatrix& a, std::span<const double> diag, dou
     const double s = std::abs(va[k]) * inv_sqrt[i] * inv_sqrt[j];
     return s > 0.0 && s >= theta * smax[i] && s >= theta * smax[j];
   };
-  StrongGraph g;
-  g.rp.assign(n + 1, 0);
-  g.weak_sum.assign(n, 0.0);
+  g.rp.resize(n + 1);
+  g.rp[0] = 0;
+  g.weak_sum.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < nn; ++i) {
     Offset c = 0;
@@ -83,7 +90,6 @@ StrongGraph strength_graph(const CsrMatrix& a, std::span<const double> diag, dou
     }
     g.weak_sum[static_cast<std::size_t>(i)] = weak;
   }
-  return g;
 }
 
 // Vanek's greedy aggregation. Returns the aggregate of every row and the
@@ -205,8 +211,8 @@ double estimate_lambda_max(std::size_t n, std::span<const double> diag, int iter
 }
 
 // Smoothed prolongator P = (I - w D_f^-1 A_f) P_tent.
-CsrMatrix smoothed_prolongator(const StrongGraph& g, std::span<const double> diag, const std::vector<Index>& agg,
-                               std::size_t n_agg, double damping, int eigen_iterations) {
+void smoothed_prolongator(const StrongGraph& g, std::span<const double> diag, const std::vector<Index>& agg,
+                          std::size_t n_agg, double damping, int eigen_iterations, CsrMatrix& p) {
   const std::size_t n = diag.size();
   // Diagonal of the filtered matrix: weak entries lumped on the diagonal,
   // so A_f has A's row sums and the filtered smoothing keeps constants.
@@ -227,7 +233,6 @@ CsrMatrix smoothed_prolongator(const StrongGraph& g, std::span<const double> dia
   });
   const double w = damping / lambda;
 
-  CsrMatrix p;
   p.begin_assembly(n, n_agg);
   const auto nn = static_cast<std::int64_t>(n);
   // Row i couples to the aggregates of i and of its strong neighbours (a
@@ -274,7 +279,6 @@ CsrMatrix smoothed_prolongator(const StrongGraph& g, std::span<const double> dia
     }
   }
   p.sort_rows();
-  return p;
 }
 
 void positive_diagonal(const CsrMatrix& a, std::vector<double>& d, std::size_t level) {
@@ -335,13 +339,22 @@ void prolongate_add(const CsrMatrix& p, std::span<const double> y, std::span<dou
 
 }  // namespace
 
+using Clock = std::chrono::steady_clock;
+
 struct AmgPreconditioner::Coarse {
   bool dense = false;
   Eigen::LLT<Eigen::MatrixXd> llt;
   Eigen::VectorXd v;
 };
 
-AmgPreconditioner::AmgPreconditioner(AmgSettings settings) : settings_(settings), coarse_(std::make_unique<Coarse>()) {
+struct AmgPreconditioner::Work {
+  StrongGraph g;
+  std::vector<double> diag;
+  CsrMatrix ap;  // A P of the Galerkin product
+};
+
+AmgPreconditioner::AmgPreconditioner(AmgSettings settings)
+    : settings_(settings), coarse_(std::make_unique<Coarse>()), work_(std::make_unique<Work>()) {
   if (!(settings_.strength_threshold >= 0.0 && settings_.strength_threshold <= 1.0))
     throw InputError("amg: strength_threshold must lie in [0, 1]");
   if (settings_.smoother_degree < 1) throw InputError("amg: smoother_degree must be at least 1");
@@ -384,6 +397,11 @@ std::size_t AmgPreconditioner::memory_bytes() const {
              sizeof(double);
   }
   bytes += static_cast<std::size_t>(coarse_->llt.matrixLLT().size()) * sizeof(double);
+  const StrongGraph& g = work_->g;
+  bytes += g.rp.capacity() * sizeof(Offset) + g.ci.capacity() * sizeof(Index) +
+           (g.va.capacity() + g.weak_sum.capacity() + g.inv_sqrt.capacity() + g.smax.capacity() +
+            work_->diag.capacity()) * sizeof(double) +
+           work_->ap.memory_bytes();
   return bytes;
 }
 
@@ -430,9 +448,7 @@ void AmgPreconditioner::build_coarse() {
 }
 
 void AmgPreconditioner::finish_levels() {
-  // A P is reused from level to level within one setup, but not kept: at
-  // 1e6 unknowns in 3-D it is ~0.5 GB.
-  ap_scratch_ = CsrMatrix();
+  if (!settings_.reuse_memory) *work_ = Work{};
   for (std::size_t l = 0; l + 1 < levels_.size(); ++l) build_smoother(levels_[l]);
   Level& last = levels_.back();
   if (last.a->rows() > kMaxDenseCoarse) {
@@ -446,32 +462,59 @@ void AmgPreconditioner::finish_levels() {
 
 void AmgPreconditioner::setup(const CsrMatrix& a) {
   if (a.rows() != a.cols()) throw std::invalid_argument("amg: matrix is not square");
-  levels_.clear();
   // Levels hold pointers to their own a_owned: reserve so that growing the
-  // vector never moves them.
+  // vector never moves them. Existing levels are reused (their matrices'
+  // memory is refilled in place) unless reuse_memory is off.
+  if (!settings_.reuse_memory) levels_.clear();
   levels_.reserve(static_cast<std::size_t>(settings_.max_levels));
-  levels_.emplace_back();
+  if (levels_.empty()) levels_.emplace_back();
+  for (Level& lev : levels_) lev.inv_diag.clear();  // stale values must not pass for a fresh diagonal
   levels_[0].a = &a;
-  while (levels_.size() < static_cast<std::size_t>(settings_.max_levels)) {
-    Level& lev = levels_.back();
+  std::size_t nl = 1;
+  times_ = SetupTimes{};
+  auto t = Clock::now();
+  auto lap = [&t](double& acc) {
+    const auto now = Clock::now();
+    acc += std::chrono::duration<double>(now - t).count();
+    t = now;
+  };
+  Work& w = *work_;
+  while (nl < static_cast<std::size_t>(settings_.max_levels)) {
+    Level& lev = levels_[nl - 1];
     const std::size_t n = lev.a->rows();
     if (n <= settings_.coarse_size) break;
-    std::vector<double> diag;
-    positive_diagonal(*lev.a, diag, levels_.size() - 1);
-    const StrongGraph g = strength_graph(*lev.a, diag, settings_.strength_threshold);
+    positive_diagonal(*lev.a, w.diag, nl - 1);
+    strength_graph(*lev.a, w.diag, settings_.strength_threshold, w.g);
+    lap(times_.strength);
     std::size_t n_agg = 0;
-    const std::vector<Index> agg = aggregate(g, diag, n_agg);
+    const std::vector<Index> agg = aggregate(w.g, w.diag, n_agg);
+    lap(times_.aggregation);
     if (n_agg == 0 || static_cast<double>(n_agg) > kStallRatio * static_cast<double>(n)) break;
-    lev.p = smoothed_prolongator(g, diag, agg, n_agg, settings_.prolongator_damping, settings_.eigen_iterations);
-    lev.inv_diag = std::move(diag);
-    lev.r = lev.p.transpose();
-    multiply(*lev.a, lev.p, ap_scratch_);
-    CsrMatrix ac = multiply(lev.r, ap_scratch_);
-    levels_.emplace_back();
-    levels_.back().a_owned = std::move(ac);
-    levels_.back().a = &levels_.back().a_owned;
+    smoothed_prolongator(w.g, w.diag, agg, n_agg, settings_.prolongator_damping, settings_.eigen_iterations, lev.p);
+    lev.inv_diag.assign(w.diag.begin(), w.diag.end());  // build_smoother inverts it
+    lev.p.transpose(lev.r);
+    lap(times_.prolongator);
+    if (nl == levels_.size()) levels_.emplace_back();
+    Level& next = levels_[nl];
+    multiply(*lev.a, lev.p, w.ap);
+    multiply(lev.r, w.ap, next.a_owned);
+    next.a = &next.a_owned;
+    ++nl;
+    lap(times_.galerkin);
   }
+  levels_.resize(nl);
+  // The coarsest level has no prolongator; drop what an earlier, deeper
+  // hierarchy left there.
+  levels_.back().p = CsrMatrix();
+  levels_.back().r = CsrMatrix();
   finish_levels();
+  lap(times_.smoother);
+}
+
+std::string AmgPreconditioner::setup_breakdown() const {
+  return fmt::format("strength {:.3f} s, aggregation {:.3f} s, prolongator {:.3f} s, Galerkin {:.3f} s, "
+                     "smoothers+coarse {:.3f} s",
+                     times_.strength, times_.aggregation, times_.prolongator, times_.galerkin, times_.smoother);
 }
 
 void AmgPreconditioner::update(const CsrMatrix& a) {
@@ -481,8 +524,8 @@ void AmgPreconditioner::update(const CsrMatrix& a) {
   }
   levels_[0].a = &a;
   for (std::size_t l = 0; l + 1 < levels_.size(); ++l) {
-    multiply(*levels_[l].a, levels_[l].p, ap_scratch_);
-    multiply(levels_[l].r, ap_scratch_, levels_[l + 1].a_owned);
+    multiply(*levels_[l].a, levels_[l].p, work_->ap);
+    multiply(levels_[l].r, work_->ap, levels_[l + 1].a_owned);
   }
   for (Level& lev : levels_) lev.inv_diag.clear();
   finish_levels();

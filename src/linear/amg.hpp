@@ -57,6 +57,8 @@ class AmgPreconditioner final : public PreconditionerOp {
   std::size_t level_rows(int l) const;
   // sum of nnz over levels / nnz of the finest matrix
   double operator_complexity() const;
+  // Wall time of the phases of the last setup(), for profiling.
+  std::string setup_breakdown() const;
 
  private:
   struct Level {
@@ -69,6 +71,7 @@ class AmgPreconditioner final : public PreconditionerOp {
     std::vector<double> x, b, res, d;
   };
   struct Coarse;
+  struct Work;
 
   void build_smoother(Level& lev) const;
   void build_coarse();
@@ -79,10 +82,14 @@ class AmgPreconditioner final : public PreconditionerOp {
   void chebyshev(Level& lev, std::span<const double> b, std::span<double> x, bool zero_guess, bool want_residual,
                  int degree);
 
+  struct SetupTimes {
+    double strength = 0, aggregation = 0, prolongator = 0, galerkin = 0, smoother = 0;
+  };
   AmgSettings settings_;
+  SetupTimes times_;
   std::vector<Level> levels_;
   std::unique_ptr<Coarse> coarse_;
-  CsrMatrix ap_scratch_;  // A P of the Galerkin products (within one setup)
+  std::unique_ptr<Work> work_;  // setup scratch (strength graph, aggregates, A P)
 };
 
 }  // namespace mpsoil::linear

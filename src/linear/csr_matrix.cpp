@@ -141,21 +141,25 @@ bool CsrMatrix::is_symmetric(double rel_tol) const {
 }
 
 CsrMatrix CsrMatrix::transpose() const {
-  Buffer<Offset> rp(cols_ + 1, 0);
-  for (Index c : col_) ++rp[c + 1];
-  for (std::size_t j = 0; j < cols_; ++j) rp[j + 1] += rp[j];
-  Buffer<Index> ci(col_.size());
-  Buffer<double> va(val_.size());
-  std::vector<Offset> next(rp.begin(), rp.end() - 1);
+  CsrMatrix t;
+  transpose(t);
+  return t;
+}
+
+void CsrMatrix::transpose(CsrMatrix& out) const {
+  if (&out == this) throw std::invalid_argument("CsrMatrix::transpose: output aliases the input");
+  out.begin_assembly(cols_, rows_);
+  for (Index c : col_) ++out.row_ptr_[c + 1];
+  out.finish_sizes();
+  std::vector<Offset> next(out.row_ptr_.begin(), out.row_ptr_.end() - 1);
   // Rows visited in ascending order, so every transposed row comes out sorted.
   for (std::size_t i = 0; i < rows_; ++i) {
     for (Offset k = row_ptr_[i]; k < row_ptr_[i + 1]; ++k) {
       const Offset p = next[col_[k]]++;
-      ci[p] = static_cast<Index>(i);
-      va[p] = val_[k];
+      out.col_[p] = static_cast<Index>(i);
+      out.val_[p] = val_[k];
     }
   }
-  return CsrMatrix(cols_, rows_, std::move(rp), std::move(ci), std::move(va));
 }
 
 std::size_t CsrMatrix::memory_bytes() const {

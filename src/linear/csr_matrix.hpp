@@ -126,8 +126,10 @@ class CsrMatrix {
   // checks; O(nnz log(row length)).
   bool is_symmetric(double rel_tol = 1e-12) const;
 
-  // Transpose (parallel-free counting sort; deterministic).
+  // Transpose (sequential counting sort; deterministic). The second form
+  // reuses out's memory.
   CsrMatrix transpose() const;
+  void transpose(CsrMatrix& out) const;
 
   // Bytes held by the three arrays.
   std::size_t memory_bytes() const;

@@ -72,6 +72,11 @@ struct AmgSettings {
   // exactly with a dense Cholesky factorisation.
   std::size_t coarse_size = 800;
   int max_levels = 25;
+  // Keep the setup's work arrays (strength graph, A P) and the hierarchy's
+  // storage for the next setup()/update(), so a repeated setup touches no
+  // fresh pages. Page faults cost more than the arithmetic here (a VM);
+  // the price is memory: ~0.9 GB at 1e6 unknowns in 3-D (R = 3.1 l0).
+  bool reuse_memory = true;
 };
 
 struct PreconditionerSettings {

@@ -453,3 +453,22 @@ TEST(LinearPcg, ReusedSetupPreconditionsAChangedMatrix) {
     EXPECT_LE(updated.iterations, kept.iterations + 1);
   }
 }
+
+TEST(LinearAmg, RepeatedSetupMatchesAFreshOne) {
+  // setup() refills the storage of the previous hierarchy (reuse_memory);
+  // after a setup on another, deeper problem the result must be bitwise
+  // that of a fresh object.
+  const ml::TestProblem small = ml::make_problem(ml::lattice_for(ml::ProblemKind::pressure, 3, 3000));
+  const ml::TestProblem big =
+      ml::make_problem(ml::lattice_for(ml::ProblemKind::viscosity, 2, 30000, ml::ViscosityField::random_half));
+  ml::AmgPreconditioner reused, fresh;
+  reused.setup(small.a);
+  reused.setup(big.a);
+  reused.setup(small.a);
+  fresh.setup(small.a);
+  EXPECT_EQ(reused.levels(), fresh.levels());
+  std::vector<double> z1(small.b.size()), z2(small.b.size());
+  reused.apply(small.b, z1);
+  fresh.apply(small.b, z2);
+  EXPECT_EQ(std::memcmp(z1.data(), z2.data(), z1.size() * sizeof(double)), 0);
+}
