@@ -2,15 +2,19 @@
 
 namespace mpsoil::app {
 
-// A small 2-D water column in an open tank: quick to set up, and it touches
-// every part of the pipeline (materials, fluid body, container wall, MPS
-// fields, output). The paper's UCT replaces it once that test exists.
+// A small 2-D dam break: a water column collapsing in an open tank. Quick,
+// and it touches every part of the pipeline (materials, fluid body,
+// container wall, neighbour search, pressure solve, output). The paper's
+// UCT replaces it once that test exists.
 const char* default_scenario_toml() {
-  return R"(# Built-in default case of mpsoil: a 2-D water column in an open tank.
+  return R"(# Built-in default case of mpsoil: a 2-D dam break in an open tank.
 [simulation]
 dimension = 2
-particle_spacing = "10 mm"
+particle_spacing = "20 mm"
 end_time = "1 s"
+
+[time_step]
+dt_max = "1 ms"
 
 [materials.water]
 preset = "water"

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -161,7 +162,7 @@ BodySpec load_body(const toml::table& t, const Scenario& sc, std::size_t index) 
   b.open_faces = parse_open_faces(v.list("open_faces"));
   b.wall_layers = static_cast<int>(v.integer("wall_layers"));
   if (!is_wall) {
-    for (const char* key : {"wall", "open_faces", "wall_layers", "dummy_layers"})
+    for (const char* key : {"wall", "open_faces", "wall_layers", "dummy_layers", "slip"})
       if (!v.is_default(key) && v.has(key))
         throw InputError(v.where(key), fmt::format("{}: '{}' applies to walls only, and this body's role is 'fluid'", ctx.label, key));
   }
@@ -176,10 +177,61 @@ BodySpec load_body(const toml::table& t, const Scenario& sc, std::size_t index) 
   const double r_max = std::max(sc.radius_number_density, sc.radius_laplacian) / sc.spacing;
   b.dummy_layers = v.has("dummy_layers") ? static_cast<int>(v.integer("dummy_layers"))
                                          : std::max(0, static_cast<int>(std::floor(r_max + 1e-9)) - b.wall_layers);
+  b.free_slip = v.string("slip") == "free_slip";
   b.velocity = v.has("velocity") ? to_vec3(v.vector("velocity")) : Vec3{0, 0, 0};
   if (b.role == BodyRole::FixedWall && norm(b.velocity) > 0.0)
     throw InputError(v.where("velocity"), fmt::format("{}: a fixed_wall cannot have a velocity; use role = \"moving_wall\"", ctx.label));
   return b;
+}
+
+// The domain: given, or the bodies' bounding box grown by its size on
+// every side (room for a splash, while a runaway particle is still caught).
+void resolve_domain(Scenario& sc, const ParamValues& dv) {
+  const int dim = sc.dimension;
+  Vec3 lo{0, 0, 0}, hi{0, 0, 0};
+  for (int a = 0; a < dim; ++a) {
+    lo[a] = std::numeric_limits<double>::infinity();
+    hi[a] = -std::numeric_limits<double>::infinity();
+  }
+  for (const auto& b : sc.bodies) {
+    const double thick = (b.role == BodyRole::Fluid) ? 0.0 : (b.wall_layers + b.dummy_layers) * sc.spacing;
+    for (int a = 0; a < dim; ++a) {
+      double blo, bhi;
+      if (b.shape == ShapeKind::Box) {
+        blo = b.min[a];
+        bhi = b.max[a];
+      } else if (b.shape == ShapeKind::Sphere || a != b.axis) {
+        blo = b.center[a] - b.radius;
+        bhi = b.center[a] + b.radius;
+      } else {
+        blo = b.center[a];
+        bhi = b.center[a] + b.height;
+      }
+      if (b.wall_form == WallForm::Container) {
+        blo -= thick;
+        bhi += thick;
+      }
+      lo[a] = std::min(lo[a], blo);
+      hi[a] = std::max(hi[a], bhi);
+    }
+  }
+  const bool has_min = dv.has("min"), has_max = dv.has("max");
+  for (int a = 0; a < dim; ++a) {
+    const double grow = 1.0 * (hi[a] - lo[a]);
+    sc.domain.min[a] = has_min ? dv.vector("min")[a] : lo[a] - grow;
+    sc.domain.max[a] = has_max ? dv.vector("max")[a] : hi[a] + grow;
+    if (!(sc.domain.min[a] < sc.domain.max[a]))
+      throw InputError(dv.where("max"), fmt::format("[domain]: max must exceed min on axis {}", "xyz"[a]));
+  }
+  for (const auto& axis : dv.list("periodic")) {
+    const int a = axis[0] - 'x';
+    if (a >= dim)
+      throw InputError(dv.where("periodic"), fmt::format("[domain]: axis '{}' does not exist in a {}-D scenario", axis, dim));
+    if (!has_min || !has_max)
+      throw InputError(dv.where("periodic"),
+                       "[domain]: a periodic axis needs min and max, which set the period (max - min)");
+    sc.domain.periodic[a] = true;
+  }
 }
 
 }  // namespace
@@ -239,6 +291,48 @@ Scenario load_scenario_text(std::string_view text, const std::string& source_nam
   const ParamValues outv = parse_section(scenario_schema::output());
   sc.frame_interval = outv.has("frame_interval") ? outv.real("frame_interval") : sc.end_time / 50.0;
 
+  const ParamValues tsv = parse_section(scenario_schema::time_step());
+  sc.time_step.courant = tsv.real("courant");
+  sc.time_step.dt_max = tsv.has("dt_max") ? tsv.real("dt_max") : sc.frame_interval;
+  sc.time_step.dt_min = tsv.real("dt_min");
+  sc.time_step.dt_initial = tsv.has("dt_initial") ? tsv.real("dt_initial") : 0.0;
+  if (!(sc.time_step.dt_min <= sc.time_step.dt_max))
+    throw InputError(tsv.where(tsv.is_default("dt_min") ? "dt_max" : "dt_min"),
+                     fmt::format("[time_step]: dt_min = {:g} s must not exceed dt_max = {:g} s", sc.time_step.dt_min,
+                                 sc.time_step.dt_max));
+  if (sc.time_step.dt_initial > 0 &&
+      (sc.time_step.dt_initial < sc.time_step.dt_min || sc.time_step.dt_initial > sc.time_step.dt_max))
+    throw InputError(tsv.where("dt_initial"), fmt::format("[time_step]: dt_initial = {:g} s lies outside [dt_min, dt_max] = "
+                                                          "[{:g}, {:g}] s", sc.time_step.dt_initial, sc.time_step.dt_min,
+                                                          sc.time_step.dt_max));
+
+  const ParamValues pv = parse_section(scenario_schema::pressure());
+  sc.pressure.source = pv.string("source") == "density" ? PressureSource::Density : PressureSource::Mixed;
+  sc.pressure.relaxation = pv.real("relaxation");
+  sc.pressure.mixed_weight = pv.real("mixed_weight");
+  sc.pressure.compressibility = pv.real("compressibility");
+  sc.pressure.surface_detection = pv.string("surface_detection") == "number_density" ? SurfaceDetection::NumberDensity
+                                                                                     : SurfaceDetection::NeighborCount;
+  sc.pressure.surface_threshold = pv.real("surface_threshold");
+  sc.pressure.neighbor_threshold = pv.real("neighbor_threshold");
+  sc.pressure.clamp_negative = pv.boolean("clamp_negative");
+  sc.pressure.tolerance = pv.real("tolerance");
+  sc.pressure.max_iterations = static_cast<int>(pv.integer("max_iterations"));
+  sc.pressure.continue_on_failure = pv.string("on_failure") == "continue";
+
+  const ParamValues vv = parse_section(scenario_schema::viscosity());
+  const std::string& vm = vv.string("method");
+  sc.viscosity.method = vm == "auto" ? ViscosityMethod::Auto : vm == "explicit" ? ViscosityMethod::Explicit : ViscosityMethod::Implicit;
+  sc.viscosity.tolerance = vv.real("tolerance");
+  sc.viscosity.max_iterations = static_cast<int>(vv.integer("max_iterations"));
+
+  const ParamValues cv = parse_section(scenario_schema::collision());
+  sc.collision.enabled = cv.boolean("enabled");
+  sc.collision.distance = cv.real("distance") * sc.spacing;
+  sc.collision.restitution = cv.real("restitution");
+
+  const ParamValues dv = parse_section(scenario_schema::domain());
+
   if (const toml::table* mats = sub_table(root, "materials", source_name)) {
     for (auto&& [k, v] : *mats) {
       const std::string name(k.str());
@@ -261,6 +355,7 @@ Scenario load_scenario_text(std::string_view text, const std::string& source_nam
       throw InputError(b.where, fmt::format("body name '{}' is used twice; names must be unique", b.name));
     sc.bodies.push_back(std::move(b));
   }
+  resolve_domain(sc, dv);
   return sc;
 }
 

@@ -3,6 +3,7 @@
 // resolved. Everything downstream (geometry, solver, output) reads this and
 // never the TOML file.
 #include <filesystem>
+#include <array>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -48,10 +49,54 @@ struct BodySpec {
   // Walls: solid body, or a container around the box (walls outside it).
   WallForm wall_form = WallForm::Solid;
   unsigned open_faces = 0;  // container faces left open: bit 2*axis (-), 2*axis+1 (+)
-  int wall_layers = 1;
+  int wall_layers = 2;
   int dummy_layers = 2;
+  bool free_slip = false;  // walls: no tangential stress on the fluid
   Vec3 velocity{};  // initial velocity (fluid) or prescribed velocity (moving wall)
   SourceLocation where;
+};
+
+struct TimeStepSettings {
+  double courant = 0.2;
+  double dt_max = 0.0;      // [s]
+  double dt_min = 1e-10;    // [s]
+  double dt_initial = 0.0;  // [s]; 0: the adaptive limit
+};
+
+enum class PressureSource { Density, Mixed };
+enum class SurfaceDetection { NumberDensity, NeighborCount };
+
+struct PressureSettings {
+  PressureSource source = PressureSource::Density;
+  double relaxation = 0.2;
+  double mixed_weight = 0.05;
+  double compressibility = 0.45e-9;  // [1/Pa]
+  SurfaceDetection surface_detection = SurfaceDetection::NumberDensity;
+  double surface_threshold = 0.97;
+  double neighbor_threshold = 0.85;
+  bool clamp_negative = true;
+  double tolerance = 1e-8;
+  int max_iterations = 2000;
+  bool continue_on_failure = false;
+};
+
+enum class ViscosityMethod { Auto, Explicit, Implicit };
+
+struct ViscositySettings {
+  ViscosityMethod method = ViscosityMethod::Auto;
+  double tolerance = 1e-8;
+  int max_iterations = 2000;
+};
+
+struct CollisionSettings {
+  bool enabled = true;
+  double distance = 0.0;  // absolute [m]
+  double restitution = 0.2;
+};
+
+struct DomainSettings {
+  Vec3 min{}, max{};
+  std::array<bool, 3> periodic{false, false, false};
 };
 
 struct Scenario {
@@ -67,6 +112,11 @@ struct Scenario {
   double radius_number_density = 0.0; // absolute [m] (number density and gradient)
   double radius_laplacian = 0.0;      // absolute [m]
   double frame_interval = 0.0;        // [s]
+  TimeStepSettings time_step;
+  PressureSettings pressure;
+  ViscositySettings viscosity;
+  CollisionSettings collision;
+  DomainSettings domain;
   std::vector<MaterialSpec> materials;
   std::vector<BodySpec> bodies;
 

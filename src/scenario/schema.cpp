@@ -10,6 +10,7 @@ namespace mpsoil::scenario_schema {
 
 using namespace params;
 namespace u = units;
+using units::Dimension;
 
 const Schema& simulation() {
   static const Schema s{
@@ -59,6 +60,111 @@ const Schema& output() {
             p.default_note = "end_time / 50";
             return p;
           }(),
+      }};
+  return s;
+}
+
+const Schema& domain() {
+  static const Schema s{
+      .name = "domain",
+      .doc = "The region particles may occupy. A fluid particle that leaves it stops the run, except across "
+             "a periodic axis, where it re-enters on the other side.",
+      .params = {
+          [] {
+            auto p = vector("min", u::kLength, std::nullopt, "lower corner");
+            p.default_note = "bounding box of all bodies, grown by its own size on every side";
+            return p;
+          }(),
+          [] {
+            auto p = vector("max", u::kLength, std::nullopt, "upper corner");
+            p.default_note = "see min";
+            return p;
+          }(),
+          choice_list("periodic", {}, {"x", "y", "z"},
+                      "axes along which the domain wraps (min and max must then be given)"),
+      }};
+  return s;
+}
+
+const Schema& time_step() {
+  static const Schema s{
+      .name = "time_step",
+      .doc = "Adaptive step size: the smallest of the Courant limit C l0 / |u|max, the acceleration limit "
+             "C sqrt(l0 / |a|max) (|a| measured over the last step, |g| at the start), the explicit-viscosity "
+             "limit when viscosity is explicit, and dt_max.",
+      .params = {
+          real("courant", u::kDimensionless, 0.2, Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
+               "Courant number C"),
+          [] {
+            auto p = real("dt_max", u::kTime, std::nullopt, greater_than(0.0), "largest step");
+            p.default_note = "output.frame_interval";
+            return p;
+          }(),
+          real("dt_min", u::kTime, 1e-10, greater_than(0.0),
+               "smallest step; a step driven below it stops the run with a numerical fault"),
+          [] {
+            auto p = real("dt_initial", u::kTime, std::nullopt, greater_than(0.0), "first step");
+            p.default_note = "the adaptive limit";
+            return p;
+          }(),
+      }};
+  return s;
+}
+
+const Schema& pressure() {
+  static const Schema s{
+      .name = "pressure",
+      .doc = "Pressure Poisson equation (semi-implicit MPS, SPEC §3).",
+      .params = {
+          choice("source", "density", {"density", "mixed"},
+                 "density: (rho/dt^2)(n* - n0)/n0 (Koshizuka & Oka 1996); mixed: velocity divergence plus a "
+                 "weighted density term (Tanaka & Masunaga 2010)"),
+          real("relaxation", u::kDimensionless, 0.2, Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
+               "density source only: relaxation coefficient that scales the source (0.2 in the reference MPS "
+               "code of Koshizuka's group; 1 is the unrelaxed source of Koshizuka & Oka 1996)"),
+          real("mixed_weight", u::kDimensionless, 0.05, between(0.0, 1.0),
+               "mixed source only: weight gamma of the density term"),
+          real("compressibility", Dimension{1, -1, 2}, 0.45e-9, at_least(0.0),
+               "artificial compressibility alpha [1/Pa] added to the diagonal as alpha rho/dt^2 (Ikeda et al. 2001)"),
+          choice("surface_detection", "number_density", {"number_density", "neighbor_count"},
+                 "number_density: surface if n < beta n0; neighbor_count: surface if n < beta n0 or the "
+                 "neighbour count is below neighbor_threshold times the lattice count"),
+          real("surface_threshold", u::kDimensionless, 0.97, between(0.5, 1.0), "beta of the number-density test"),
+          real("neighbor_threshold", u::kDimensionless, 0.85, between(0.5, 1.0), "of the neighbour-count test"),
+          boolean("clamp_negative", true, "set negative pressures to zero after the solve"),
+          real("tolerance", u::kDimensionless, 1e-8, Range{.min = 0.0, .max = 0.1, .min_inclusive = false},
+               "relative residual of the pressure solve"),
+          integer("max_iterations", 2000, between(1, 1000000), "iteration limit of the pressure solve"),
+          choice("on_failure", "stop", {"stop", "continue"},
+                 "what a solve that does not converge does: stop the run (final frame written) or continue"),
+      }};
+  return s;
+}
+
+const Schema& viscosity() {
+  static const Schema s{
+      .name = "viscosity",
+      .doc = "Viscous term of the predictor.",
+      .params = {
+          choice("method", "auto", {"auto", "explicit", "implicit"},
+                 "auto: implicit (backward Euler) whenever the explicit limit rho l0^2/(2 d eta) would force a "
+                 "smaller step than the other limits, else explicit"),
+          real("tolerance", u::kDimensionless, 1e-8, Range{.min = 0.0, .max = 0.1, .min_inclusive = false},
+               "relative residual of the implicit viscosity solve"),
+          integer("max_iterations", 2000, between(1, 1000000), "iteration limit of the viscosity solve"),
+      }};
+  return s;
+}
+
+const Schema& collision() {
+  static const Schema s{
+      .name = "collision",
+      .doc = "Collision term against particle clumping (Lee et al. 2011): pairs closer than distance x l0 "
+             "that approach each other exchange momentum.",
+      .params = {
+          boolean("enabled", true, "apply the collision term"),
+          real("distance", u::kDimensionless, 0.5, between(0.1, 1.0), "collision distance, in units of l0"),
+          real("restitution", u::kDimensionless, 0.2, between(0.0, 1.0), "coefficient of restitution"),
       }};
   return s;
 }
@@ -127,7 +233,8 @@ const std::vector<std::string>& shape_names() {
 }
 
 const std::vector<std::string>& top_level_sections() {
-  static const std::vector<std::string> v = {"simulation", "mps", "output", "materials", "bodies"};
+  static const std::vector<std::string> v = {"simulation", "mps",       "time_step", "pressure", "viscosity",
+                                             "collision",  "domain",    "output",    "materials", "bodies"};
   return v;
 }
 
@@ -147,13 +254,15 @@ const Schema& body_common() {
                  "a box (the box is the tank's inside)"),
           choice_list("open_faces", {}, {"-x", "+x", "-y", "+y", "-z", "+z"},
                       "container walls only: faces of the box left open (e.g. [\"+z\"] for an open top)"),
-          integer("wall_layers", 1, between(1, 5), "walls only: layers that take part in the pressure solve"),
+          integer("wall_layers", 2, between(1, 5), "walls only: layers that take part in the pressure solve"),
           [] {
             auto p = integer("dummy_layers", std::nullopt, between(0, 8),
                              "walls only: further layers that only complete the number density");
             p.default_note = "enough for the largest radius: floor(radius) - wall_layers";
             return p;
           }(),
+          choice("slip", "no_slip", {"no_slip", "free_slip"},
+                 "walls only: no_slip (the fluid sticks to the wall) or free_slip (no tangential stress)"),
           [] {
             auto p = vector("velocity", u::kVelocity, std::nullopt,
                             "fluid: initial velocity; moving_wall: prescribed constant velocity");

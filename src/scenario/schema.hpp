@@ -14,6 +14,11 @@ namespace mpsoil::scenario_schema {
 const params::Schema& simulation();
 const params::Schema& mps();
 const params::Schema& output();
+const params::Schema& domain();
+const params::Schema& time_step();
+const params::Schema& pressure();
+const params::Schema& viscosity();
+const params::Schema& collision();
 // Keys common to every material; the chosen model adds its own.
 const params::Schema& material_common();
 // The full schema of a material with the given (registered) model: the

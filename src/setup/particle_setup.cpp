@@ -3,6 +3,8 @@
 #include "geometry/body_builder.hpp"
 #include "geometry/lattice.hpp"
 
+#include <algorithm>
+
 namespace mpsoil {
 
 std::unique_ptr<Shape> make_shape(const BodySpec& b, int dim) {
@@ -13,6 +15,34 @@ std::unique_ptr<Shape> make_shape(const BodySpec& b, int dim) {
   }
   return nullptr;
 }
+
+namespace {
+// A wall box that spans a periodic axis has no faces across it: its layers
+// are numbered as if the box went on through the period, then the particles
+// outside the box along that axis are dropped (the period wraps them in).
+WallCounts add_periodic_box_wall(ParticleSet& ps, const Scenario& sc, const BodySpec& b, const Lattice& lattice,
+                                 std::uint16_t mat, std::uint16_t body) {
+  Vec3 lo = b.min, hi = b.max;
+  const double pad = (b.wall_layers + b.dummy_layers + 1) * sc.spacing;
+  for (int a = 0; a < sc.dimension; ++a)
+    if (sc.domain.periodic[a]) {
+      lo[a] -= pad;
+      hi[a] += pad;
+    }
+  const std::size_t first = ps.size();
+  add_solid_wall(ps, Box(lo, hi, sc.dimension), lattice, b.wall_layers, b.dummy_layers, mat, body);
+  std::vector<unsigned char> drop(ps.size(), 0);
+  WallCounts c;
+  for (std::size_t i = first; i < ps.size(); ++i) {
+    const double p[3] = {ps.x[i], ps.y[i], ps.z[i]};
+    for (int a = 0; a < sc.dimension; ++a)
+      if (sc.domain.periodic[a] && (p[a] < b.min[a] || p[a] >= b.max[a])) drop[i] = 1;
+    if (!drop[i]) (ps.role[i] == ParticleRole::Wall ? c.wall : c.dummy)++;
+  }
+  ps.erase_flagged(drop);
+  return c;
+}
+}  // namespace
 
 ParticleSetup build_particles(const Scenario& sc) {
   ParticleSetup setup{ParticleSet(sc.dimension), {}, 0};
@@ -32,7 +62,11 @@ ParticleSetup build_particles(const Scenario& sc) {
       c = add_container_wall(setup.particles, interior, b.open_faces, lattice, b.wall_layers, b.dummy_layers, mat, body);
     } else {
       auto shape = make_shape(b, sc.dimension);
-      c = add_solid_wall(setup.particles, *shape, lattice, b.wall_layers, b.dummy_layers, mat, body);
+      if (b.shape == ShapeKind::Box && std::any_of(sc.domain.periodic.begin(), sc.domain.periodic.end(), [](bool p) { return p; })) {
+        c = add_periodic_box_wall(setup.particles, sc, b, lattice, mat, body);
+      } else {
+        c = add_solid_wall(setup.particles, *shape, lattice, b.wall_layers, b.dummy_layers, mat, body);
+      }
       solids.push_back(std::move(shape));
     }
     setup.bodies[bi].wall = c.wall;

@@ -30,16 +30,16 @@ expect 2 "--set simulation.particle_spacing=-1.*out of range" -- "$bin" check "$
 expect 0 "total" -- "$bin" check "$src/examples/tank_2d.toml"
 expect 0 "n0 = 14.4186" -- "$bin" check "$src/examples/uct_specimen_3d.toml"
 
-expect 0 "" -- "$bin" run "$src/examples/tank_2d.toml" --out "$tmp/run" --quiet
+expect 0 "" -- "$bin" run "$src/examples/tank_2d.toml" --set simulation.end_time=0.02 --out "$tmp/run" --quiet
 [[ -f $tmp/run/run.json && -f $tmp/run/particles.pvd && -f $tmp/run/log.csv ]] || fail "run output missing"
 cp "$tmp/run/run.json" "$tmp/before.json"
-expect 2 "already holds results.*--force" -- "$bin" run "$src/examples/tank_2d.toml" --out "$tmp/run" --quiet
+expect 2 "already holds results.*--force" -- "$bin" run "$src/examples/tank_2d.toml" --set simulation.end_time=0.02 --out "$tmp/run" --quiet
 cmp -s "$tmp/run/run.json" "$tmp/before.json" || fail "a refused run changed existing results"
 touch "$tmp/run/notes.txt"
-expect 0 "" -- "$bin" run "$src/examples/tank_2d.toml" --out "$tmp/run" --quiet --force
+expect 0 "" -- "$bin" run "$src/examples/tank_2d.toml" --set simulation.end_time=0.02 --out "$tmp/run" --quiet --force
 [[ -f $tmp/run/notes.txt ]] || fail "--force removed a file that mpsoil did not write"
 
 # An output folder that cannot be created is a runtime failure (exit 1).
 touch "$tmp/plainfile"
-expect 1 "cannot create the output folder" -- "$bin" run "$src/examples/tank_2d.toml" --out "$tmp/plainfile/sub" --quiet
+expect 1 "cannot create the output folder" -- "$bin" run "$src/examples/tank_2d.toml" --set simulation.end_time=0.02 --out "$tmp/plainfile/sub" --quiet
 echo "exit codes as documented"

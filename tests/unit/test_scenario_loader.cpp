@@ -76,8 +76,8 @@ TEST(ScenarioLoader, ResolvesUnitsDefaultsAndPresets) {
   EXPECT_DOUBLE_EQ(sc.bodies[0].max[1], 0.4);
   EXPECT_EQ(sc.bodies[1].wall_form, WallForm::Container);
   EXPECT_EQ(sc.bodies[1].open_faces, 1u << 3);  // +y
-  EXPECT_EQ(sc.bodies[1].wall_layers, 1);
-  EXPECT_EQ(sc.bodies[1].dummy_layers, 3);  // floor(4.0) - 1
+  EXPECT_EQ(sc.bodies[1].wall_layers, 2);
+  EXPECT_EQ(sc.bodies[1].dummy_layers, 2);  // floor(4.0) - 2
   const auto j = sc.resolved_json();
   EXPECT_DOUBLE_EQ(j["simulation"]["particle_spacing"].get<double>(), 0.01);
   EXPECT_EQ(j["bodies"][1]["name"], "tank");
@@ -91,7 +91,7 @@ TEST(ScenarioLoader, ThreeDimensionalDefaults) {
   const Scenario sc = load_scenario_text(text, "case.toml");
   EXPECT_DOUBLE_EQ(sc.gravity[2], -9.81);
   EXPECT_DOUBLE_EQ(sc.radius_laplacian, 0.031);
-  EXPECT_EQ(sc.bodies[1].dummy_layers, 2);
+  EXPECT_EQ(sc.bodies[1].dummy_layers, 1);  // floor(3.1) - 2
 }
 
 TEST(ScenarioLoader, UnknownKeyNamesFileLineAndClosestKey) {

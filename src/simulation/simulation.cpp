@@ -1,0 +1,321 @@
+#include "simulation/simulation.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "mps/operators.hpp"
+
+namespace mpsoil {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+LinearSolveSettings solve_settings(double tol, int maxit) {
+  LinearSolveSettings s;
+  s.tolerance = tol;
+  s.max_iterations = maxit;
+  return s;
+}
+}  // namespace
+
+Simulation::Simulation(const Scenario& scenario, SimulationOptions options)
+    : sc_(scenario), opt_(std::move(options)), setup_(build_particles(scenario)), state_(scenario.dimension) {
+  state_.particles = setup_.particles;
+  consts_ = make_mps_constants(sc_);
+  domain_.lo = sc_.domain.min;
+  domain_.hi = sc_.domain.max;
+  domain_.periodic = sc_.domain.periodic;
+  state_.body_displacement.assign(sc_.bodies.size(), Vec3{0, 0, 0});
+  // Wall particles carry their body's velocity from the start.
+  ParticleSet& ps = state_.particles;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.role[i] == ParticleRole::Fluid) continue;
+    const Vec3& v = sc_.bodies[ps.body[i]].velocity;
+    ps.vx[i] = v[0];
+    ps.vy[i] = v[1];
+    ps.vz[i] = v[2];
+  }
+  wrap_periodic();
+  rebuild_neighbors(true);
+  number_density(ps, nl_, consts_.r_nd, ps.number_density);
+  last_max_accel_ = norm(sc_.gravity);
+  state_.next_frame_time = 0.0;
+}
+
+void Simulation::rebuild_neighbors(bool sort) {
+  grid_.build(state_.particles, consts_.r_max, &domain_, sort);
+  nl_.build(state_.particles, grid_, consts_.r_max);
+  update_properties(sc_, state_.particles, {}, props_);
+}
+
+void Simulation::wrap_periodic() {
+  ParticleSet& ps = state_.particles;
+  std::vector<double>* coord[3] = {&ps.x, &ps.y, &ps.z};
+  for (int a = 0; a < sc_.dimension; ++a) {
+    if (!domain_.periodic[a]) continue;
+    const double lo = domain_.lo[a], period = domain_.period(a);
+    for (double& x : *coord[a]) x = wrap_coordinate(x, lo, period);
+  }
+}
+
+bool Simulation::use_implicit_viscosity(double dt_other) const {
+  switch (sc_.viscosity.method) {
+    case ViscosityMethod::Explicit: return false;
+    case ViscosityMethod::Implicit: return true;
+    case ViscosityMethod::Auto:
+      return explicit_viscosity_limit(consts_, props_.min_density, props_.max_viscosity) < dt_other;
+  }
+  return true;
+}
+
+double Simulation::choose_dt() const {
+  const auto& ts = sc_.time_step;
+  if (state_.step == 0 && ts.dt_initial > 0) return ts.dt_initial;
+  const ParticleSet& ps = state_.particles;
+  double u_max = 0.0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const double u2 = ps.vx[i] * ps.vx[i] + ps.vy[i] * ps.vy[i] + ps.vz[i] * ps.vz[i];
+    u_max = std::max(u_max, u2);
+  }
+  u_max = std::sqrt(u_max);
+  double dt = ts.dt_max;
+  if (u_max > 0) dt = std::min(dt, ts.courant * consts_.spacing / u_max);
+  if (last_max_accel_ > 0) dt = std::min(dt, ts.courant * std::sqrt(consts_.spacing / last_max_accel_));
+  if (!use_implicit_viscosity(dt))
+    dt = std::min(dt, explicit_viscosity_limit(consts_, props_.min_density, props_.max_viscosity));
+  // Land exactly on frame times and on the end time.
+  const double to_frame = state_.next_frame_time - state_.time;
+  if (to_frame > 0 && dt > to_frame) dt = to_frame;
+  const double to_end = sc_.end_time - state_.time;
+  if (dt > to_end) dt = to_end;
+  return dt;
+}
+
+void Simulation::move_walls(double dt) {
+  ParticleSet& ps = state_.particles;
+  const bool three_d = sc_.dimension == 3;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.role[i] == ParticleRole::Fluid) continue;
+    const BodySpec& b = sc_.bodies[ps.body[i]];
+    if (b.role != BodyRole::MovingWall) continue;
+    ps.x[i] += dt * b.velocity[0];
+    ps.y[i] += dt * b.velocity[1];
+    if (three_d) ps.z[i] += dt * b.velocity[2];
+  }
+  for (std::size_t b = 0; b < sc_.bodies.size(); ++b)
+    if (sc_.bodies[b].role == BodyRole::MovingWall)
+      state_.body_displacement[b] = state_.body_displacement[b] + dt * sc_.bodies[b].velocity;
+}
+
+void Simulation::check_state() const {
+  const ParticleSet& ps = state_.particles;
+  std::vector<std::uint32_t> bad_value, outside;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.role[i] != ParticleRole::Fluid) continue;
+    const double s = ps.x[i] + ps.y[i] + ps.z[i] + ps.vx[i] + ps.vy[i] + ps.vz[i] + ps.pressure[i];
+    if (!std::isfinite(s)) {
+      bad_value.push_back(ps.id[i]);
+      continue;
+    }
+    const double p[3] = {ps.x[i], ps.y[i], ps.z[i]};
+    for (int a = 0; a < sc_.dimension; ++a)
+      if (!domain_.periodic[a] && (p[a] < domain_.lo[a] || p[a] > domain_.hi[a])) {
+        outside.push_back(ps.id[i]);
+        break;
+      }
+  }
+  auto ids = [](std::vector<std::uint32_t> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t shown = std::min<std::size_t>(v.size(), 10);
+    return fmt::format("{}{}", fmt::join(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(shown), ", "),
+                       v.size() > shown ? fmt::format(" and {} more", v.size() - shown) : "");
+  };
+  if (!bad_value.empty())
+    throw NumericalFault(fmt::format("step {}, t = {:.6g} s: non-finite position, velocity or pressure on {} particle(s), ids {}",
+                                     state_.step, state_.time, bad_value.size(), ids(bad_value)));
+  if (!outside.empty())
+    throw NumericalFault(fmt::format("step {}, t = {:.6g} s: {} particle(s) left the domain, ids {}", state_.step,
+                                     state_.time, outside.size(), ids(outside)));
+}
+
+const StepReport& Simulation::step() {
+  ParticleSet& ps = state_.particles;
+  const auto t_start = Clock::now();
+  report_ = StepReport{};
+  const double dt = choose_dt();
+  if (dt < sc_.time_step.dt_min && sc_.end_time - state_.time > sc_.time_step.dt_min)
+    throw NumericalFault(fmt::format("step {}, t = {:.6g} s: the step size {:.3g} s fell below dt_min = {:.3g} s",
+                                     state_.step, state_.time, dt, sc_.time_step.dt_min));
+  report_.dt = dt;
+  u0x_ = ps.vx;
+  u0y_ = ps.vy;
+  u0z_ = ps.vz;
+
+  // 1. Predictor: gravity and viscosity on the positions x^n.
+  auto t0 = Clock::now();
+  report_.implicit_viscosity = use_implicit_viscosity(dt * 1.000001);
+  report_.viscosity = viscosity_.apply(ps, nl_, props_, consts_, sc_.gravity, dt, report_.implicit_viscosity,
+                                       solve_settings(sc_.viscosity.tolerance, sc_.viscosity.max_iterations));
+  report_.t_viscosity = seconds_since(t0);
+  if (!report_.viscosity.converged && !sc_.pressure.continue_on_failure)
+    throw NumericalFault(fmt::format("step {}, t = {:.6g} s: the implicit viscosity solve did not converge "
+                                     "(relative residual {:.3g} after {} iterations)",
+                                     state_.step, state_.time, report_.viscosity.relative_residual,
+                                     report_.viscosity.iterations));
+
+  // 2. Move to x* = x^n + dt u*; walls follow their prescribed motion.
+  const bool three_d = sc_.dimension == 3;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.role[i] != ParticleRole::Fluid) continue;
+    ps.x[i] += dt * ps.vx[i];
+    ps.y[i] += dt * ps.vy[i];
+    if (three_d) ps.z[i] += dt * ps.vz[i];
+  }
+  move_walls(dt);
+  wrap_periodic();
+
+  // 3. Pressure on x*: the neighbour list is rebuilt without sorting, so
+  // particle indices (and the saved u^n) stay valid within the step.
+  t0 = Clock::now();
+  rebuild_neighbors(false);
+  number_density(ps, nl_, consts_.r_nd, ps.number_density);
+  report_.t_neighbors += seconds_since(t0);
+  report_.pressure = pressure_.solve(ps, nl_, props_, consts_, sc_.pressure, dt,
+                                     solve_settings(sc_.pressure.tolerance, sc_.pressure.max_iterations));
+  report_.t_pressure_assembly = pressure_.assembly_seconds();
+  report_.t_pressure_solve = pressure_.solve_seconds();
+  report_.surface_particles = pressure_.surface_count();
+  if (!report_.pressure.converged && !sc_.pressure.continue_on_failure)
+    throw NumericalFault(fmt::format("step {}, t = {:.6g} s: the pressure solve did not converge "
+                                     "(relative residual {:.3g} after {} iterations, tolerance {:.3g})",
+                                     state_.step, state_.time, report_.pressure.relative_residual,
+                                     report_.pressure.iterations, sc_.pressure.tolerance));
+
+  // 4. Correction, then the collision term.
+  t0 = Clock::now();
+  pressure_.correct(ps, nl_, props_, consts_, dt);
+  if (sc_.collision.enabled) report_.collisions = collision_.apply(ps, nl_, props_, consts_, sc_.collision, dt);
+  wrap_periodic();
+
+  double a_max = 0.0, u_max = 0.0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.role[i] != ParticleRole::Fluid) continue;
+    const double dx = ps.vx[i] - u0x_[i], dy = ps.vy[i] - u0y_[i], dz = ps.vz[i] - u0z_[i];
+    a_max = std::max(a_max, dx * dx + dy * dy + dz * dz);
+    u_max = std::max(u_max, ps.vx[i] * ps.vx[i] + ps.vy[i] * ps.vy[i] + ps.vz[i] * ps.vz[i]);
+  }
+  last_max_accel_ = std::sqrt(a_max) / dt;
+  report_.max_speed = std::sqrt(u_max);
+  state_.time += dt;
+  state_.dt = dt;
+  ++state_.step;
+  check_state();
+  report_.t_other = seconds_since(t0);
+
+  // 5. Neighbours of x^{n+1}, sorted by cell, for the next step.
+  t0 = Clock::now();
+  rebuild_neighbors(true);
+  number_density(ps, nl_, consts_.r_nd, ps.number_density);
+  report_.t_neighbors += seconds_since(t0);
+  (void)t_start;
+  return report_;
+}
+
+std::vector<BodyForce> Simulation::body_forces() const {
+  return measure_body_forces(state_.particles, nl_, props_, consts_, sc_.bodies.size());
+}
+
+void Simulation::write_frame() {
+  if (!frames_) return;
+  const ParticleSet& ps = state_.particles;
+  std::vector<double> surface(ps.size(), 0.0);
+  const auto& s = pressure_.surface();
+  for (std::size_t i = 0; i < ps.size() && i < s.size(); ++i) surface[i] = s[i];
+  const PointField extra[] = {{"free_surface", 1, surface}};
+  frames_->write(ps, state_.time, extra);
+  state_.frames_written = frames_->frame_count();
+  while (state_.next_frame_time <= state_.time + 1e-12 * std::max(1.0, sc_.end_time))
+    state_.next_frame_time += sc_.frame_interval;
+}
+
+void Simulation::open_log() {
+  std::vector<CsvColumn> cols = {{"time", "s"},
+                                 {"step", "-"},
+                                 {"dt", "s"},
+                                 {"pressure_iterations", "-"},
+                                 {"pressure_residual", "-"},
+                                 {"viscosity_iterations", "-"},
+                                 {"viscosity_residual", "-"},
+                                 {"implicit_viscosity", "-"},
+                                 {"surface_particles", "-"},
+                                 {"collisions", "-"},
+                                 {"max_speed", "m/s"}};
+  const std::string force_unit = sc_.dimension == 2 ? "N/m" : "N";
+  for (const auto& b : sc_.bodies) {
+    if (b.role == BodyRole::Fluid) continue;
+    for (const char* part : {"pressure", "viscous"})
+      for (int a = 0; a < sc_.dimension; ++a)
+        cols.push_back({fmt::format("{}_force_{}_{}", b.name, "xyz"[a], part), force_unit});
+  }
+  for (const char* t : {"t_neighbors", "t_viscosity", "t_pressure_assembly", "t_pressure_solve", "t_other", "wall_time"})
+    cols.push_back({t, "s"});
+  log_.emplace(opt_.out_dir / "log.csv", std::move(cols));
+}
+
+void Simulation::log_row(double wall_seconds) {
+  if (!log_) return;
+  const StepReport& r = report_;
+  std::vector<double> row = {state_.time,
+                             double(state_.step),
+                             r.dt,
+                             double(r.pressure.iterations),
+                             r.pressure.relative_residual,
+                             double(r.viscosity.iterations),
+                             r.viscosity.relative_residual,
+                             r.implicit_viscosity ? 1.0 : 0.0,
+                             double(r.surface_particles),
+                             double(r.collisions),
+                             r.max_speed};
+  const auto forces = body_forces();
+  for (std::size_t b = 0; b < sc_.bodies.size(); ++b) {
+    if (sc_.bodies[b].role == BodyRole::Fluid) continue;
+    for (const Vec3* v : {&forces[b].pressure, &forces[b].viscous})
+      for (int a = 0; a < sc_.dimension; ++a) row.push_back((*v)[a]);
+  }
+  for (double t : {r.t_neighbors, r.t_viscosity, r.t_pressure_assembly, r.t_pressure_solve, r.t_other, wall_seconds})
+    row.push_back(t);
+  log_->row(row);
+}
+
+RunStatus Simulation::run() {
+  const auto start = Clock::now();
+  if (!opt_.out_dir.empty()) {
+    frames_.emplace(opt_.out_dir);
+    open_log();
+  }
+  Progress progress(sc_.end_time, opt_.quiet);
+  write_frame();
+  log_row(0.0);
+  const double eps = 1e-12 * std::max(1.0, sc_.end_time);
+  try {
+    while (state_.time < sc_.end_time - eps) {
+      step();
+      log_row(seconds_since(start));
+      if (state_.time >= state_.next_frame_time - eps || state_.time >= sc_.end_time - eps) write_frame();
+      progress.update(state_.time, state_.step, report_);
+    }
+  } catch (const NumericalFault&) {
+    write_frame();  // the state at the fault, for a look in ParaView
+    progress.finish(state_.time, state_.step, "failed");
+    throw;
+  }
+  progress.finish(state_.time, state_.step, "completed");
+  return RunStatus::Completed;
+}
+
+}  // namespace mpsoil

@@ -1,0 +1,93 @@
+#pragma once
+// The time loop of the incompressible MPS solver: owns the state, the
+// neighbour search and the physics steps, and writes frames and the CSV log.
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "measure/body_forces.hpp"
+#include "neighbors/cell_grid.hpp"
+#include "neighbors/neighbor_list.hpp"
+#include "output/csv_writer.hpp"
+#include "output/frame_writer.hpp"
+#include "scenario/scenario.hpp"
+#include "setup/particle_setup.hpp"
+#include "simulation/progress.hpp"
+#include "solver/collision.hpp"
+#include "solver/mps_constants.hpp"
+#include "solver/particle_properties.hpp"
+#include "solver/pressure_step.hpp"
+#include "solver/viscosity_step.hpp"
+#include "state/simulation_state.hpp"
+
+namespace mpsoil {
+
+enum class RunStatus { Completed, Failed };
+
+// A fault that stops a run: a linear solve that failed, NaN, a particle
+// outside the domain, a step below dt_min. The message names the step, the
+// time, the cause and the particle ids involved.
+class NumericalFault : public RuntimeFailure {
+ public:
+  using RuntimeFailure::RuntimeFailure;
+};
+
+struct SimulationOptions {
+  std::filesystem::path out_dir;  // empty: no output (tests)
+  bool quiet = true;
+};
+
+class Simulation {
+ public:
+  Simulation(const Scenario& scenario, SimulationOptions options);
+
+  // Advances one step; throws NumericalFault.
+  const StepReport& step();
+  // Runs to the end time, writing frames and the log; returns Completed or
+  // throws NumericalFault after writing a final frame.
+  RunStatus run();
+
+  const SimulationState& state() const { return state_; }
+  SimulationState& state() { return state_; }
+  const ParticleSetup& setup() const { return setup_; }
+  const MpsConstants& constants() const { return consts_; }
+  const NeighborList& neighbors() const { return nl_; }
+  const ParticleProperties& properties() const { return props_; }
+  const std::vector<std::uint8_t>& free_surface() const { return pressure_.surface(); }
+  // Forces on the bodies at the current state (index = body index).
+  std::vector<BodyForce> body_forces() const;
+  const StepReport& last_report() const { return report_; }
+
+ private:
+  void rebuild_neighbors(bool sort);
+  double choose_dt() const;
+  bool use_implicit_viscosity(double dt_other) const;
+  void move_walls(double dt);
+  void wrap_periodic();
+  void check_state() const;
+  void write_frame();
+  void open_log();
+  void log_row(double wall_seconds);
+
+  const Scenario& sc_;
+  SimulationOptions opt_;
+  ParticleSetup setup_;
+  SimulationState state_;
+  MpsConstants consts_;
+  Domain domain_;
+  CellGrid grid_;
+  NeighborList nl_;
+  ParticleProperties props_;
+  ViscosityStep viscosity_;
+  PressureStep pressure_;
+  CollisionStep collision_;
+  StepReport report_;
+  double last_max_accel_ = 0.0;
+  std::vector<double> u0x_, u0y_, u0z_;
+  std::optional<FrameWriter> frames_;
+  std::optional<CsvWriter> log_;
+};
+
+}  // namespace mpsoil

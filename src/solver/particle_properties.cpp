@@ -1,0 +1,45 @@
+#include "solver/particle_properties.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mpsoil {
+
+void update_properties(const Scenario& sc, const ParticleSet& ps, std::span<const double> shear_rate,
+                       ParticleProperties& props) {
+  const std::size_t n = ps.size();
+  props.density.resize(n);
+  props.viscosity.resize(n);
+  props.no_slip.resize(n);
+  // A wall's pressure row must use the density of the fluid it holds, not
+  // its own (steel would make the wall pressure 8x too large): walls take
+  // the largest fluid density of the scenario.
+  double wall_density = 0.0;
+  for (const auto& b : sc.bodies)
+    if (b.role == BodyRole::Fluid) wall_density = std::max(wall_density, sc.materials[b.material].density);
+  if (wall_density == 0.0) wall_density = sc.materials.empty() ? 1000.0 : sc.materials[0].density;
+
+  double eta_max = 0.0, rho_min = std::numeric_limits<double>::infinity();
+  const auto sn = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) reduction(max : eta_max) reduction(min : rho_min) if (sn > 8192)
+  for (std::ptrdiff_t k = 0; k < sn; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    const MaterialSpec& m = sc.materials[ps.material[i]];
+    if (ps.role[i] == ParticleRole::Fluid) {
+      props.density[i] = m.density;
+      props.viscosity[i] = m.instance->viscosity(shear_rate.empty() ? 0.0 : shear_rate[i]);
+      props.no_slip[i] = 0;
+      eta_max = std::max(eta_max, props.viscosity[i]);
+      rho_min = std::min(rho_min, m.density);
+    } else {
+      props.density[i] = wall_density;
+      props.viscosity[i] = 0.0;
+      props.no_slip[i] = sc.bodies[ps.body[i]].free_slip ? 0 : 1;
+    }
+  }
+  props.max_viscosity = eta_max;
+  props.min_density = std::isfinite(rho_min) ? rho_min : wall_density;
+}
+
+}  // namespace mpsoil

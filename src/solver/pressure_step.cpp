@@ -1,0 +1,171 @@
+#include "solver/pressure_step.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "mps/pair_loop.hpp"
+
+namespace mpsoil {
+
+namespace {
+constexpr std::uint32_t kNoRow = 0xffffffffu;
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+std::size_t detect_free_surface(const ParticleSet& ps, const NeighborList& nl, const MpsConstants& c,
+                                const PressureSettings& settings, std::vector<std::uint8_t>& surface) {
+  const std::size_t n = ps.size();
+  surface.assign(n, 0);
+  const double n_limit = settings.surface_threshold * c.n0_nd;
+  const bool by_count = settings.surface_detection == SurfaceDetection::NeighborCount;
+  const double count_limit = settings.neighbor_threshold * c.neighbours_nd;
+  for_each_row(n, nl, [&](std::size_t i, auto periodic) {
+    if (!has_pressure(ps.role[i])) return;
+    bool s = ps.number_density[i] < n_limit;
+    if (!s && by_count) {
+      // The neighbour count sees a missing half-space that a compressed
+      // number density can hide (Tanaka & Masunaga 2010).
+      int count = 0;
+      for_each_pair<decltype(periodic)::value>(ps, nl, i, c.r_nd, [&](std::uint32_t, double, double, double, double, double) { ++count; });
+      s = count < count_limit;
+    }
+    surface[i] = s ? 1 : 0;
+  });
+  return static_cast<std::size_t>(std::count(surface.begin(), surface.end(), std::uint8_t{1}));
+}
+
+SolveStats PressureStep::solve(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props,
+                               const MpsConstants& c, const PressureSettings& settings, double dt,
+                               const LinearSolveSettings& solve_settings) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t n = ps.size();
+  surface_count_ = detect_free_surface(ps, nl, c, settings, surface_);
+
+  row_of_.assign(n, kNoRow);
+  particle_of_.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (has_pressure(ps.role[i]) && !surface_[i]) {
+      row_of_[i] = static_cast<std::uint32_t>(particle_of_.size());
+      particle_of_.push_back(static_cast<std::uint32_t>(i));
+    }
+  const std::size_t rows = particle_of_.size();
+  for (std::size_t i = 0; i < n; ++i)
+    if (row_of_[i] == kNoRow) ps.pressure[i] = 0.0;
+  if (rows == 0) {
+    t_assembly_ = seconds_since(t0);
+    t_solve_ = 0;
+    return {};
+  }
+
+  const bool mixed = settings.source == PressureSource::Mixed;
+  if (mixed) {
+    // Velocity divergence of u* (paper Eq. 7), over every neighbour: wall
+    // and dummy particles carry the wall velocity.
+    divergence_.assign(n, 0.0);
+    for_each_row(n, nl, [&](std::size_t i, auto periodic) {
+      if (row_of_[i] == kNoRow) return;
+      double s = 0.0;
+      for_each_pair<decltype(periodic)::value>(ps, nl, i, c.r_nd, [&](std::uint32_t j, double dx, double dy, double dz, double r2, double w) {
+        s += ((ps.vx[j] - ps.vx[i]) * dx + (ps.vy[j] - ps.vy[i]) * dy + (ps.vz[j] - ps.vz[i]) * dz) / r2 * w;
+      });
+      divergence_[i] = c.grad_coef * s;
+    });
+  }
+
+  // Row i of -<lap p> = b: A_ii = k sum_j w_ij (+ alpha rho/dt^2), A_ij = -k w_ij
+  // for unknown j; surface particles (p = 0) drop out of the columns, dummy
+  // particles carry no pressure and take no part. Symmetric, and positive
+  // definite as long as every connected group touches the surface or has
+  // compressibility.
+  matrix_.begin_assembly(rows, rows);
+  for_each_row(rows, nl, [&](std::size_t r, auto periodic) {
+    std::size_t count = 1;
+    for_each_pair<decltype(periodic)::value>(ps, nl, particle_of_[r], c.r_lap, [&](std::uint32_t j, double, double, double, double, double) {
+      if (row_of_[j] != kNoRow) ++count;
+    });
+    matrix_.set_row_size(r, count);
+  });
+  matrix_.finish_sizes();
+  rhs_.resize(rows);
+  sol_.resize(rows);
+  const double gamma = settings.mixed_weight;
+  for_each_row(rows, nl, [&](std::size_t r, auto periodic) {
+    const std::size_t i = particle_of_[r];
+    auto cols = matrix_.row_cols_mut(r);
+    auto vals = matrix_.row_vals_mut(r);
+    const double rho = props.density[i];
+    double diag = settings.compressibility * rho / (dt * dt);
+    std::size_t k = 1;
+    for_each_pair<decltype(periodic)::value>(ps, nl, i, c.r_lap, [&](std::uint32_t j, double, double, double, double, double w) {
+      if (!has_pressure(ps.role[j])) return;
+      const double a = c.lap_coef * w;
+      diag += a;
+      if (row_of_[j] != kNoRow) {
+        cols[k] = row_of_[j];
+        vals[k] = -a;
+        ++k;
+      }
+    });
+    cols[0] = static_cast<linear::Index>(r);
+    vals[0] = diag;
+    const double density_term = rho / (dt * dt) * (ps.number_density[i] - c.n0_nd) / c.n0_nd;
+    rhs_[r] = mixed ? -rho / dt * divergence_[i] + gamma * density_term : settings.relaxation * density_term;
+    sol_[r] = ps.pressure[i];  // warm start from the last step's pressure
+  });
+  matrix_.sort_rows();  // preconditioners need ascending columns
+  t_assembly_ = seconds_since(t0);
+
+  const auto t1 = std::chrono::steady_clock::now();
+  const SolveStats stats = solver_.solve(matrix_, rhs_, sol_, solve_settings, false);
+  t_solve_ = seconds_since(t1);
+  const bool clamp = settings.clamp_negative;
+  for (std::size_t r = 0; r < rows; ++r) {
+    const double p = sol_[r];
+    ps.pressure[particle_of_[r]] = (clamp && p < 0.0) ? 0.0 : p;
+  }
+  return stats;
+}
+
+void PressureStep::correct(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props,
+                           const MpsConstants& c, double dt) {
+  const std::size_t n = ps.size();
+  dux_.assign(n, 0.0);
+  duy_.assign(n, 0.0);
+  duz_.assign(n, 0.0);
+  for_each_row(n, nl, [&](std::size_t i, auto periodic) {
+    if (ps.role[i] != ParticleRole::Fluid) return;
+    constexpr bool P = decltype(periodic)::value;
+    double p_min = ps.pressure[i];
+    for_each_pair<P>(ps, nl, i, c.r_nd, [&](std::uint32_t j, double, double, double, double, double) {
+      if (has_pressure(ps.role[j])) p_min = std::min(p_min, ps.pressure[j]);
+    });
+    double gx = 0, gy = 0, gz = 0;
+    for_each_pair<P>(ps, nl, i, c.r_nd, [&](std::uint32_t j, double dx, double dy, double dz, double r2, double w) {
+      if (!has_pressure(ps.role[j])) return;
+      const double f = (ps.pressure[j] - p_min) / r2 * w;
+      gx += f * dx;
+      gy += f * dy;
+      gz += f * dz;
+    });
+    const double s = -dt * c.grad_coef / props.density[i];
+    dux_[i] = s * gx;
+    duy_[i] = s * gy;
+    duz_[i] = s * gz;
+  });
+  const bool three_d = c.dimension == 3;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ps.role[i] != ParticleRole::Fluid) continue;
+    ps.vx[i] += dux_[i];
+    ps.vy[i] += duy_[i];
+    ps.x[i] += dt * dux_[i];
+    ps.y[i] += dt * duy_[i];
+    if (three_d) {
+      ps.vz[i] += duz_[i];
+      ps.z[i] += dt * duz_[i];
+    }
+  }
+}
+
+}  // namespace mpsoil

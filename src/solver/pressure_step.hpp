@@ -1,0 +1,58 @@
+#pragma once
+// Pressure of the semi-implicit MPS step (SPEC §3): free-surface detection,
+// the pressure Poisson equation over fluid and wall particles, and the
+// pressure-gradient correction of the fluid velocities and positions.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "linear/csr_matrix.hpp"
+#include "neighbors/neighbor_list.hpp"
+#include "scenario/scenario.hpp"
+#include "solver/linear_solve.hpp"
+#include "solver/mps_constants.hpp"
+#include "solver/particle_properties.hpp"
+#include "solver/step_report.hpp"
+
+namespace mpsoil {
+
+// Marks fluid and wall particles of the free surface (held at p = 0).
+// Uses ps.number_density, which must be current.
+std::size_t detect_free_surface(const ParticleSet& ps, const NeighborList& nl, const MpsConstants& c,
+                                const PressureSettings& settings, std::vector<std::uint8_t>& surface);
+
+class PressureStep {
+ public:
+  // Solves for p^{n+1} on the positions x* held in `ps` (number density
+  // already computed) and stores it in ps.pressure. Returns the solve's
+  // statistics; the caller decides what a failed solve means.
+  SolveStats solve(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props, const MpsConstants& c,
+                   const PressureSettings& settings, double dt, const LinearSolveSettings& solve);
+
+  // u <- u - (dt/rho) grad p and x <- x + dt * du for fluid particles, with
+  // the gradient of paper Eq. 5 taken against p_hat_i = min over the
+  // neighbourhood (Koshizuka & Oka 1996), which keeps it repulsive.
+  void correct(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props, const MpsConstants& c,
+               double dt);
+
+  const std::vector<std::uint8_t>& surface() const { return surface_; }
+  std::size_t surface_count() const { return surface_count_; }
+  double assembly_seconds() const { return t_assembly_; }
+  double solve_seconds() const { return t_solve_; }
+
+ private:
+  linear::CsrMatrix matrix_;
+  SpdSolver solver_;
+  std::vector<std::uint8_t> surface_;
+  std::size_t surface_count_ = 0;
+  std::vector<std::uint32_t> row_of_, particle_of_;
+  std::vector<double> rhs_, sol_, divergence_;
+  std::vector<double> dux_, duy_, duz_;
+  double t_assembly_ = 0, t_solve_ = 0;
+};
+
+// Whether a particle carries pressure (fluid and wall; dummies only
+// complete the number density).
+inline bool has_pressure(ParticleRole r) { return r != ParticleRole::Dummy; }
+
+}  // namespace mpsoil
