@@ -7,8 +7,9 @@
 //   bench_linear --table [--sizes 1e4,1e5,1e6] [--kinds LIST] [--precs LIST]
 //                [--max-iterations N] [--contrast] [--reuse]
 //       prints the markdown tables of docs/PERFORMANCE.md "Linear solvers":
-//       one row per matrix x preconditioner with setup time, solve time and
-//       iterations to ||r||/||b|| <= 1e-8 from x = 0; --contrast adds
+//       one row per matrix x preconditioner with setup time (first, and a
+//       second setup on the same matrix), solve time and iterations to
+//       ||r||/||b|| <= 1e-8 from x = 0; --contrast adds
 //       iterations against the viscosity ratio, --reuse adds the cost of
 //       keeping a preconditioner over changed matrices.
 // Kinds: p2 (pressure 2-D), p3 (pressure 3-D), vu3 (viscosity uniform 3-D),
@@ -88,7 +89,7 @@ const ml::TestProblem& cached_problem(const ml::ProblemSpec& spec) {
 }
 
 struct Measurement {
-  double setup_s = 0, solve_s = 0;
+  double setup_s = 0, resetup_s = 0, solve_s = 0;
   ml::SolveResult result;
   std::string describe;
 };
@@ -104,6 +105,11 @@ Measurement measure(const ml::TestProblem& tp, ml::Preconditioner prec, int max_
   auto t0 = Clock::now();
   solver.setup(tp.a);
   m.setup_s = seconds_since(t0);
+  // A second setup on the same matrix: what a simulation pays when it
+  // rebuilds the preconditioner of a step (memory already there).
+  t0 = Clock::now();
+  solver.setup(tp.a);
+  m.resetup_s = seconds_since(t0);
   std::vector<double> x(tp.b.size(), 0.0);
   t0 = Clock::now();
   m.result = solver.solve(tp.a, tp.b, x);
@@ -141,8 +147,8 @@ int run_table(int argc, char** argv) {
   }
   std::printf("threads: %d\n\n", omp_get_max_threads());
   if (main_table) {
-    std::printf("| matrix | unknowns | nnz | spmv ms | preconditioner | setup s | solve s | iterations | ms/iteration | "
-                "rel. residual |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("| matrix | unknowns | nnz | spmv ms | preconditioner | setup s | again s | solve s | iterations | "
+                "ms/iteration | rel. residual |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const auto& sz : sizes) {
       for (const auto& kk : kind_keys) {
         const KindDef& k = kind_by_key(kk);
@@ -150,8 +156,9 @@ int run_table(int argc, char** argv) {
         const double sp = spmv_seconds(tp, tp.b.size() > 300000 ? 5 : 20);
         for (const auto& pn : prec_names) {
           const Measurement m = measure(tp, ml::parse_preconditioner(pn), max_it);
-          std::printf("| %s | %zu | %zu | %.2f | %s | %.3f | %.3f | %d%s | %.2f | %.1e |\n", tp.name.c_str(),
-                      tp.b.size(), tp.a.nnz(), sp * 1e3, pn.c_str(), m.setup_s, m.solve_s, m.result.iterations,
+          std::printf("| %s | %zu | %zu | %.2f | %s | %.3f | %.3f | %.3f | %d%s | %.2f | %.1e |\n", tp.name.c_str(),
+                      tp.b.size(), tp.a.nnz(), sp * 1e3, pn.c_str(), m.setup_s, m.resetup_s, m.solve_s,
+                      m.result.iterations,
                       m.result.converged ? "" : " (not converged)",
                       m.result.iterations ? 1e3 * m.solve_s / m.result.iterations : 0.0, m.result.relative_residual);
           std::fprintf(stderr, "  %s %s: %s\n", tp.name.c_str(), pn.c_str(), m.describe.c_str());
@@ -246,7 +253,7 @@ void register_benchmarks() {
         }
         st.SetBytesProcessed(static_cast<std::int64_t>(st.iterations()) *
                              static_cast<std::int64_t>(tp.a.nnz() * 12 + tp.b.size() * 16));
-      })->Unit(benchmark::kMillisecond);
+      })->UseRealTime()->Unit(benchmark::kMillisecond);
       for (const ml::Preconditioner p : ml::all_preconditioners()) {
         if (p == ml::Preconditioner::none) continue;
         benchmark::RegisterBenchmark(("Setup/" + ml::to_string(p) + "/" + pname).c_str(),
@@ -257,6 +264,7 @@ void register_benchmarks() {
                                        ml::PcgSolver solver(s);
                                        for (auto _ : st) solver.setup(tp.a);
                                      })
+            ->UseRealTime()
             ->Unit(benchmark::kMillisecond);
         benchmark::RegisterBenchmark(
             ("Solve/" + ml::to_string(p) + "/" + pname).c_str(),
