@@ -122,7 +122,9 @@ class SsorOp final : public PreconditionerOp {
     positive_diagonal(a, inv_diag_, "ssor");
     for (double& v : inv_diag_) v = omega_ / v;
     const std::size_t n = a.rows();
-    start_ = make_blocks(n, blocks_requested_);
+    // rebind() runs this every solve: rebuild the block bounds only when the
+    // size changed, so a solve allocates nothing.
+    if (start_.empty() || start_.back() != n) start_ = make_blocks(n, blocks_requested_);
     lo_.resize(n);
     dg_.resize(n);
     hi_.resize(n);

@@ -472,3 +472,26 @@ TEST(LinearAmg, RepeatedSetupMatchesAFreshOne) {
   fresh.apply(small.b, z2);
   EXPECT_EQ(std::memcmp(z1.data(), z2.data(), z1.size() * sizeof(double)), 0);
 }
+
+TEST(LinearPcg, EmptySystemAndRepeatedSolvesWithOneSolver) {
+  // n = 0 is a valid (empty) system.
+  const ml::CsrMatrix empty(0, 0);
+  std::vector<double> b0, x0;
+  for (const ml::Preconditioner p : ml::all_preconditioners()) {
+    ml::SolverSettings s;
+    s.preconditioner = p;
+    const auto r = ml::solve_pcg(empty, b0, x0, s);
+    EXPECT_TRUE(r.converged) << ml::to_string(p);
+    EXPECT_EQ(r.iterations, 0);
+  }
+  // One solver object across matrices of different sizes: it sets itself
+  // up again when the size changes.
+  ml::PcgSolver solver;
+  for (const std::size_t n : {std::size_t{800}, std::size_t{2000}, std::size_t{800}}) {
+    const ml::TestProblem tp = small_problem(kinds()[0], n);
+    std::vector<double> x(tp.b.size(), 0.0);
+    const auto r = solver.solve(tp.a, tp.b, x);
+    EXPECT_TRUE(r.converged);
+    EXPECT_LE(true_relative_residual(tp.a, tp.b, x), 1.0001e-8);
+  }
+}
