@@ -38,9 +38,14 @@ void positive_diagonal(const CsrMatrix& a, std::vector<double>& d, const char* w
 
 // Contiguous row blocks for the block-Jacobi split: block b owns rows
 // [start[b], start[b+1]).
+std::size_t block_count(std::size_t n, int requested) {
+  const std::size_t nb =
+      requested > 0 ? static_cast<std::size_t>(requested) : static_cast<std::size_t>(omp_get_max_threads());
+  return std::clamp<std::size_t>(nb, 1, std::max<std::size_t>(n, 1));
+}
+
 std::vector<std::size_t> make_blocks(std::size_t n, int requested) {
-  std::size_t nb = requested > 0 ? static_cast<std::size_t>(requested) : static_cast<std::size_t>(omp_get_max_threads());
-  nb = std::clamp<std::size_t>(nb, 1, std::max<std::size_t>(n, 1));
+  const std::size_t nb = block_count(n, requested);
   std::vector<std::size_t> start(nb + 1);
   for (std::size_t b = 0; b <= nb; ++b) start[b] = n * b / nb;
   return start;
@@ -124,7 +129,8 @@ class SsorOp final : public PreconditionerOp {
     const std::size_t n = a.rows();
     // rebind() runs this every solve: rebuild the block bounds only when the
     // size changed, so a solve allocates nothing.
-    if (start_.empty() || start_.back() != n) start_ = make_blocks(n, blocks_requested_);
+    if (start_.empty() || start_.back() != n || start_.size() - 1 != block_count(n, blocks_requested_))
+      start_ = make_blocks(n, blocks_requested_);
     lo_.resize(n);
     dg_.resize(n);
     hi_.resize(n);
