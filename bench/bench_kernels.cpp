@@ -1,0 +1,229 @@
+// Kernel benchmarks: neighbour search and MPS operators on a jittered cubic
+// lattice (3-D, spacing l0, each coordinate jittered by ±5 % l0), kernel
+// radius R = 2.1 l0, cell edge = R (one list benchmark also at 3.1 l0). Figures go to docs/PERFORMANCE.md via
+// scripts/bench-kernels.sh.
+//
+// Timings are wall-clock (UseRealTime): the work runs on OpenMP threads, and
+// CPU time of the main thread would hide it. Counters:
+//   particles/s   particles processed per second of wall time
+//   B/particle    bytes held by particle arrays + grid + list (capacities),
+//                 divided by the particle count
+//   neighbours    mean neighbour-list row length
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include "mps/lattice.hpp"
+#include "mps/operators.hpp"
+#include "neighbors/cell_grid.hpp"
+#include "neighbors/neighbor_list.hpp"
+#include "particles/particle_set.hpp"
+
+using namespace mpsoil;
+
+namespace {
+
+constexpr double kL0 = 1.0e-3;  // [m]; the figures do not depend on it
+constexpr double kRadius = 2.1 * kL0;
+constexpr double kJitter = 0.05;
+
+double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+// Exactly n particles: an s x s x ceil(n / s^2) block filled in lattice
+// order, the last layer partly.
+ParticleSet jittered_lattice(std::size_t n) {
+  const auto s = static_cast<std::size_t>(std::ceil(std::cbrt(static_cast<double>(n))));
+  ParticleSet ps(3);
+  ps.reserve(n);
+  std::mt19937_64 rng(12345);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = k % s, j = (k / s) % s, l = k / (s * s);
+    const double x = (static_cast<double>(i) + kJitter * (2.0 * uniform(rng) - 1.0)) * kL0;
+    const double y = (static_cast<double>(j) + kJitter * (2.0 * uniform(rng) - 1.0)) * kL0;
+    const double z = (static_cast<double>(l) + kJitter * (2.0 * uniform(rng) - 1.0)) * kL0;
+    ps.add({x, y, z}, ParticleRole::Fluid, 0, 0);
+  }
+  return ps;
+}
+
+// The lattice in random order, as a scenario might hand it over before the
+// first sort.
+ParticleSet shuffled(const ParticleSet& ps) {
+  std::vector<std::uint32_t> order(ps.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::mt19937_64 rng(777);
+  std::shuffle(order.begin(), order.end(), rng);
+  ParticleSet out = ps;
+  out.permute(order);
+  return out;
+}
+
+const ParticleSet& lattice(std::size_t n) {
+  static std::map<std::size_t, ParticleSet> cache;
+  auto it = cache.find(n);
+  if (it == cache.end()) it = cache.emplace(n, jittered_lattice(n)).first;
+  return it->second;
+}
+
+void set_counters(benchmark::State& state, const ParticleSet& ps, std::size_t bytes, const NeighborList* nl) {
+  const auto n = static_cast<double>(ps.size());
+  state.counters["particles/s"] = benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["B/particle"] = static_cast<double>(bytes) / n;
+  state.counters["threads"] = omp_get_max_threads();
+  if (nl) state.counters["neighbours"] = static_cast<double>(nl->total()) / n;
+}
+
+// Grid build including the sort, on a set that is already in cell order from
+// the previous step: the steady state of a time loop, where particles move a
+// fraction of l0 per step.
+void BM_GridBuild(benchmark::State& state) {
+  ParticleSet ps = lattice(static_cast<std::size_t>(state.range(0)));
+  CellGrid grid;
+  grid.build(ps, kRadius);
+  for (auto _ : state) {
+    grid.build(ps, kRadius);
+    benchmark::DoNotOptimize(grid.order().data());
+  }
+  set_counters(state, ps, ps.memory_bytes() + grid.memory_bytes(), nullptr);
+}
+
+// Grid build including the sort, from a random particle order (first step).
+void BM_GridBuildShuffled(benchmark::State& state) {
+  const ParticleSet master = shuffled(lattice(static_cast<std::size_t>(state.range(0))));
+  ParticleSet ps = master;
+  CellGrid grid;
+  for (auto _ : state) {
+    state.PauseTiming();
+    ps = master;
+    state.ResumeTiming();
+    grid.build(ps, kRadius);
+    benchmark::DoNotOptimize(grid.order().data());
+  }
+  set_counters(state, ps, ps.memory_bytes() + grid.memory_bytes(), nullptr);
+}
+
+void BM_NeighborListBuild(benchmark::State& state) {
+  ParticleSet ps = lattice(static_cast<std::size_t>(state.range(0)));
+  CellGrid grid;
+  grid.build(ps, kRadius);
+  NeighborList nl;
+  nl.build(ps, grid, kRadius);
+  for (auto _ : state) {
+    nl.build(ps, grid, kRadius);
+    benchmark::DoNotOptimize(nl.total());
+  }
+  set_counters(state, ps, ps.memory_bytes() + grid.memory_bytes() + nl.memory_bytes(), &nl);
+}
+
+// The same list for the Laplacian radius 3.1 l0 commonly used in 3-D (SPEC
+// §3): the configuration that sets the memory per particle.
+void BM_NeighborListBuild31(benchmark::State& state) {
+  constexpr double R = 3.1 * kL0;
+  ParticleSet ps = lattice(static_cast<std::size_t>(state.range(0)));
+  CellGrid grid;
+  grid.build(ps, R);
+  NeighborList nl;
+  nl.build(ps, grid, R);
+  for (auto _ : state) {
+    nl.build(ps, grid, R);
+    benchmark::DoNotOptimize(nl.total());
+  }
+  set_counters(state, ps, ps.memory_bytes() + grid.memory_bytes() + nl.memory_bytes(), &nl);
+}
+
+void BM_NumberDensity(benchmark::State& state) {
+  ParticleSet ps = lattice(static_cast<std::size_t>(state.range(0)));
+  CellGrid grid;
+  grid.build(ps, kRadius);
+  NeighborList nl;
+  nl.build(ps, grid, kRadius);
+  for (auto _ : state) {
+    number_density(ps, nl, kRadius, ps.number_density);
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, ps, ps.memory_bytes() + grid.memory_bytes() + nl.memory_bytes(), &nl);
+}
+
+void BM_Laplacian(benchmark::State& state) {
+  ParticleSet ps = lattice(static_cast<std::size_t>(state.range(0)));
+  CellGrid grid;
+  grid.build(ps, kRadius);
+  NeighborList nl;
+  nl.build(ps, grid, kRadius);
+  const LatticeConstants lc = lattice_constants(3, kL0, kRadius);
+  std::vector<double> out(ps.size());
+  for (auto _ : state) {
+    laplacian(ps, nl, kRadius, lc.n0, lc.lambda, ps.pressure, out);
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, ps, ps.memory_bytes() + grid.memory_bytes() + nl.memory_bytes() + out.capacity() * 8, &nl);
+}
+
+// What one time step pays before any physics: sort into cells, list, n_i.
+void BM_GridListDensity(benchmark::State& state) {
+  ParticleSet ps = lattice(static_cast<std::size_t>(state.range(0)));
+  CellGrid grid;
+  NeighborList nl;
+  grid.build(ps, kRadius);
+  nl.build(ps, grid, kRadius);
+  for (auto _ : state) {
+    grid.build(ps, kRadius);
+    nl.build(ps, grid, kRadius);
+    number_density(ps, nl, kRadius, ps.number_density);
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, ps, ps.memory_bytes() + grid.memory_bytes() + nl.memory_bytes(), &nl);
+}
+
+// Grid build + one number-density pass straight from the grid (no list): the
+// cheapest way to one full neighbour query, for comparison.
+void BM_GridQueryDensity(benchmark::State& state) {
+  ParticleSet ps = lattice(static_cast<std::size_t>(state.range(0)));
+  CellGrid grid;
+  grid.build(ps, kRadius);
+  const auto n = static_cast<std::ptrdiff_t>(ps.size());
+  for (auto _ : state) {
+    grid.build(ps, kRadius);
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      double sum = 0.0;
+      grid.for_each_neighbor(ps, static_cast<std::size_t>(i), kRadius,
+                             [&](std::size_t, double, double, double, double r2) {
+                               if (r2 > 0.0) sum += kRadius / std::sqrt(r2) - 1.0;
+                             });
+      ps.number_density[static_cast<std::size_t>(i)] = sum;
+    }
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, ps, ps.memory_bytes() + grid.memory_bytes(), nullptr);
+}
+
+// With --benchmark_repetitions the script reports the minimum over the
+// repetitions: on a shared machine other processes only ever add time, so the
+// fastest repetition is the best estimate of the kernel's own cost.
+double minimum(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); }
+
+void sizes(benchmark::internal::Benchmark* b) {
+  b->Arg(10'000)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime();
+  b->ComputeStatistics("min", minimum);
+}
+
+}  // namespace
+
+BENCHMARK(BM_GridBuild)->Apply(sizes);
+BENCHMARK(BM_GridBuildShuffled)->Apply(sizes);
+BENCHMARK(BM_NeighborListBuild)->Apply(sizes);
+BENCHMARK(BM_NeighborListBuild31)->Apply(sizes);
+BENCHMARK(BM_NumberDensity)->Apply(sizes);
+BENCHMARK(BM_Laplacian)->Apply(sizes);
+BENCHMARK(BM_GridListDensity)->Apply(sizes);
+BENCHMARK(BM_GridQueryDensity)->Apply(sizes);
+
+BENCHMARK_MAIN();
