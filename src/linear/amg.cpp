@@ -429,7 +429,9 @@ void AmgPreconditioner::build_coarse() {
   const std::size_t n = last.a->rows();
   coarse_->dense = n <= kMaxDenseCoarse;
   if (!coarse_->dense) {
-    coarse_->llt = Eigen::LLT<Eigen::MatrixXd>();
+    // Drop an old factor with a fresh object (move-assigning a default LLT
+    // trips GCC's -Wmaybe-uninitialized on Eigen's members at -O2).
+    coarse_ = std::make_unique<Coarse>();
     return;
   }
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
