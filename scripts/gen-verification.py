@@ -11,11 +11,13 @@ import sys
 
 
 def fmt(v):
+    if isinstance(v, dict):
+        return "; ".join(f"{k}: {fmt(x)}" for k, x in v.items())
     if isinstance(v, float):
         return f"{v:.6g}"
     if isinstance(v, bool):
         return "yes" if v else "**NO**"
-    return str(v)
+    return str(v).replace("|", "\\|")  # a bare | would end the table cell
 
 
 def table(rows):
@@ -57,7 +59,7 @@ def main():
     for r in records:
         ref = r.get("exact", r.get("reference", ""))
         lines.append(
-            f"| [{r['case']}](#{r['case'].replace('_', '-')}) | {r.get('quantity', '')} | {fmt(r.get('measured', ''))} "
+            f"| [{r['case']}](#{r['case']}) | {fmt(r.get('quantity', ''))} | {fmt(r.get('measured', ''))} "
             f"| {fmt(ref)} | {fmt(r.get('error', ''))} | {fmt(r.get('tolerance', ''))} | {fmt(r.get('passed', ''))} |"
         )
     lines.append("")
