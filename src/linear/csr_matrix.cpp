@@ -1,4 +1,5 @@
 #include "linear/csr_matrix.hpp"
+#include "linear/kernels.hpp"
 
 #include <omp.h>
 
@@ -86,7 +87,7 @@ void CsrMatrix::spmv(std::span<const double> x, std::span<double> y) const {
   const double* __restrict xp = x.data();
   double* __restrict yp = y.data();
   const auto n = static_cast<std::int64_t>(rows_);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMinRows)
   for (std::int64_t i = 0; i < n; ++i) {
     double s = 0.0;
     for (Offset k = rp[i]; k < rp[i + 1]; ++k) s += va[k] * xp[ci[k]];
@@ -103,7 +104,7 @@ std::vector<double> CsrMatrix::diagonal() const {
 void CsrMatrix::diagonal(std::span<double> d) const {
   if (rows_ != cols_ || d.size() != rows_) throw std::invalid_argument("CsrMatrix::diagonal: not square or bad size");
   const auto n = static_cast<std::int64_t>(rows_);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMinRows)
   for (std::int64_t i = 0; i < n; ++i) {
     double v = 0.0;
     for (Offset k = row_ptr_[i]; k < row_ptr_[i + 1]; ++k)

@@ -28,12 +28,18 @@ inline std::size_t reduction_chunks(std::size_t n) {
 // Sums f(begin, end) over the deterministic chunks of [0, n); f must return
 // the sum of its own range computed left to right. f may also write to
 // arrays at indices in [begin, end) (fused update + reduction).
+// Below this many rows a vector kernel runs on one thread: the fork/join of
+// an OpenMP region costs more than the loop (the small pressure systems of
+// a 2-D case solve several times faster this way). The chunking of the
+// reductions does not depend on it, so results are the same either way.
+inline constexpr std::int64_t kParallelMinRows = 8192;
+
 template <class F>
 double chunked_sum(std::size_t n, F&& f) {
   const std::size_t nc = reduction_chunks(n);
   std::array<double, kMaxReductionChunks> part;
   const auto nci = static_cast<std::int64_t>(nc);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (static_cast<std::int64_t>(n) > kParallelMinRows)
   for (std::int64_t c = 0; c < nci; ++c) {
     const std::size_t b = n * static_cast<std::size_t>(c) / nc;
     const std::size_t e = n * static_cast<std::size_t>(c + 1) / nc;
@@ -50,7 +56,7 @@ std::array<double, 2> chunked_sum2(std::size_t n, F&& f) {
   const std::size_t nc = reduction_chunks(n);
   std::array<std::array<double, 2>, kMaxReductionChunks> part;
   const auto nci = static_cast<std::int64_t>(nc);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (static_cast<std::int64_t>(n) > kParallelMinRows)
   for (std::int64_t c = 0; c < nci; ++c) {
     const std::size_t b = n * static_cast<std::size_t>(c) / nc;
     const std::size_t e = n * static_cast<std::size_t>(c + 1) / nc;

@@ -75,7 +75,7 @@ void update_p(double beta, std::span<const double> z, std::span<double> p) {
   const auto n = static_cast<std::int64_t>(p.size());
   const double* __restrict zp = z.data();
   double* __restrict pp = p.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMinRows)
   for (std::int64_t i = 0; i < n; ++i) pp[i] = zp[i] + beta * pp[i];
 }
 

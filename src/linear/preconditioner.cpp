@@ -1,4 +1,5 @@
 #include "linear/preconditioner.hpp"
+#include "linear/kernels.hpp"
 
 #include <omp.h>
 
@@ -84,7 +85,7 @@ class IdentityOp final : public PreconditionerOp {
  private:
   static void copy(std::span<const double> r, std::span<double> z) {
     const auto n = static_cast<std::int64_t>(r.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMinRows)
     for (std::int64_t i = 0; i < n; ++i) z[static_cast<std::size_t>(i)] = r[static_cast<std::size_t>(i)];
   }
   std::size_t n_ = 0;
@@ -100,7 +101,7 @@ class JacobiOp final : public PreconditionerOp {
   void apply(std::span<const double> r, std::span<double> z) override {
     const auto n = static_cast<std::int64_t>(inv_diag_.size());
     const double* __restrict d = inv_diag_.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMinRows)
     for (std::int64_t i = 0; i < n; ++i) z[static_cast<std::size_t>(i)] = d[i] * r[static_cast<std::size_t>(i)];
   }
   std::size_t rows() const override { return inv_diag_.size(); }
