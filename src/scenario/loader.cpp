@@ -319,12 +319,14 @@ Scenario load_scenario_text(std::string_view text, const std::string& source_nam
   sc.pressure.tolerance = pv.real("tolerance");
   sc.pressure.max_iterations = static_cast<int>(pv.integer("max_iterations"));
   sc.pressure.continue_on_failure = pv.string("on_failure") == "continue";
+  sc.pressure.preconditioner = pv.string("preconditioner");
 
   const ParamValues vv = parse_section(scenario_schema::viscosity());
   const std::string& vm = vv.string("method");
   sc.viscosity.method = vm == "auto" ? ViscosityMethod::Auto : vm == "explicit" ? ViscosityMethod::Explicit : ViscosityMethod::Implicit;
   sc.viscosity.tolerance = vv.real("tolerance");
   sc.viscosity.max_iterations = static_cast<int>(vv.integer("max_iterations"));
+  sc.viscosity.preconditioner = vv.string("preconditioner");
 
   const ParamValues cv = parse_section(scenario_schema::collision());
   sc.collision.enabled = cv.boolean("enabled");

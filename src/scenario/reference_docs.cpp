@@ -145,7 +145,7 @@ shape for `wall = "solid"` (a plate), outside a box for `wall = "container"`
 
 )";
   md += "## Sections\n\n";
-  for (const Schema* s : {&scenario_schema::simulation(), &scenario_schema::mps(), &scenario_schema::output()}) {
+  for (const Schema* s : scenario_schema::section_schemas()) {
     md += fmt::format("### [{}]\n\n{}\n\n", s->name, s->doc);
     table(md, *s);
   }

@@ -77,6 +77,7 @@ struct PressureSettings {
   bool clamp_negative = true;
   double tolerance = 1e-8;
   int max_iterations = 2000;
+  std::string preconditioner = "auto";
   bool continue_on_failure = false;
 };
 
@@ -86,6 +87,7 @@ struct ViscositySettings {
   ViscosityMethod method = ViscosityMethod::Auto;
   double tolerance = 1e-8;
   int max_iterations = 2000;
+  std::string preconditioner = "auto";
 };
 
 struct CollisionSettings {

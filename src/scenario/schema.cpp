@@ -135,6 +135,9 @@ const Schema& pressure() {
           real("tolerance", u::kDimensionless, 1e-8, Range{.min = 0.0, .max = 0.1, .min_inclusive = false},
                "relative residual of the pressure solve"),
           integer("max_iterations", 2000, between(1, 1000000), "iteration limit of the pressure solve"),
+          choice("preconditioner", "auto", {"auto", "none", "jacobi", "ssor", "ic0", "amg"},
+                 "preconditioner of the CG solve; auto: jacobi below 20000 unknowns, amg (smoothed "
+                 "aggregation) above"),
           choice("on_failure", "stop", {"stop", "continue"},
                  "what a solve that does not converge does: stop the run (final frame written) or continue"),
       }};
@@ -152,6 +155,9 @@ const Schema& viscosity() {
           real("tolerance", u::kDimensionless, 1e-8, Range{.min = 0.0, .max = 0.1, .min_inclusive = false},
                "relative residual of the implicit viscosity solve"),
           integer("max_iterations", 2000, between(1, 1000000), "iteration limit of the viscosity solve"),
+          choice("preconditioner", "auto", {"auto", "none", "jacobi", "ssor", "ic0", "amg"},
+                 "preconditioner of the CG solve; auto: jacobi below 20000 unknowns, amg (smoothed "
+                 "aggregation) above"),
       }};
   return s;
 }
@@ -225,6 +231,12 @@ std::span<const MaterialPreset> material_presets() {
                      "model = \"newtonian\"\ndensity = 1000.0\nviscosity = 1.0e-3\nsurface_tension = 0.10\n"},
   };
   return presets;
+}
+
+const std::vector<const Schema*>& section_schemas() {
+  static const std::vector<const Schema*> v = {&simulation(), &mps(), &time_step(), &pressure(),
+                                               &viscosity(),  &collision(), &domain(), &output()};
+  return v;
 }
 
 const std::vector<std::string>& shape_names() {

@@ -30,6 +30,10 @@ const params::Schema& body(std::string_view shape);
 const params::Schema& body_common();
 const params::Schema& shape_keys(std::string_view shape);
 
+// The plain sections ([simulation], [mps], ...), in the order of the docs.
+// Every top-level section but materials and bodies is one of them.
+const std::vector<const params::Schema*>& section_schemas();
+
 const std::vector<std::string>& shape_names();
 const std::vector<std::string>& top_level_sections();
 

@@ -15,10 +15,11 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-LinearSolveSettings solve_settings(double tol, int maxit) {
+LinearSolveSettings solve_settings(double tol, int maxit, const std::string& preconditioner) {
   LinearSolveSettings s;
   s.tolerance = tol;
   s.max_iterations = maxit;
+  if (preconditioner != "auto") s.preconditioner = linear::parse_preconditioner(preconditioner);
   return s;
 }
 }  // namespace
@@ -160,7 +161,7 @@ const StepReport& Simulation::step() {
   auto t0 = Clock::now();
   report_.implicit_viscosity = use_implicit_viscosity(dt * 1.000001);
   report_.viscosity = viscosity_.apply(ps, nl_, props_, consts_, sc_.gravity, dt, report_.implicit_viscosity,
-                                       solve_settings(sc_.viscosity.tolerance, sc_.viscosity.max_iterations));
+                                       solve_settings(sc_.viscosity.tolerance, sc_.viscosity.max_iterations, sc_.viscosity.preconditioner));
   report_.t_viscosity = seconds_since(t0);
   if (!report_.viscosity.converged && !sc_.pressure.continue_on_failure)
     throw NumericalFault(fmt::format("step {}, t = {:.6g} s: the implicit viscosity solve did not converge "
@@ -186,7 +187,7 @@ const StepReport& Simulation::step() {
   number_density(ps, nl_, consts_.r_nd, ps.number_density);
   report_.t_neighbors += seconds_since(t0);
   report_.pressure = pressure_.solve(ps, nl_, props_, consts_, sc_.pressure, dt,
-                                     solve_settings(sc_.pressure.tolerance, sc_.pressure.max_iterations));
+                                     solve_settings(sc_.pressure.tolerance, sc_.pressure.max_iterations, sc_.pressure.preconditioner));
   report_.t_pressure_assembly = pressure_.assembly_seconds();
   report_.t_pressure_solve = pressure_.solve_seconds();
   report_.surface_particles = pressure_.surface_count();

@@ -16,10 +16,12 @@ SpdSolver& SpdSolver::operator=(SpdSolver&&) noexcept = default;
 SolveStats SpdSolver::solve(const linear::CsrMatrix& a, std::span<const double> b, std::span<double> x,
                             const LinearSolveSettings& s, bool reuse_setup) {
   linear::SolverSettings ls = impl_->pcg.settings();
-  const bool changed = ls.preconditioner != s.preconditioner;
+  const linear::Preconditioner kind = s.preconditioner.value_or(
+      a.rows() >= kAmgMinRows ? linear::Preconditioner::amg : linear::Preconditioner::jacobi);
+  const bool changed = ls.preconditioner != kind;
   ls.tolerance = s.tolerance;
   ls.max_iterations = s.max_iterations;
-  ls.preconditioner = s.preconditioner;
+  ls.preconditioner = kind;
   impl_->pcg.set_settings(ls);
   // The matrix changes every step (particles move), so the preconditioner
   // is rebuilt unless the caller solves again with the same matrix.

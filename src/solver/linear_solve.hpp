@@ -4,6 +4,7 @@
 // preconditioner between calls when asked (the three velocity components
 // share one matrix).
 #include <memory>
+#include <optional>
 #include <span>
 
 #include "linear/csr_matrix.hpp"
@@ -15,8 +16,14 @@ namespace mpsoil {
 struct LinearSolveSettings {
   double tolerance = 1e-8;  // relative residual ||b - Ax|| / ||b||
   int max_iterations = 2000;
-  linear::Preconditioner preconditioner = linear::Preconditioner::jacobi;
+  // nullopt: automatic, Jacobi for small systems (cheapest per solve with a
+  // fresh set-up) and smoothed-aggregation AMG from kAmgMinRows unknowns on
+  // (iterations independent of size and viscosity contrast); see the linear
+  // solver figures in docs/PERFORMANCE.md.
+  std::optional<linear::Preconditioner> preconditioner;
 };
+
+inline constexpr std::size_t kAmgMinRows = 20000;
 
 class SpdSolver {
  public:

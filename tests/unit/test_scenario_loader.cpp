@@ -4,6 +4,9 @@
 
 #include "core/error.hpp"
 #include "scenario/loader.hpp"
+#include "scenario/schema.hpp"
+
+#include <algorithm>
 
 using namespace mpsoil;
 
@@ -184,4 +187,16 @@ TEST(ScenarioLoader, OverridesGoThroughTheSameChecks) {
   expect_contains(error_of(kBase, {"simulation.end_time=-5"}), "--set simulation.end_time=-5");
   expect_contains(error_of(kBase, {"bodies.colum.max=[1,1]"}), "no body named 'colum' (did you mean 'column'?)");
   expect_contains(error_of(kBase, {"end_time"}), "expected path=value");
+}
+
+TEST(ScenarioLoader, EverySectionIsDeclaredAndDocumented) {
+  // The docs list section_schemas(); a section the loader accepts but that
+  // has no declaration there would be undocumented.
+  std::vector<std::string> declared;
+  for (const auto* s : scenario_schema::section_schemas()) declared.push_back(s->name);
+  for (const auto& name : scenario_schema::top_level_sections()) {
+    if (name == "materials" || name == "bodies") continue;
+    EXPECT_NE(std::find(declared.begin(), declared.end(), name), declared.end()) << name;
+  }
+  EXPECT_EQ(declared.size() + 2, scenario_schema::top_level_sections().size());
 }
