@@ -1,4 +1,5 @@
 #include "mps/operators.hpp"
+#include "mps/pair_loop.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -35,21 +36,6 @@ void check_size(std::string_view op, std::string_view what, std::size_t got, std
 
 void check_positive(std::string_view op, std::string_view what, double v) {
   if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument(fmt::format("{}: {} must be positive, got {}", op, what, v));
-}
-
-// Runs row(i, j-loop) for every particle in parallel. The row functor gets
-// a callback-style pair loop with the periodic branch resolved at compile
-// time, so the common non-periodic case has no per-pair image test.
-template <class Row>
-void for_rows(const ParticleSet& ps, const NeighborList& nl, Row&& row) {
-  const auto n = static_cast<std::ptrdiff_t>(ps.size());
-  if (nl.image().any) {
-#pragma omp parallel for schedule(static) if (n > 4096)
-    for (std::ptrdiff_t i = 0; i < n; ++i) row(static_cast<std::size_t>(i), std::true_type{});
-  } else {
-#pragma omp parallel for schedule(static) if (n > 4096)
-    for (std::ptrdiff_t i = 0; i < n; ++i) row(static_cast<std::size_t>(i), std::false_type{});
-  }
 }
 
 // Calls f(j, dx, dy, dz, r2, w) for the listed neighbours j of i, with
@@ -115,7 +101,7 @@ void number_density(const ParticleSet& ps, const NeighborList& nl, double R, std
   constexpr std::string_view op = "number_density";
   check_common(op, ps, nl, R);
   check_size(op, "output", n.size(), ps.size(), false);
-  for_rows(ps, nl, [&](std::size_t i, auto periodic) {
+  for_each_row(ps.size(), nl, [&](std::size_t i, auto periodic) {
     double sum = 0.0;
     for_weighted<decltype(periodic)::value>(ps, nl, i, R,
                                             [&](std::uint32_t, double, double, double, double, double w) { sum += w; });
@@ -136,7 +122,7 @@ void gradient(const ParticleSet& ps, const NeighborList& nl, double R, double n0
   check_size(op, "gz", gz.size(), np, !three);
   const double scale = ps.dimension() / n0;
   const bool write_z = !gz.empty();
-  for_rows(ps, nl, [&](std::size_t i, auto periodic) {
+  for_each_row(ps.size(), nl, [&](std::size_t i, auto periodic) {
     const double phi_i = phi[i];
     double sx = 0.0, sy = 0.0, sz = 0.0;
     for_weighted<decltype(periodic)::value>(ps, nl, i, R,
@@ -161,7 +147,7 @@ void laplacian(const ParticleSet& ps, const NeighborList& nl, double R, double n
   check_size(op, "phi", phi.size(), ps.size(), false);
   check_size(op, "output", out.size(), ps.size(), false);
   const double scale = 2.0 * ps.dimension() / (n0 * lambda);
-  for_rows(ps, nl, [&](std::size_t i, auto periodic) {
+  for_each_row(ps.size(), nl, [&](std::size_t i, auto periodic) {
     const double phi_i = phi[i];
     double sum = 0.0;
     for_weighted<decltype(periodic)::value>(
@@ -182,7 +168,7 @@ void divergence(const ParticleSet& ps, const NeighborList& nl, double R, double 
   check_size(op, "uz", uz.size(), np, !three);
   check_size(op, "output", out.size(), np, false);
   const double scale = ps.dimension() / n0;
-  for_rows(ps, nl, [&](std::size_t i, auto periodic) {
+  for_each_row(ps.size(), nl, [&](std::size_t i, auto periodic) {
     const double uxi = ux[i], uyi = uy[i];
     const double uzi = three ? uz[i] : 0.0;
     double sum = 0.0;
