@@ -53,7 +53,7 @@ int run_cli(int argc, char** argv) {
 
   // Global options of the default case.
   RunOptions def;
-  app.add_option("--out,-o", def.out_dir, "output folder of the default case (default: out/demo_tank_2d)");
+  app.add_option("--out,-o", def.out_dir, "output folder of the default case (default: out/demo_dam_break_2d)");
   app.add_flag("--force", def.force, "write into an output folder that already holds results");
   app.add_flag("--quiet,-q", def.quiet, "no progress output");
 

@@ -27,6 +27,6 @@ int docs_command(const std::string& topic);
 
 // The built-in default case that `mpsoil` with no arguments runs.
 const char* default_scenario_toml();
-inline constexpr const char* kDefaultScenarioName = "demo_tank_2d";
+inline constexpr const char* kDefaultScenarioName = "demo_dam_break_2d";
 
 }  // namespace mpsoil::app

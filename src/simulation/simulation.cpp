@@ -89,11 +89,17 @@ double Simulation::choose_dt() const {
   if (last_max_accel_ > 0) dt = std::min(dt, ts.courant * std::sqrt(consts_.spacing / last_max_accel_));
   if (!use_implicit_viscosity(dt))
     dt = std::min(dt, explicit_viscosity_limit(consts_, props_.min_density, props_.max_viscosity));
-  // Land exactly on frame times and on the end time.
-  const double to_frame = state_.next_frame_time - state_.time;
-  if (to_frame > 0 && dt > to_frame) dt = to_frame;
+  // Land exactly on frame times and on the end time by spreading the rest
+  // evenly over the steps still needed, never by one short step: the
+  // density source scales with 1/dt^2, so a sliver of a step before each
+  // frame kicks the pressure.
   const double to_end = sc_.end_time - state_.time;
-  if (dt > to_end) dt = to_end;
+  const double to_frame = state_.next_frame_time - state_.time;
+  const double target = (to_frame > 0 && to_frame < to_end) ? to_frame : to_end;
+  if (target > 0) {
+    const double steps = std::ceil(target / dt - 1e-9);
+    dt = target / std::max(1.0, steps);
+  }
   return dt;
 }
 
