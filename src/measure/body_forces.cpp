@@ -6,14 +6,13 @@
 #include <cmath>
 
 #include "mps/pair_loop.hpp"
-#include "solver/pressure_step.hpp"
 #include "solver/viscosity_step.hpp"
 
 namespace mpsoil {
 
 std::vector<BodyForce> measure_body_forces(const ParticleSet& ps, const NeighborList& nl,
                                            const ParticleProperties& props, const MpsConstants& c,
-                                           std::size_t body_count) {
+                                           const std::vector<Vec3>& patches, std::size_t body_count) {
   const std::size_t n = ps.size();
   // Per-thread accumulators, summed in thread order: deterministic for a
   // fixed thread count.
@@ -26,31 +25,21 @@ std::vector<BodyForce> measure_body_forces(const ParticleSet& ps, const Neighbor
 #pragma omp for schedule(static)
     for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(n); ++k) {
       const auto i = static_cast<std::size_t>(k);
+      if (ps.role[i] == ParticleRole::Wall) {
+        const Vec3& an = patches[ps.id[i]];
+        BodyForce& f = mine[ps.body[i]];
+        f.pressure = f.pressure - ps.pressure[i] * an;
+        continue;
+      }
       if (ps.role[i] != ParticleRole::Fluid) continue;
-      double p_min = ps.pressure[i];
-      bool near_wall = false;
-      for_each_pair<true>(ps, nl, i, c.r_max, [&](std::uint32_t j, double, double, double, double r2, double) {
-        if (ps.role[j] != ParticleRole::Fluid) near_wall = true;
-        if (r2 < c.r_nd * c.r_nd && has_pressure(ps.role[j])) p_min = std::min(p_min, ps.pressure[j]);
-      });
-      if (!near_wall) continue;
       const double eta_i = props.viscosity[i];
-      for_each_pair<true>(ps, nl, i, c.r_max, [&](std::uint32_t j, double dx, double dy, double dz, double r2, double) {
-        if (ps.role[j] == ParticleRole::Fluid) return;
+      for_each_pair<true>(ps, nl, i, c.r_lap, [&](std::uint32_t j, double, double, double, double, double w) {
+        if (ps.role[j] == ParticleRole::Fluid || !props.no_slip[j]) return;
         BodyForce& f = mine[ps.body[j]];
-        const double r = std::sqrt(r2);
-        if (r < c.r_nd && has_pressure(ps.role[j])) {
-          const double s = c.volume * c.grad_coef * (ps.pressure[j] - p_min) / r2 * (c.r_nd / r - 1.0);
-          f.pressure[0] += s * dx;
-          f.pressure[1] += s * dy;
-          f.pressure[2] += s * dz;
-        }
-        if (r < c.r_lap && props.no_slip[j]) {
-          const double a = c.volume * c.lap_coef * pair_viscosity(eta_i, 0.0, false) * (c.r_lap / r - 1.0);
-          f.viscous[0] += a * (ps.vx[i] - ps.vx[j]);
-          f.viscous[1] += a * (ps.vy[i] - ps.vy[j]);
-          f.viscous[2] += a * (ps.vz[i] - ps.vz[j]);
-        }
+        const double a = c.volume * c.lap_coef * pair_viscosity(eta_i, 0.0, false) * w;
+        f.viscous[0] += a * (ps.vx[i] - ps.vx[j]);
+        f.viscous[1] += a * (ps.vy[i] - ps.vy[j]);
+        f.viscous[2] += a * (ps.vz[i] - ps.vz[j]);
       });
     }
   }

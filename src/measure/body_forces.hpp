@@ -1,9 +1,10 @@
 #pragma once
 // Force that the fluid exerts on each rigid body, split into the pressure
-// and the viscous part. Each part is the reaction to what the body's
-// particles contribute to the fluid's momentum equation: the pressure
-// gradient pairs (paper Eq. 5, against p_hat) and the viscous Laplacian
-// pairs (Eq. 6). In 2-D the forces are per unit depth [N/m].
+// and the viscous part. The pressure part integrates the wall particles'
+// pressure over the body's wetted surface (see wall_patches.hpp); the
+// viscous part is the reaction to the viscous Laplacian pairs (paper Eq. 6)
+// between the body's particles and the fluid, which are antisymmetric and so
+// a true force balance. In 2-D the forces are per unit depth [N/m].
 #include <vector>
 
 #include "core/vec.hpp"
@@ -21,6 +22,6 @@ struct BodyForce {
 
 std::vector<BodyForce> measure_body_forces(const ParticleSet& ps, const NeighborList& nl,
                                            const ParticleProperties& props, const MpsConstants& c,
-                                           std::size_t body_count);
+                                           const std::vector<Vec3>& patches, std::size_t body_count);
 
 }  // namespace mpsoil

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "measure/wall_patches.hpp"
 #include "mps/operators.hpp"
 
 namespace mpsoil {
@@ -41,6 +42,7 @@ Simulation::Simulation(const Scenario& scenario, SimulationOptions options)
     ps.vy[i] = v[1];
     ps.vz[i] = v[2];
   }
+  wall_patches_ = wall_patches(sc_, ps);
   wrap_periodic();
   rebuild_neighbors(true);
   number_density(ps, nl_, consts_.r_nd, ps.number_density);
@@ -234,7 +236,7 @@ const StepReport& Simulation::step() {
 }
 
 std::vector<BodyForce> Simulation::body_forces() const {
-  return measure_body_forces(state_.particles, nl_, props_, consts_, sc_.bodies.size());
+  return measure_body_forces(state_.particles, nl_, props_, consts_, wall_patches_, sc_.bodies.size());
 }
 
 void Simulation::write_frame() {

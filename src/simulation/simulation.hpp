@@ -86,6 +86,7 @@ class Simulation {
   StepReport report_;
   double last_max_accel_ = 0.0;
   std::vector<double> u0x_, u0y_, u0z_;
+  std::vector<Vec3> wall_patches_;  // by particle id, see measure/wall_patches.hpp
   std::optional<FrameWriter> frames_;
   std::optional<CsvWriter> log_;
 };
