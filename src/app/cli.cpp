@@ -56,6 +56,7 @@ int run_cli(int argc, char** argv) {
   app.add_option("--out,-o", def.out_dir, "output folder of the default case (default: out/demo_dam_break_2d)");
   app.add_flag("--force", def.force, "write into an output folder that already holds results");
   app.add_flag("--quiet,-q", def.quiet, "no progress output");
+  app.add_option("--threads", def.threads, "OpenMP threads (default: every core)")->check(CLI::NonNegativeNumber);
 
   try {
     app.parse(argc, argv);
