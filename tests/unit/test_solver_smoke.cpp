@@ -1,6 +1,6 @@
-// Smoke tests of the semi-implicit solver on the 2-D dam break of the
-// reference MPS code (column 0.25 m x 0.5 m in a 1.0 m tank, l0 = 25 mm,
-// dt = 1 ms). They pin what must hold for any correct run; the quantitative
+// Smoke tests of the semi-implicit solver on examples/dam_break_2d.toml, the
+// 2-D dam break of the reference MPS code (column 0.25 m x 0.5 m in a 1.0 m
+// tank, l0 = 25 mm, dt = 1 ms). They pin what must hold for any correct run; the quantitative
 // verification cases (hydrostatic, Poiseuille, Couette, Martin & Moyce) live
 // in their own tests.
 #include <gtest/gtest.h>
@@ -13,36 +13,15 @@
 using namespace mpsoil;
 
 namespace {
-const char* kDamBreak = R"(
-[simulation]
-dimension = 2
-particle_spacing = 0.025
-end_time = 0.3
-[time_step]
-dt_max = 0.001
-[materials.water]
-preset = "water"
-[[bodies]]
-name = "column"
-role = "fluid"
-material = "water"
-shape = "box"
-min = [0.0, 0.0]
-max = [0.25, 0.5]
-[[bodies]]
-name = "tank"
-role = "fixed_wall"
-material = "water"
-shape = "box"
-wall = "container"
-open_faces = ["+y"]
-min = [0.0, 0.0]
-max = [1.0, 0.6]
-)";
+// The shipped example, shortened: the test also keeps the example working.
+Scenario dam_break(std::vector<std::string> overrides) {
+  overrides.push_back("simulation.end_time=0.3");
+  return load_scenario_file(MPSOIL_SOURCE_DIR "/examples/dam_break_2d.toml", overrides);
+}
 }  // namespace
 
 TEST(SolverSmoke, DamBreakStaysInTheTankAndKeepsItsDensity) {
-  const Scenario sc = load_scenario_text(kDamBreak, "dam_break.toml");
+  const Scenario sc = dam_break({});
   Simulation sim(sc, {});
   const std::size_t fluid0 = sim.state().particles.count(ParticleRole::Fluid);
   while (sim.state().time < sc.end_time - 1e-12) sim.step();
@@ -74,7 +53,8 @@ TEST(SolverSmoke, DamBreakStaysInTheTankAndKeepsItsDensity) {
 }
 
 TEST(SolverSmoke, FluidAtRestWithoutGravityStaysAtRest) {
-  const Scenario sc = load_scenario_text(kDamBreak, "dam_break.toml", {"simulation.gravity=[0, 0]", "simulation.end_time=0.05"});
+  Scenario sc = dam_break({"simulation.gravity=[0, 0]"});
+  sc.end_time = 0.05;
   Simulation sim(sc, {});
   while (sim.state().time < sc.end_time - 1e-12) sim.step();
   // Only round-off drives it: the number density of the lattice equals n0
