@@ -234,6 +234,19 @@ void resolve_domain(Scenario& sc, const ParamValues& dv) {
   }
 }
 
+// A fluid under gravity with no wall at all falls out of the domain: refuse
+// it before the run instead of stopping it at the first escaped particle.
+void check_fluid_is_held(const Scenario& sc, const SourceLocation& where) {
+  const bool has_fluid = std::any_of(sc.bodies.begin(), sc.bodies.end(), [](const BodySpec& b) { return b.role == BodyRole::Fluid; });
+  const bool has_wall = std::any_of(sc.bodies.begin(), sc.bodies.end(), [](const BodySpec& b) { return b.role != BodyRole::Fluid; });
+  bool periodic_along_gravity = false;
+  for (int a = 0; a < sc.dimension; ++a)
+    if (sc.gravity[a] != 0.0 && sc.domain.periodic[a]) periodic_along_gravity = true;
+  if (has_fluid && !has_wall && norm(sc.gravity) > 0.0 && !periodic_along_gravity)
+    throw InputError(where, "the fluid bodies are under gravity but no wall holds them: add a fixed_wall body (e.g. "
+                            "wall = \"container\" around the fluid) or set simulation.gravity = [0, ...]");
+}
+
 }  // namespace
 
 Scenario load_scenario_text(std::string_view text, const std::string& source_name,
@@ -358,6 +371,7 @@ Scenario load_scenario_text(std::string_view text, const std::string& source_nam
     sc.bodies.push_back(std::move(b));
   }
   resolve_domain(sc, dv);
+  check_fluid_is_held(sc, SourceLocation{source_name});
   return sc;
 }
 

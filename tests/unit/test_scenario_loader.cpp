@@ -200,3 +200,10 @@ TEST(ScenarioLoader, EverySectionIsDeclaredAndDocumented) {
   }
   EXPECT_EQ(declared.size() + 2, scenario_schema::top_level_sections().size());
 }
+
+TEST(ScenarioLoader, FluidUnderGravityNeedsAWall) {
+  const std::string no_tank = std::string(kBase).substr(0, std::string(kBase).find("[[bodies]]\nname = \"tank\""));
+  expect_contains(error_of(no_tank), "no wall holds them");
+  // Without gravity a free body of fluid is fine.
+  EXPECT_EQ(error_of(no_tank, {"simulation.gravity=[0, 0]"}), "");
+}
