@@ -354,10 +354,13 @@ TEST(MpsOperators, PerturbedLatticeErrorsAreMeasured) {
       "operators_perturbed",
       {{"title", "MPS operators on a jittered lattice (measured, not exact)"},
        {"quantity", "max |∇x - 1| and max |∇²(x²) - 2| over interior particles, jitter 5 % and 10 % of l0"},
-       {"measured", {{"grad x", worst_grad}, {"lap x^2", worst_lap}}},
-       {"exact", {{"grad x", 1.0}, {"lap x^2", 2.0}}},
-       {"error", {{"grad x", worst_grad}, {"lap x^2", worst_lap}}},
-       {"tolerance", {{"n/n0, grad x, div x / d", bound_first_order}, {"lap x^2", bound_laplacian}}},
+       // Two quantities in one record: plain strings keep the summary table
+       // of docs/VERIFICATION.md readable.
+       {"measured", fmt::format("max |∇x - 1| = {:.3g}, max |∇²(x²) - 2| = {:.3g}", worst_grad, worst_lap)},
+       {"exact", "∇x = 1, ∇²(x²) = 2"},
+       {"error", fmt::format("∇x: {:.3g}, ∇²(x²): {:.3g}", worst_grad, worst_lap)},
+       {"tolerance", fmt::format("sanity bounds: {} (n/n0, ∇x, ∇·x/d), {} (∇²(x²))", bound_first_order,
+                                 bound_laplacian)},
        {"passed", ok},
        {"notes", "Sanity bounds only (see the test's comment): classic MPS operators are not consistent on "
                  "disordered particles. Each coordinate jittered uniformly in ±jitter·l0 (mt19937_64, fixed "
