@@ -154,7 +154,6 @@ void Simulation::check_state() const {
 
 const StepReport& Simulation::step() {
   ParticleSet& ps = state_.particles;
-  const auto t_start = Clock::now();
   report_ = StepReport{};
   const double dt = choose_dt();
   if (dt < sc_.time_step.dt_min && sc_.end_time - state_.time > sc_.time_step.dt_min)
@@ -231,7 +230,6 @@ const StepReport& Simulation::step() {
   rebuild_neighbors(true);
   number_density(ps, nl_, consts_.r_nd, ps.number_density);
   report_.t_neighbors += seconds_since(t0);
-  (void)t_start;
   return report_;
 }
 
