@@ -2,6 +2,7 @@
 // Constitutive models, one file per model, chosen by name per material in
 // the scenario (SPlisHSPlasH style). Each model declares its parameters once
 // in a Schema; parsing, validation, defaults and docs all come from it.
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <span>
@@ -11,6 +12,11 @@
 #include "params/param_values.hpp"
 
 namespace mpsoil {
+
+// Which branch of its law a particle of a material follows at a shear rate:
+// Newtonian materials have one; the bi-viscosity Bingham model has a rigid
+// (below the critical shear rate) and a fluid (yielded) state.
+enum class FlowState : std::uint8_t { Newtonian = 0, Rigid = 1, Fluid = 2 };
 
 // The viscous response of a material: apparent viscosity as a function of
 // the shear-rate magnitude gamma_dot = sqrt(2 D:D) (SPEC §2).
@@ -22,6 +28,10 @@ class MaterialModel {
   virtual double viscosity(double shear_rate) const = 0;
   // The largest viscosity the model can return; bounds the explicit step.
   virtual double max_viscosity() const = 0;
+  // Whether the viscosity depends on the shear rate (the solver then
+  // computes the strain rate of every particle each step).
+  virtual bool shear_dependent() const { return false; }
+  virtual FlowState state(double /*shear_rate*/) const { return FlowState::Newtonian; }
 };
 
 struct ModelInfo {

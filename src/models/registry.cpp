@@ -3,6 +3,7 @@
 // linker.
 #include <array>
 
+#include "models/bingham_biviscosity.hpp"
 #include "models/material_model.hpp"
 #include "models/newtonian.hpp"
 
@@ -11,6 +12,8 @@ namespace mpsoil {
 std::span<const ModelInfo> material_models() {
   static const std::array models = {
       ModelInfo{"newtonian", "Newtonian fluid (water)", &NewtonianModel::schema, &NewtonianModel::create},
+      ModelInfo{"bingham", "Bingham fluid, bi-viscosity form (soil)", &BinghamBiviscosityModel::schema,
+                &BinghamBiviscosityModel::create},
   };
   return models;
 }

@@ -32,6 +32,7 @@ std::size_t ParticleSet::add(const Vec3& p, ParticleRole r, std::uint16_t mat, s
   vz.push_back(0.0);
   pressure.push_back(0.0);
   number_density.push_back(0.0);
+  shear_rate.push_back(0.0);
   id.push_back(static_cast<std::uint32_t>(i));
   material.push_back(mat);
   body.push_back(bod);

@@ -51,12 +51,12 @@ class ParticleSet {
   // this, so a new field is added in one place only.
   template <class F>
   void for_each_field(F&& f) {
-    f(x), f(y), f(z), f(vx), f(vy), f(vz), f(pressure), f(number_density);
+    f(x), f(y), f(z), f(vx), f(vy), f(vz), f(pressure), f(number_density), f(shear_rate);
     f(id), f(material), f(body), f(role);
   }
   template <class F>
   void for_each_field(F&& f) const {
-    f(x), f(y), f(z), f(vx), f(vy), f(vz), f(pressure), f(number_density);
+    f(x), f(y), f(z), f(vx), f(vy), f(vz), f(pressure), f(number_density), f(shear_rate);
     f(id), f(material), f(body), f(role);
   }
 
@@ -69,6 +69,10 @@ class ParticleSet {
   std::vector<double> vx, vy, vz;
   std::vector<double> pressure;        // [Pa]
   std::vector<double> number_density;  // n_i [-], SPEC §3
+  // sqrt(2 D:D) of the last step's velocity [1/s]: the shear-dependent
+  // models take their viscosity from it (lagged by one step), so it is
+  // state a restart must carry.
+  std::vector<double> shear_rate;
   std::vector<std::uint32_t> id;       // stable particle id, 0-based
   std::vector<std::uint16_t> material; // index into the scenario's material list
   std::vector<std::uint16_t> body;     // index into the scenario's body list

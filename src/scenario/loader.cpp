@@ -346,6 +346,15 @@ Scenario load_scenario_text(std::string_view text, const std::string& source_nam
   sc.collision.distance = cv.real("distance") * sc.spacing;
   sc.collision.restitution = cv.real("restitution");
 
+  const ParamValues solv = parse_section(scenario_schema::solver());
+  sc.scheme = solv.string("scheme") == "consistent" ? Scheme::Consistent : Scheme::Classic;
+  sc.consistent.penalty = solv.real("penalty");
+  sc.consistent.stabilization = solv.real("stabilization");
+  sc.consistent.tolerance = solv.real("tolerance");
+  sc.consistent.max_iterations = static_cast<int>(solv.integer("max_iterations"));
+  sc.consistent.divergence_tolerance = solv.real("divergence_tolerance");
+  sc.consistent.max_pressure_iterations = static_cast<int>(solv.integer("max_pressure_iterations"));
+
   const ParamValues dv = parse_section(scenario_schema::domain());
 
   if (const toml::table* mats = sub_table(root, "materials", source_name)) {

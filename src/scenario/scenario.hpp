@@ -96,6 +96,21 @@ struct CollisionSettings {
   double restitution = 0.2;
 };
 
+// The two formulations of SPEC §4: `classic` is the standard semi-implicit
+// MPS (projection with a pressure Poisson equation, Laplacian viscosity,
+// p = 0 at the free surface); `consistent` is the coupled implicit
+// velocity-pressure step of solver/stokes_step.hpp.
+enum class Scheme { Classic, Consistent };
+
+struct ConsistentSettings {
+  double penalty = 10.0;           // kappa / (eta + rho l0^2/dt) of the Uzawa iteration
+  double stabilization = 0.5;      // c_s of the hourglass term
+  double tolerance = 1e-6;         // relative residual of each velocity solve
+  int max_iterations = 5000;       // CG iterations per velocity solve
+  double divergence_tolerance = 1e-4;  // rms(div u) / rms(shear rate)
+  int max_pressure_iterations = 40;    // Uzawa updates per step
+};
+
 struct DomainSettings {
   Vec3 min{}, max{};
   std::array<bool, 3> periodic{false, false, false};
@@ -118,6 +133,8 @@ struct Scenario {
   PressureSettings pressure;
   ViscositySettings viscosity;
   CollisionSettings collision;
+  Scheme scheme = Scheme::Classic;
+  ConsistentSettings consistent;
   DomainSettings domain;
   std::vector<MaterialSpec> materials;
   std::vector<BodySpec> bodies;

@@ -175,6 +175,35 @@ const Schema& collision() {
   return s;
 }
 
+const Schema& solver() {
+  static const Schema s{
+      .name = "solver",
+      .doc = "Which formulation advances the flow (SPEC §4), and the settings of the consistent one.",
+      .params = {
+          choice("scheme", "classic", {"classic", "consistent"},
+                 "classic: semi-implicit MPS as in Koshizuka & Oka (1996) and the paper's MPS-CAE (pressure "
+                 "Poisson equation, Laplacian viscosity, p = 0 at the free surface); consistent: one implicit, "
+                 "coupled velocity-pressure solve per step in the energy form, with the full viscous stress "
+                 "2 eta D, a traction-free surface and wall forces as exact reactions (needed for viscous "
+                 "soil, see docs/VERIFICATION.md)"),
+          real("penalty", u::kDimensionless, 10.0, between(0.1, 1e4),
+               "consistent: augmented-Lagrangian penalty kappa in units of the particle's stiffness "
+               "eta + rho l0^2/dt; larger converges in fewer pressure updates, each velocity solve harder"),
+          real("stabilization", u::kDimensionless, 0.5, between(0.0, 10.0),
+               "consistent: weight c_s of the term that suppresses zero-energy (hourglass) velocity modes; "
+               "it vanishes for linear velocity fields"),
+          real("tolerance", u::kDimensionless, 1e-6, Range{.min = 0.0, .max = 0.1, .min_inclusive = false},
+               "consistent: relative residual of each velocity solve (block-Jacobi CG)"),
+          integer("max_iterations", 5000, between(1, 10000000), "consistent: CG iterations per velocity solve"),
+          real("divergence_tolerance", u::kDimensionless, 1e-4, Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
+               "consistent: the pressure iteration stops when rms(div u) falls below this times the rms shear rate"),
+          integer("max_pressure_iterations", 40, between(1, 10000),
+                  "consistent: pressure (Uzawa) updates per step; reaching it without meeting "
+                  "divergence_tolerance is a failed solve"),
+      }};
+  return s;
+}
+
 namespace {
 std::vector<std::string> model_names() {
   std::vector<std::string> v;
@@ -229,13 +258,16 @@ std::span<const MaterialPreset> material_presets() {
   static const std::array presets = {
       MaterialPreset{"water", "water at 20 °C (paper Table 1; viscosity not given there)",
                      "model = \"newtonian\"\ndensity = 1000.0\nviscosity = 1.0e-3\nsurface_tension = 0.10\n"},
+      MaterialPreset{"ground", "the paper's ground (Table 1): Bingham soil, tau_y 60 kPa, eta_p 17000 Pa*s, C_y 1e-4",
+                     "model = \"bingham\"\ndensity = 1600.0\nyield_stress = 60000.0\nplastic_viscosity = 17000.0\n"
+                     "yield_parameter = 1.0e-4\nsurface_tension = 0.002\n"},
   };
   return presets;
 }
 
 const std::vector<const Schema*>& section_schemas() {
   static const std::vector<const Schema*> v = {&simulation(), &mps(), &time_step(), &pressure(),
-                                               &viscosity(),  &collision(), &domain(), &output()};
+                                               &viscosity(),  &collision(), &solver(), &domain(), &output()};
   return v;
 }
 
@@ -246,7 +278,7 @@ const std::vector<std::string>& shape_names() {
 
 const std::vector<std::string>& top_level_sections() {
   static const std::vector<std::string> v = {"simulation", "mps",       "time_step", "pressure", "viscosity",
-                                             "collision",  "domain",    "output",    "materials", "bodies"};
+                                             "collision",  "solver",    "domain",    "output",    "materials", "bodies"};
   return v;
 }
 

@@ -43,6 +43,32 @@ Simulation::Simulation(const Scenario& scenario, SimulationOptions options)
     ps.vz[i] = v[2];
   }
   wall_patches_ = wall_patches(sc_, ps);
+  for (const auto& m : sc_.materials) shear_dependent_ = shear_dependent_ || m.instance->shear_dependent();
+  free_slip_axis_.assign(sc_.bodies.size(), -1);
+  if (sc_.scheme == Scheme::Consistent) {
+    wall_distance_.emplace(sc_);
+    for (std::size_t b = 0; b < sc_.bodies.size(); ++b) {
+      const BodySpec& body = sc_.bodies[b];
+      if (body.role == BodyRole::Fluid || !body.free_slip) continue;
+      // The consistent scheme frees the tangential velocity of a free-slip
+      // wall's particles, which needs one normal per body: a flat plate.
+      int axis = -1;
+      if (body.wall_form == WallForm::Solid && body.shape == ShapeKind::Box) {
+        axis = 0;
+        for (int a = 1; a < sc_.dimension; ++a)
+          if (body.max[a] - body.min[a] < body.max[axis] - body.min[axis]) axis = a;
+      } else if (body.wall_form == WallForm::Solid && body.shape == ShapeKind::Cylinder &&
+                 body.height <= 2.0 * body.radius) {
+        axis = body.axis;
+      }
+      if (axis < 0)
+        throw InputError(body.where, fmt::format("body '{}': slip = \"free_slip\" with [solver] scheme = \"consistent\" "
+                                                 "is supported for flat plates only (a solid box, or a cylinder no "
+                                                 "longer than its diameter); use no_slip or scheme = \"classic\"",
+                                                 body.name));
+      free_slip_axis_[b] = axis;
+    }
+  }
   wrap_periodic();
   rebuild_neighbors(true);
   number_density(ps, nl_, consts_.r_nd, ps.number_density);
@@ -53,7 +79,37 @@ Simulation::Simulation(const Scenario& scenario, SimulationOptions options)
 void Simulation::rebuild_neighbors(bool sort) {
   grid_.build(state_.particles, consts_.r_max, &domain_, sort);
   nl_.build(state_.particles, grid_, consts_.r_max);
-  update_properties(sc_, state_.particles, {}, props_);
+  update_properties(sc_, state_.particles, state_.particles.shear_rate, props_);
+}
+
+FlowState Simulation::flow_state(std::size_t i) const {
+  const ParticleSet& ps = state_.particles;
+  if (ps.role[i] != ParticleRole::Fluid) return FlowState::Newtonian;
+  return sc_.materials[ps.material[i]].instance->state(ps.shear_rate[i]);
+}
+
+void Simulation::update_shear_rates() {
+  if (!shear_dependent_) return;
+  shear_stencil_.build(state_.particles, nl_, consts_.r_nd);
+  std::vector<double> rates;
+  shear_rates(state_.particles, shear_stencil_, rates);
+  state_.particles.shear_rate = std::move(rates);
+  update_properties(sc_, state_.particles, state_.particles.shear_rate, props_);
+}
+
+std::vector<std::uint8_t> Simulation::fixed_components() const {
+  const ParticleSet& ps = state_.particles;
+  const std::uint8_t planar = sc_.dimension == 2 ? 4 : 0;  // z is not a degree of freedom in 2-D
+  std::vector<std::uint8_t> fixed(ps.size(), StokesStep::kAllFixed);
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.role[i] == ParticleRole::Fluid) {
+      fixed[i] = planar;
+    } else {
+      const int axis = free_slip_axis_[ps.body[i]];
+      if (axis >= 0) fixed[i] = static_cast<std::uint8_t>(planar | (1u << axis));
+    }
+  }
+  return fixed;
 }
 
 void Simulation::wrap_periodic() {
@@ -88,8 +144,11 @@ double Simulation::choose_dt() const {
   u_max = std::sqrt(u_max);
   double dt = ts.dt_max;
   if (u_max > 0) dt = std::min(dt, ts.courant * consts_.spacing / u_max);
-  if (last_max_accel_ > 0) dt = std::min(dt, ts.courant * std::sqrt(consts_.spacing / last_max_accel_));
-  if (!use_implicit_viscosity(dt))
+  // The acceleration limit guards the explicit parts of the classic step;
+  // the consistent step is implicit in velocity and pressure.
+  if (last_max_accel_ > 0 && sc_.scheme == Scheme::Classic)
+    dt = std::min(dt, ts.courant * std::sqrt(consts_.spacing / last_max_accel_));
+  if (sc_.scheme == Scheme::Classic && !use_implicit_viscosity(dt))
     dt = std::min(dt, explicit_viscosity_limit(consts_, props_.min_density, props_.max_viscosity));
   // Land exactly on frame times and on the end time by spreading the rest
   // evenly over the steps still needed, never by one short step: the
@@ -163,6 +222,38 @@ const StepReport& Simulation::step() {
   u0x_ = ps.vx;
   u0y_ = ps.vy;
   u0z_ = ps.vz;
+  if (sc_.scheme == Scheme::Consistent)
+    step_consistent(dt);
+  else
+    step_classic(dt);
+  auto t0 = Clock::now();
+
+  double a_max = 0.0, u_max = 0.0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.role[i] != ParticleRole::Fluid) continue;
+    const double dx = ps.vx[i] - u0x_[i], dy = ps.vy[i] - u0y_[i], dz = ps.vz[i] - u0z_[i];
+    a_max = std::max(a_max, dx * dx + dy * dy + dz * dz);
+    u_max = std::max(u_max, ps.vx[i] * ps.vx[i] + ps.vy[i] * ps.vy[i] + ps.vz[i] * ps.vz[i]);
+  }
+  last_max_accel_ = std::sqrt(a_max) / dt;
+  report_.max_speed = std::sqrt(u_max);
+  state_.time += dt;
+  state_.dt = dt;
+  ++state_.step;
+  check_state();
+  report_.t_other = seconds_since(t0);
+
+  // 5. Neighbours of x^{n+1}, sorted by cell, for the next step.
+  t0 = Clock::now();
+  rebuild_neighbors(true);
+  number_density(ps, nl_, consts_.r_nd, ps.number_density);
+  if (sc_.scheme == Scheme::Classic) update_shear_rates();
+  report_.t_neighbors += seconds_since(t0);
+  return report_;
+}
+
+void Simulation::step_classic(double dt) {
+  ParticleSet& ps = state_.particles;
 
   // 1. Predictor: gravity and viscosity on the positions x^n.
   auto t0 = Clock::now();
@@ -209,31 +300,49 @@ const StepReport& Simulation::step() {
   pressure_.correct(ps, nl_, props_, consts_, dt);
   if (sc_.collision.enabled) report_.collisions = collision_.apply(ps, nl_, props_, consts_, sc_.collision, dt);
   wrap_periodic();
+}
 
-  double a_max = 0.0, u_max = 0.0;
+void Simulation::step_consistent(double dt) {
+  ParticleSet& ps = state_.particles;
+  auto t0 = Clock::now();
+  const StokesResult res = stokes_.solve(ps, nl_, props_, consts_, sc_.gravity, dt, sc_.consistent, fixed_components(),
+                                        *wall_distance_, state_.body_displacement);
+  report_.t_viscosity = seconds_since(t0);
+  report_.implicit_viscosity = true;
+  report_.viscosity = res.velocity;
+  report_.pressure = res.pressure;
+  if ((!res.velocity.converged || !res.pressure.converged) && !sc_.pressure.continue_on_failure)
+    throw NumericalFault(fmt::format(
+        "step {}, t = {:.6g} s: the coupled velocity-pressure solve did not converge (velocity: relative residual "
+        "{:.3g} after {} CG iterations, tolerance {:.3g}; divergence {:.3g} after {} pressure updates, tolerance {:.3g})",
+        state_.step, state_.time, res.velocity.relative_residual, res.velocity.iterations, sc_.consistent.tolerance,
+        res.pressure.relative_residual, res.pressure.iterations, sc_.consistent.divergence_tolerance));
+  // Forces now, while the particle order matches the solve.
+  consistent_forces_.assign(sc_.bodies.size(), BodyForce{});
+  const auto& fp = stokes_.reaction_pressure();
+  const auto& fv = stokes_.reaction_viscous();
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.role[i] == ParticleRole::Fluid) continue;
+    BodyForce& f = consistent_forces_[ps.body[i]];
+    f.pressure = f.pressure + fp[i];
+    f.viscous = f.viscous + fv[i];
+  }
+  const bool three_d = sc_.dimension == 3;
   for (std::size_t i = 0; i < ps.size(); ++i) {
     if (ps.role[i] != ParticleRole::Fluid) continue;
-    const double dx = ps.vx[i] - u0x_[i], dy = ps.vy[i] - u0y_[i], dz = ps.vz[i] - u0z_[i];
-    a_max = std::max(a_max, dx * dx + dy * dy + dz * dz);
-    u_max = std::max(u_max, ps.vx[i] * ps.vx[i] + ps.vy[i] * ps.vy[i] + ps.vz[i] * ps.vz[i]);
+    ps.x[i] += dt * ps.vx[i];
+    ps.y[i] += dt * ps.vy[i];
+    if (three_d) ps.z[i] += dt * ps.vz[i];
   }
-  last_max_accel_ = std::sqrt(a_max) / dt;
-  report_.max_speed = std::sqrt(u_max);
-  state_.time += dt;
-  state_.dt = dt;
-  ++state_.step;
-  check_state();
-  report_.t_other = seconds_since(t0);
-
-  // 5. Neighbours of x^{n+1}, sorted by cell, for the next step.
-  t0 = Clock::now();
-  rebuild_neighbors(true);
-  number_density(ps, nl_, consts_.r_nd, ps.number_density);
-  report_.t_neighbors += seconds_since(t0);
-  return report_;
+  move_walls(dt);
+  wrap_periodic();
 }
 
 std::vector<BodyForce> Simulation::body_forces() const {
+  if (sc_.scheme == Scheme::Consistent) {
+    if (consistent_forces_.empty()) return std::vector<BodyForce>(sc_.bodies.size());
+    return consistent_forces_;
+  }
   return measure_body_forces(state_.particles, nl_, props_, consts_, wall_patches_, sc_.bodies.size());
 }
 
@@ -243,7 +352,17 @@ void Simulation::write_frame() {
   std::vector<double> surface(ps.size(), 0.0);
   const auto& s = pressure_.surface();
   for (std::size_t i = 0; i < ps.size() && i < s.size(); ++i) surface[i] = s[i];
-  const PointField extra[] = {{"free_surface", 1, surface}};
+  std::vector<double> viscosity(ps.size(), 0.0), state(ps.size(), 0.0);
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.role[i] != ParticleRole::Fluid) continue;
+    viscosity[i] = props_.viscosity[i];
+    state[i] = static_cast<double>(flow_state(i));
+  }
+  // flow_state: 0 Newtonian (and walls), 1 rigid, 2 fluid (yielded).
+  const PointField extra[] = {{"free_surface", 1, surface},
+                              {"shear_rate", 1, ps.shear_rate},
+                              {"viscosity", 1, viscosity},
+                              {"flow_state", 1, state}};
   frames_->write(ps, state_.time, extra);
   state_.frames_written = frames_->frame_count();
   while (state_.next_frame_time <= state_.time + 1e-12 * std::max(1.0, sc_.end_time))

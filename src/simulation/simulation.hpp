@@ -19,6 +19,7 @@
 #include "solver/mps_constants.hpp"
 #include "solver/particle_properties.hpp"
 #include "solver/pressure_step.hpp"
+#include "solver/stokes_step.hpp"
 #include "solver/viscosity_step.hpp"
 #include "state/simulation_state.hpp"
 
@@ -59,9 +60,16 @@ class Simulation {
   // Forces on the bodies at the current state (index = body index).
   std::vector<BodyForce> body_forces() const;
   const StepReport& last_report() const { return report_; }
+  // Per particle: the flow state of its material at its shear rate
+  // (Newtonian, rigid or fluid; walls Newtonian).
+  FlowState flow_state(std::size_t i) const;
 
  private:
   void rebuild_neighbors(bool sort);
+  void step_classic(double dt);
+  void step_consistent(double dt);
+  void update_shear_rates();
+  std::vector<std::uint8_t> fixed_components() const;
   double choose_dt() const;
   bool use_implicit_viscosity(double dt_other) const;
   void move_walls(double dt);
@@ -83,6 +91,12 @@ class Simulation {
   ViscosityStep viscosity_;
   PressureStep pressure_;
   CollisionStep collision_;
+  StokesStep stokes_;
+  std::optional<WallDistance> wall_distance_;
+  GradientStencil shear_stencil_;  // classic scheme: for the shear rate of shear-dependent materials
+  bool shear_dependent_ = false;
+  std::vector<int> free_slip_axis_;  // per body: the normal axis of a free-slip plate (consistent), or -1
+  std::vector<BodyForce> consistent_forces_;
   StepReport report_;
   double last_max_accel_ = 0.0;
   std::vector<double> u0x_, u0y_, u0z_;

@@ -1,0 +1,44 @@
+#include "solver/wall_distance.hpp"
+
+#include "setup/particle_setup.hpp"
+
+namespace mpsoil {
+
+WallDistance::WallDistance(const Scenario& sc) {
+  bodies_.resize(sc.bodies.size());
+  for (std::size_t b = 0; b < sc.bodies.size(); ++b) {
+    const BodySpec& body = sc.bodies[b];
+    if (body.role == BodyRole::Fluid) continue;
+    // Faces a body has no surface at: open container faces and faces across
+    // a periodic axis. The shape is stretched far through them.
+    Vec3 lo = body.min, hi = body.max;
+    double far = 0.0;
+    for (int a = 0; a < sc.dimension; ++a) far += 1e3 * (sc.domain.max[a] - sc.domain.min[a] + hi[a] - lo[a]);
+    Entry e;
+    if (body.shape == ShapeKind::Box) {
+      for (int a = 0; a < sc.dimension; ++a) {
+        if (sc.domain.periodic[a]) lo[a] -= far, hi[a] += far;
+        if (body.wall_form == WallForm::Container) {
+          if (body.open_faces >> (2 * a) & 1u) lo[a] -= far;
+          if (body.open_faces >> (2 * a + 1) & 1u) hi[a] += far;
+        }
+      }
+      e.shape = std::make_unique<Box>(lo, hi, sc.dimension);
+    } else {
+      e.shape = make_shape(body, sc.dimension);
+    }
+    e.container = body.wall_form == WallForm::Container;
+    bodies_[b] = std::move(e);
+  }
+}
+
+double WallDistance::operator()(std::size_t body, const Vec3& x, const Vec3& offset) const {
+  const Entry& e = bodies_[body];
+  const Vec3 p = x - offset;
+  const bool inside = e.shape->contains(p);
+  const double d = inside ? e.shape->depth(p) : e.shape->outside_distance(p);
+  if (e.container) return inside ? d : -d;
+  return inside ? -d : d;
+}
+
+}  // namespace mpsoil
