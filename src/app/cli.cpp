@@ -27,8 +27,8 @@ void add_scenario_options(CLI::App* cmd, ScenarioInput& in, bool required) {
 int run_cli(int argc, char** argv) {
   CLI::App app{fmt::format(
       "mpsoil {} — MPS particle simulation of soil (Bingham fluid) and water for geotechnical engineering.\n"
-      "With no sub-command, runs the built-in default case.\n"
-      "Exit codes: 0 success, 1 runtime failure, 2 bad usage or input.",
+      "With no sub-command, runs the built-in default case: the paper's unconfined compression test (mpsoil uct).\n"
+      "Exit codes: 0 success, 1 runtime failure, 2 bad usage or input, 3 UCT specimen collapsed.",
       build_info::version)};
   app.set_version_flag("--version", fmt::format("mpsoil {} ({})", build_info::version, build_info::git_revision));
   app.require_subcommand(0, 1);
@@ -42,6 +42,15 @@ int run_cli(int argc, char** argv) {
   run_cmd->add_option("--threads", run.threads, "OpenMP threads (default: the scenario's, or every core)")
       ->check(CLI::NonNegativeNumber);
 
+  RunOptions uct;
+  auto* uct_cmd = app.add_subcommand(
+      "uct", "unconfined compression test (SPEC §5); no file: the paper's 3 mm Table 1 test. Exit code 3: collapsed");
+  add_scenario_options(uct_cmd, uct.input, false);
+  uct_cmd->add_option("--out,-o", uct.out_dir, "output folder (default: out/<file name> or out/uct_paper_3mm)");
+  uct_cmd->add_flag("--force", uct.force, "write into an output folder that already holds results");
+  uct_cmd->add_flag("--quiet,-q", uct.quiet, "no progress output");
+  uct_cmd->add_option("--threads", uct.threads, "OpenMP threads (default: every core)")->check(CLI::NonNegativeNumber);
+
   ScenarioInput check;
   auto* check_cmd = app.add_subcommand(
       "check", "validate a scenario and print resolved values, particle counts, MPS constants and memory");
@@ -53,7 +62,7 @@ int run_cli(int argc, char** argv) {
 
   // Global options of the default case.
   RunOptions def;
-  app.add_option("--out,-o", def.out_dir, "output folder of the default case (default: out/demo_dam_break_2d)");
+  app.add_option("--out,-o", def.out_dir, "output folder of the default case (default: out/uct_paper_3mm)");
   app.add_flag("--force", def.force, "write into an output folder that already holds results");
   app.add_flag("--quiet,-q", def.quiet, "no progress output");
   app.add_option("--threads", def.threads, "OpenMP threads (default: every core)")->check(CLI::NonNegativeNumber);
@@ -68,11 +77,16 @@ int run_cli(int argc, char** argv) {
   try {
     if (*run_cmd) {
       if (def.quiet) run.quiet = true;
+      if (run.input.path && is_uct_file(*run.input.path)) return uct_command(run);
       return run_command(run);
+    }
+    if (*uct_cmd) {
+      if (def.quiet) uct.quiet = true;
+      return uct_command(uct);
     }
     if (*check_cmd) return check_command(check);
     if (*docs_cmd) return docs_command(topic);
-    return run_command(def);
+    return uct_command(def);
   } catch (const InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitBadInput;

@@ -22,11 +22,16 @@ struct RunOptions {
 };
 
 int run_command(const RunOptions& options);
+// The unconfined compression test; input.path empty = the paper's default.
+int uct_command(const RunOptions& options);
+// Whether a scenario file is a UCT file (has a [uct] table).
+bool is_uct_file(const std::filesystem::path& path);
 int check_command(const ScenarioInput& input);
 int docs_command(const std::string& topic);
 
 // The built-in default case that `mpsoil` with no arguments runs.
 const char* default_scenario_toml();
 inline constexpr const char* kDefaultScenarioName = "demo_dam_break_2d";
+inline constexpr const char* kDefaultUctName = "uct_paper_3mm";
 
 }  // namespace mpsoil::app

@@ -35,6 +35,7 @@ enum ExitCode : int {
   kExitSuccess = 0,
   kExitRuntimeFailure = 1,
   kExitBadInput = 2,
+  kExitCollapsed = 3,  // a UCT whose specimen collapsed (a result, not a crash)
 };
 
 }  // namespace mpsoil

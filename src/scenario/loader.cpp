@@ -249,16 +249,22 @@ void check_fluid_is_held(const Scenario& sc, const SourceLocation& where) {
 
 }  // namespace
 
-Scenario load_scenario_text(std::string_view text, const std::string& source_name,
-                            const std::vector<std::string>& overrides) {
-  toml::table root;
+toml::table parse_scenario_toml(std::string_view text, const std::string& source_name) {
   try {
-    root = toml::parse(text, source_name);
+    return toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {
     throw InputError(params::location_of(e.source()), fmt::format("invalid TOML: {}", e.description()));
   }
-  apply_overrides(root, overrides);
+}
 
+Scenario load_scenario_text(std::string_view text, const std::string& source_name,
+                            const std::vector<std::string>& overrides) {
+  toml::table root = parse_scenario_toml(text, source_name);
+  apply_overrides(root, overrides);
+  return load_scenario_table(root, text, source_name);
+}
+
+Scenario load_scenario_table(const toml::table& root, std::string_view text, const std::string& source_name) {
   Scenario sc;
   sc.source_text = std::string(text);
   sc.name = std::filesystem::path(source_name).stem().string();

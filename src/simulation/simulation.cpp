@@ -428,11 +428,13 @@ RunStatus Simulation::run() {
   write_frame();
   log_row(0.0);
   const double eps = 1e-12 * std::max(1.0, sc_.end_time);
+  bool stopped = opt_.observer && !opt_.observer(*this);
   try {
-    while (state_.time < sc_.end_time - eps) {
+    while (!stopped && state_.time < sc_.end_time - eps) {
       step();
       log_row(seconds_since(start));
-      if (state_.time >= state_.next_frame_time - eps || state_.time >= sc_.end_time - eps) write_frame();
+      stopped = opt_.observer && !opt_.observer(*this);
+      if (stopped || state_.time >= state_.next_frame_time - eps || state_.time >= sc_.end_time - eps) write_frame();
       progress.update(state_.time, state_.step, report_);
     }
   } catch (const NumericalFault&) {
@@ -440,8 +442,8 @@ RunStatus Simulation::run() {
     progress.finish(state_.time, state_.step, "failed");
     throw;
   }
-  progress.finish(state_.time, state_.step, "completed");
-  return RunStatus::Completed;
+  progress.finish(state_.time, state_.step, stopped ? "stopped" : "completed");
+  return stopped ? RunStatus::Stopped : RunStatus::Completed;
 }
 
 }  // namespace mpsoil

@@ -2,6 +2,7 @@
 // The time loop of the incompressible MPS solver: owns the state, the
 // neighbour search and the physics steps, and writes frames and the CSV log.
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -25,7 +26,8 @@
 
 namespace mpsoil {
 
-enum class RunStatus { Completed, Failed };
+// Completed: reached the end time; Stopped: an observer ended the run early.
+enum class RunStatus { Completed, Stopped, Failed };
 
 // A fault that stops a run: a linear solve that failed, NaN, a particle
 // outside the domain, a step below dt_min. The message names the step, the
@@ -35,9 +37,14 @@ class NumericalFault : public RuntimeFailure {
   using RuntimeFailure::RuntimeFailure;
 };
 
+class Simulation;
+
 struct SimulationOptions {
   std::filesystem::path out_dir;  // empty: no output (tests)
   bool quiet = true;
+  // Called after every step (and once before the first, at t = 0);
+  // returning false ends the run with RunStatus::Stopped and a last frame.
+  std::function<bool(const Simulation&)> observer;
 };
 
 class Simulation {

@@ -1,0 +1,212 @@
+#include "lab/uct/uct_run.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "output/atomic_file.hpp"
+#include "output/csv_writer.hpp"
+#include "output/svg_plot.hpp"
+#include "simulation/simulation.hpp"
+
+namespace mpsoil::uct {
+
+const char* to_string(UctStatus s) {
+  switch (s) {
+    case UctStatus::Completed: return "completed";
+    case UctStatus::StoppedAfterPeak: return "stopped-after-peak";
+    case UctStatus::Collapsed: return "collapsed";
+    case UctStatus::Failed: return "failed";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr std::size_t kSpecimen = 0, kBottom = 1, kTop = 2;  // body order of the generated scenario
+
+std::vector<CsvColumn> uct_columns() {
+  return {{"time", "s"},
+          {"strain", "-"},
+          {"top_force_pressure", "N"},
+          {"top_force_viscous", "N"},
+          {"top_force", "N"},
+          {"bottom_force_pressure", "N"},
+          {"bottom_force_viscous", "N"},
+          {"bottom_force", "N"},
+          {"stress_nominal", "Pa"},
+          {"stress", "Pa"},
+          {"max_shear_rate", "1/s"},
+          {"fluid_fraction", "-"},
+          {"dt", "s"},
+          {"velocity_iterations", "-"},
+          {"pressure_iterations", "-"}};
+}
+
+std::vector<std::pair<double, double>> read_measured(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot open the measured curve ([uct] measured)", path.string()));
+  std::vector<std::pair<double, double>> pts;
+  std::string line;
+  int lineno = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty() || line[0] == '#') continue;
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream ss(line);
+    double e, s;
+    if (!(ss >> e >> s)) {
+      if (pts.empty()) continue;  // a header line
+      throw InputError(SourceLocation{path.string(), lineno, 1},
+                       "measured curve: expected two numbers, strain [-] and stress [Pa]");
+    }
+    pts.emplace_back(e, s);
+  }
+  if (pts.empty()) throw InputError(fmt::format("{}: no data rows (strain, stress)", path.string()));
+  return pts;
+}
+
+void write_plot(const std::filesystem::path& file, const UctCase& c, const UctOutcome& o) {
+  PlotSeries sim{.label = "simulated (area-corrected)"};
+  for (const UctRow& r : o.rows) sim.points.emplace_back(r.strain, r.stress);
+  std::vector<PlotSeries> series{sim};
+  if (!c.spec.measured.empty()) {
+    PlotSeries m{.label = "measured", .points = read_measured(c.spec.measured), .color = "#2ca02c", .markers = true};
+    series.push_back(std::move(m));
+  }
+  std::vector<PlotMarker> marks;
+  if (o.strength)
+    marks.push_back({o.strength->strain_at_qu, o.strength->qu,
+                     fmt::format("q_u = {:.2f} kPa at {:.2f} %", o.strength->qu / 1e3, 100 * o.strength->strain_at_qu)});
+  const PlotSpec spec{.title = fmt::format("UCT, l0 = {:g} mm ({})", c.spec.spacing * 1e3, to_string(o.status)),
+                      .x_label = "axial strain [%]",
+                      .y_label = c.spec.dimension == 3 ? "axial stress [kPa]" : "axial stress [kPa] (plane strain)",
+                      .x_scale = 100.0,
+                      .y_scale = 1e-3};
+  write_file_atomic(file, svg_line_plot(spec, series, marks));
+}
+
+}  // namespace
+
+UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const Scenario& sc = c.scenario;
+  const int axis = sc.dimension - 1;
+  UctOutcome out;
+  out.height = c.spec.height;
+
+  std::optional<CsvWriter> csv;
+  if (!options.out_dir.empty()) csv.emplace(options.out_dir / "uct.csv", uct_columns());
+
+  SimulationOptions so{.out_dir = options.out_dir, .quiet = options.quiet};
+  std::vector<CurvePoint> curve;
+  so.observer = [&](const Simulation& sim) {
+    const ParticleSet& ps = sim.state().particles;
+    if (out.area == 0.0) {
+      // A0 from the particles: the specimen's volume N l0^d over H0, so the
+      // stress is that of the discrete specimen (within 2 % of pi D^2/4 at
+      // l0 = 3 mm, and converging with l0).
+      out.area = double(ps.count(ParticleRole::Fluid)) * sim.constants().volume / out.height;
+    }
+    const auto forces = sim.body_forces();
+    UctRow r;
+    r.time = sim.state().time;
+    r.strain = -sim.state().body_displacement[kTop][axis] / out.height;
+    r.top_pressure = forces[kTop].pressure[axis];
+    r.top_viscous = forces[kTop].viscous[axis];
+    r.bottom_pressure = -forces[kBottom].pressure[axis];
+    r.bottom_viscous = -forces[kBottom].viscous[axis];
+    r.stress_nominal = (r.top_pressure + r.top_viscous) / out.area;
+    r.stress = r.stress_nominal * (1.0 - r.strain);
+    std::size_t fluid = 0, yielded = 0;
+    double spread = 0.0;
+    const double rad = 0.5 * c.spec.diameter;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      if (ps.role[i] != ParticleRole::Fluid) continue;
+      ++fluid;
+      if (sim.flow_state(i) == FlowState::Fluid) ++yielded;
+      r.max_shear_rate = std::max(r.max_shear_rate, ps.shear_rate[i]);
+      const double lateral = sc.dimension == 3 ? std::hypot(ps.x[i], ps.y[i]) : std::abs(ps.x[i]);
+      spread = std::max(spread, lateral);
+    }
+    r.fluid_fraction = fluid ? double(yielded) / double(fluid) : 0.0;
+    r.dt = sim.last_report().dt;
+    r.velocity_iterations = sim.last_report().viscosity.iterations;
+    r.pressure_iterations = sim.last_report().pressure.iterations;
+    out.rows.push_back(r);
+    out.steps = sim.state().step;
+    if (csv)
+      csv->row({r.time, r.strain, r.top_pressure, r.top_viscous, r.top_pressure + r.top_viscous, r.bottom_pressure,
+                r.bottom_viscous, r.bottom_pressure + r.bottom_viscous, r.stress_nominal, r.stress, r.max_shear_rate,
+                r.fluid_fraction, r.dt, double(r.velocity_iterations), double(r.pressure_iterations)});
+    if (sim.state().step > 0) curve.push_back({r.strain, r.stress});
+    if (spread > c.spec.collapse_spread * rad) {
+      out.status = UctStatus::Collapsed;
+      out.event_time = r.time;
+      out.event_strain = r.strain;
+      out.message = fmt::format("the specimen collapsed: soil spread to {:.1f} mm from the axis ({:.2f} radii) at "
+                                "t = {:.4g} s, strain {:.2f} %",
+                                spread * 1e3, spread / rad, r.time, 100 * r.strain);
+      return false;
+    }
+    if (c.spec.stop == StopRule::Jis && jis_may_stop(curve)) {
+      out.status = UctStatus::StoppedAfterPeak;
+      out.event_time = r.time;
+      out.event_strain = r.strain;
+      return false;
+    }
+    return true;
+  };
+
+  try {
+    Simulation sim(sc, so);
+    sim.run();
+  } catch (const NumericalFault& e) {
+    out.status = UctStatus::Failed;
+    out.message = e.what();
+    if (!out.rows.empty()) {
+      out.event_time = out.rows.back().time;
+      out.event_strain = out.rows.back().strain;
+    }
+  }
+  out.strength = evaluate_strength(curve);
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  if (!options.out_dir.empty()) {
+    nlohmann::json j;
+    j["status"] = to_string(out.status);
+    if (!out.message.empty()) j["message"] = out.message;
+    if (out.status == UctStatus::Collapsed || out.status == UctStatus::Failed || out.status == UctStatus::StoppedAfterPeak) {
+      j["event_time_s"] = out.event_time;
+      j["event_strain"] = out.event_strain;
+    }
+    if (out.strength) {
+      j["qu_Pa"] = out.strength->qu;
+      j["strain_at_qu"] = out.strength->strain_at_qu;
+      j["E50_Pa"] = out.strength->e50;
+      j["strain_50"] = out.strength->strain_50;
+      j["peak_found"] = out.strength->peak_found;
+    } else {
+      j["qu_Pa"] = nullptr;
+    }
+    j["peak_strain"] = out.strength ? out.strength->strain_at_qu : 0.0;
+    j["final_strain"] = out.rows.empty() ? 0.0 : out.rows.back().strain;
+    j["steps"] = out.steps;
+    j["wall_time_s"] = out.wall_seconds;
+    j["area_m2"] = out.area;
+    j["height_m"] = out.height;
+    j["scheme"] = sc.scheme == Scheme::Consistent ? "consistent" : "classic";
+    j["particle_spacing_m"] = sc.spacing;
+    j["dimension"] = sc.dimension;
+    write_file_atomic(options.out_dir / "summary.json", j.dump(2) + "\n");
+    write_plot(options.out_dir / "stress_strain.svg", c, out);
+  }
+  return out;
+}
+
+}  // namespace mpsoil::uct

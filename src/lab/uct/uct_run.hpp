@@ -1,0 +1,47 @@
+#pragma once
+// Runs a UCT case and writes its results: uct.csv (one row per step),
+// summary.json (q_u, eps_f, E50 by JIS A 1216, status, timings, counts),
+// stress_strain.svg, and the solver's frames and log.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "lab/uct/jis_a1216.hpp"
+#include "lab/uct/uct_spec.hpp"
+
+namespace mpsoil::uct {
+
+enum class UctStatus { Completed, StoppedAfterPeak, Collapsed, Failed };
+const char* to_string(UctStatus s);
+
+struct UctRow {
+  double time = 0, strain = 0;
+  double top_pressure = 0, top_viscous = 0, bottom_pressure = 0, bottom_viscous = 0;  // axial, compression > 0
+  double stress_nominal = 0, stress = 0;  // F_top / A0 and (F_top / A0)(1 - eps)
+  double max_shear_rate = 0, fluid_fraction = 0, dt = 0;
+  int velocity_iterations = 0, pressure_iterations = 0;
+};
+
+struct UctOutcome {
+  UctStatus status = UctStatus::Completed;
+  std::optional<Strength> strength;
+  std::vector<UctRow> rows;
+  std::string message;        // why it collapsed or failed
+  double event_time = 0.0;    // collapse or failure time [s]
+  double event_strain = 0.0;
+  double wall_seconds = 0.0;
+  std::size_t steps = 0;
+  double area = 0.0;          // A0 [m^2] (per unit depth [m] in 2-D)
+  double height = 0.0;        // H0 [m]
+};
+
+struct UctRunOptions {
+  std::filesystem::path out_dir;  // empty: nothing written (tests)
+  bool quiet = true;
+};
+
+// Throws InputError for an unusable case; a numerical fault is an outcome
+// (status Failed, results up to it written), not an exception.
+UctOutcome run_uct(const UctCase& c, const UctRunOptions& options);
+
+}  // namespace mpsoil::uct

@@ -1,0 +1,268 @@
+#include "lab/uct/uct_spec.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "params/toml_parse.hpp"
+#include "scenario/loader.hpp"
+#include "scenario/overrides.hpp"
+#include "scenario/schema.hpp"
+
+namespace mpsoil::uct {
+
+using namespace params;
+namespace u = units;
+
+const Schema& uct_schema() {
+  static const Schema s{
+      .name = "uct",
+      .doc = "Unconfined compression test (SPEC §5, JIS A 1216): a soil cylinder between two rigid plates, the "
+             "bottom one fixed, the top one moving down at a constant axial strain rate. Every default is the "
+             "paper's test; the specimen and plates are generated, so a UCT file has no [simulation], [[bodies]] "
+             "or [domain] of its own.",
+      .params = {
+          integer("dimension", 3, between(2, 3), "3: the cylinder; 2: its plane-strain axial section"),
+          real("diameter", u::kLength, 0.05, greater_than(0.0), "specimen diameter D (JIS: 35 or 50 mm)"),
+          real("height", u::kLength, 0.10, greater_than(0.0), "specimen height H0 (JIS: H/D = 1.8 ... 2.5)"),
+          real("plate_thickness", u::kLength, 0.01, greater_than(0.0), "thickness of each loading plate"),
+          real("plate_diameter", u::kLength, 0.07, greater_than(0.0),
+               "diameter of the loading plates (wider than the specimen)"),
+          real("particle_spacing", u::kLength, 0.003, greater_than(0.0), "particle size l0"),
+          text("material", std::string("ground"),
+               "the soil: a built-in preset (ground = paper Table 1) or the name of a [materials.<name>] table "
+               "in this file"),
+          [] {
+            auto p = real("density", u::kDensity, std::nullopt, greater_than(0.0), "soil density (overrides the material's)");
+            p.default_note = "the material's";
+            return p;
+          }(),
+          real("strain_rate", u::kRate, 1.0 / 6000.0, greater_than(0.0),
+               "axial strain rate of the top plate, of the initial height (JIS: 1 %/min)"),
+          real("duration", u::kTime, 1200.0, greater_than(0.0), "test time (1200 s at 1 %/min = 20 % strain)"),
+          choice("plate_contact", "no_slip", {"no_slip", "free_slip"},
+                 "no_slip: the soil sticks to the plates (end restraint); free_slip: frictionless plates"),
+          real("gravity", u::kAcceleration, 9.81, at_least(0.0), "gravity along the specimen axis, downwards"),
+          choice("stop", "none", {"none", "jis"},
+                 "none: run the whole duration; jis: stop as JIS A 1216 allows (2 % strain past the peak, the "
+                 "load down to 2/3 of the peak, or 15 % strain)"),
+          [] {
+            auto p = text("measured", std::nullopt,
+                          "CSV of a measured curve (columns: strain [-], stress [Pa]; header line allowed) drawn "
+                          "over the simulated one in the plot; relative to the file");
+            p.default_note = "none";
+            return p;
+          }(),
+          real("collapse_spread", u::kDimensionless, 2.0, greater_than(1.0),
+               "the specimen has collapsed when soil spreads beyond this many radii from the axis, or sags away "
+               "from the top plate"),
+      }};
+  return s;
+}
+
+namespace {
+
+toml::array vec(int dim, double x, double y, double z) {
+  toml::array a;
+  a.push_back(x);
+  a.push_back(y);
+  if (dim == 3) a.push_back(z);
+  return a;
+}
+
+// The sections a UCT file may not give: they are generated from [uct].
+void refuse_generated_sections(const toml::table& root) {
+  for (const char* key : {"simulation", "bodies", "domain"})
+    if (const toml::node* n = root.get(key))
+      throw InputError(location_of(n->source()),
+                       fmt::format("a UCT file must not have '{}': the specimen, plates and loading are generated "
+                                   "from [uct] (see `mpsoil docs scenario`, section uct)",
+                                   key));
+}
+
+UctSpec read_spec(const toml::table& root, const std::string& source_name) {
+  const toml::table empty;
+  const toml::node* node = root.get("uct");
+  if (node && !node->is_table()) throw InputError(location_of(node->source()), "'uct' must be a table ([uct])");
+  const toml::table& t = node ? *node->as_table() : empty;
+  const ParamValues v = parse_table(t, uct_schema(), ParseContext{.dimension = 3, .label = "[uct]"});
+  UctSpec s;
+  s.dimension = static_cast<int>(v.integer("dimension"));
+  s.diameter = v.real("diameter");
+  s.height = v.real("height");
+  s.plate_thickness = v.real("plate_thickness");
+  s.plate_diameter = v.real("plate_diameter");
+  s.spacing = v.real("particle_spacing");
+  s.material = v.string("material");
+  s.strain_rate = v.real("strain_rate");
+  s.duration = v.real("duration");
+  s.free_slip = v.string("plate_contact") == "free_slip";
+  s.gravity = v.real("gravity");
+  s.stop = v.string("stop") == "jis" ? StopRule::Jis : StopRule::None;
+  s.collapse_spread = v.real("collapse_spread");
+  if (v.has("measured")) {
+    s.measured = v.string("measured");
+    if (s.measured.is_relative() && !source_name.empty())
+      s.measured = std::filesystem::path(source_name).parent_path() / s.measured;
+  }
+  const auto where = [&](const char* key) { return v.where(key); };
+  if (s.diameter < 5 * s.spacing || s.height < 5 * s.spacing)
+    throw InputError(where(s.diameter < 5 * s.spacing ? "diameter" : "height"),
+                     fmt::format("[uct]: the specimen ({:g} x {:g} mm) must be at least 5 particles across; "
+                                 "particle_spacing = {:g} mm allows at least {:g} mm",
+                                 s.diameter * 1e3, s.height * 1e3, s.spacing * 1e3, 5 * s.spacing * 1e3));
+  if (s.plate_diameter < s.diameter)
+    throw InputError(where("plate_diameter"),
+                     fmt::format("[uct]: plate_diameter = {:g} mm must not be smaller than the specimen diameter "
+                                 "{:g} mm",
+                                 s.plate_diameter * 1e3, s.diameter * 1e3));
+  if (s.plate_thickness < 2 * s.spacing)
+    throw InputError(where("plate_thickness"),
+                     fmt::format("[uct]: plate_thickness = {:g} mm holds fewer than 2 particle layers of {:g} mm",
+                                 s.plate_thickness * 1e3, s.spacing * 1e3));
+  if (s.strain_rate * s.duration >= 0.9)
+    throw InputError(where("duration"), fmt::format("[uct]: strain_rate x duration = {:.3g} would press the plates "
+                                                    "together (it must stay below 0.9)",
+                                                    s.strain_rate * s.duration));
+  // Plates and specimen ends on lattice cell faces (multiples of l0): the
+  // wall surface the solver uses is then exactly where the particles put it,
+  // half a spacing beyond the last layer (see solver/wall_distance.hpp).
+  s.height = std::round(s.height / s.spacing) * s.spacing;
+  s.plate_thickness = std::round(s.plate_thickness / s.spacing) * s.spacing;
+  return s;
+}
+
+// Adds the generated sections to the document.
+void generate(toml::table& root, const UctSpec& s, const ParamValues& uct_values) {
+  const int dim = s.dimension;
+  const double r = 0.5 * s.diameter, rp = 0.5 * s.plate_diameter, t = s.plate_thickness, h = s.height;
+  toml::table sim;
+  sim.insert("dimension", dim);
+  sim.insert("particle_spacing", s.spacing);
+  sim.insert("end_time", s.duration);
+  sim.insert("gravity", dim == 3 ? vec(3, 0, 0, -s.gravity) : vec(2, 0, -s.gravity, 0));
+  root.insert("simulation", std::move(sim));
+
+  // The soil material: a table of the file, or a preset under the name "soil".
+  std::string soil = s.material;
+  toml::table* mats = root.get("materials") ? root.get("materials")->as_table() : nullptr;
+  if (!mats) {
+    root.insert("materials", toml::table{});
+    mats = root.get("materials")->as_table();
+  }
+  if (!mats->get(soil)) {
+    const auto presets = scenario_schema::material_preset_names();
+    if (std::find(presets.begin(), presets.end(), soil) == presets.end())
+      throw InputError(uct_values.where("material"),
+                       fmt::format("[uct]: material '{}' is neither a [materials.{}] table of this file nor a "
+                                   "built-in preset ({})",
+                                   soil, soil, fmt::join(presets, ", ")));
+    toml::table m;
+    m.insert("preset", soil);
+    mats->insert(soil, std::move(m));
+  }
+  if (uct_values.has("density")) mats->get(soil)->as_table()->insert_or_assign("density", uct_values.real("density"));
+  if (!mats->get("plate")) {
+    toml::table steel;
+    steel.insert("density", 7850.0);
+    mats->insert("plate", std::move(steel));
+  }
+
+  const char* axis = dim == 3 ? "z" : "y";
+  auto cylinder = [&](const char* name, const char* role, const char* material, double radius, double z0, double len) {
+    toml::table b;
+    b.insert("name", name);
+    b.insert("role", role);
+    b.insert("material", material);
+    b.insert("shape", "cylinder");
+    b.insert("axis", axis);
+    b.insert("center", dim == 3 ? vec(3, 0, 0, z0) : vec(2, 0, z0, 0));
+    b.insert("radius", radius);
+    b.insert("height", len);
+    return b;
+  };
+  toml::array bodies;
+  bodies.push_back(cylinder("specimen", "fluid", soil.c_str(), r, 0.0, h));
+  toml::table bottom = cylinder("bottom_plate", "fixed_wall", "plate", rp, -t, t);
+  toml::table top = cylinder("top_plate", "moving_wall", "plate", rp, h, t);
+  const double v = -s.strain_rate * h;
+  top.insert("velocity", dim == 3 ? vec(3, 0, 0, v) : vec(2, 0, v, 0));
+  for (toml::table* p : {&bottom, &top}) {
+    p->insert("slip", s.free_slip ? "free_slip" : "no_slip");
+    p->insert("wall_layers", 2);
+    p->insert("dummy_layers", std::max(0, static_cast<int>(t / s.spacing + 1e-9) - 2));
+  }
+  bodies.push_back(std::move(bottom));
+  bodies.push_back(std::move(top));
+  root.insert("bodies", std::move(bodies));
+
+  // A collapsing specimen spreads: give it room (and the collapse test a
+  // chance to see it before a particle leaves the domain).
+  toml::table domain;
+  const double lateral = std::max(rp, s.collapse_spread * r) + 4 * s.spacing + r;
+  domain.insert("min", vec(dim, -lateral, dim == 3 ? -lateral : -t - 4 * s.spacing, -t - 4 * s.spacing));
+  domain.insert("max", vec(dim, lateral, dim == 3 ? lateral : h + t + 4 * s.spacing, h + t + 4 * s.spacing));
+  root.insert("domain", std::move(domain));
+
+  // Defaults that suit a quasi-static test unless the file sets them: the
+  // consistent scheme, and 200 steps over the test (0.1 % strain each).
+  auto section = [&](const char* name) -> toml::table& {
+    if (!root.get(name)) root.insert(name, toml::table{});
+    return *root.get(name)->as_table();
+  };
+  if (!section("solver").get("scheme")) section("solver").insert("scheme", "consistent");
+  if (!section("time_step").get("dt_max")) section("time_step").insert("dt_max", s.duration / 200.0);
+  if (!section("output").get("frame_interval")) section("output").insert("frame_interval", s.duration / 40.0);
+}
+
+}  // namespace
+
+const char* default_uct_toml() {
+  return R"(# The paper's unconfined compression test: 50 x 100 mm specimen of the
+# Table 1 ground (Bingham, tau_y 60 kPa, eta_p 17000 Pa*s, C_y 1e-4,
+# 1600 kg/m^3), l0 = 3 mm, top plate at 1 %/min for 1200 s.
+[uct]
+)";
+}
+
+UctCase load_uct_text(std::string_view text, const std::string& source_name, const std::vector<std::string>& overrides) {
+  toml::table root = parse_scenario_toml(text, source_name);
+  refuse_generated_sections(root);
+  apply_overrides(root, overrides);
+  refuse_generated_sections(root);
+  UctCase c;
+  c.spec = read_spec(root, source_name);
+  const toml::table empty;
+  const toml::node* node = root.get("uct");
+  const ParamValues values =
+      parse_table(node ? *node->as_table() : empty, uct_schema(), ParseContext{.dimension = 3, .label = "[uct]"});
+  generate(root, c.spec, values);
+  root.erase("uct");
+  c.scenario = load_scenario_table(root, text, source_name);
+  c.scenario.sections.insert(c.scenario.sections.begin(), {"uct", values});
+  // The soil must be a Bingham or Newtonian fluid body; nothing else to check.
+  return c;
+}
+
+UctCase load_uct(const std::optional<std::filesystem::path>& path, const std::vector<std::string>& overrides) {
+  if (!path) {
+    UctCase c = load_uct_text(default_uct_toml(), "uct_paper_3mm", overrides);
+    return c;
+  }
+  std::ifstream in(*path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot open the UCT file ({})", path->string(), std::strerror(errno)));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  UctCase c = load_uct_text(ss.str(), path->string(), overrides);
+  c.scenario.source_path = *path;
+  return c;
+}
+
+}  // namespace mpsoil::uct
