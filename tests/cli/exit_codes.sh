@@ -42,4 +42,16 @@ expect 0 "" -- "$bin" run "$src/examples/tank_2d.toml" --set simulation.end_time
 # An output folder that cannot be created is a runtime failure (exit 1).
 touch "$tmp/plainfile"
 expect 1 "cannot create the output folder" -- "$bin" run "$src/examples/tank_2d.toml" --set simulation.end_time=0.02 --out "$tmp/plainfile/sub" --quiet
+# The UCT: bad input is exit 2 before any run; a short plane-strain test
+# writes its results and exits 0.
+expect 2 "5 particles across" -- "$bin" uct --set uct.particle_spacing=12mm --out "$tmp/uct_bad" --quiet
+expect 2 "strain_rate" -- "$bin" uct --set uct.strain_rate=0 --out "$tmp/uct_bad" --quiet
+expect 0 "q_u = " -- "$bin" uct --set uct.dimension=2 --set uct.particle_spacing=5mm --set uct.plate_thickness=15mm \
+  --set uct.duration=60s --set time_step.dt_max=20s --out "$tmp/uct" --quiet
+for f in uct.csv summary.json stress_strain.svg run.json; do
+  [ -s "$tmp/uct/$f" ] || { echo "mpsoil uct did not write $f"; exit 1; }
+done
+grep -q '"status": "completed"' "$tmp/uct/summary.json" || { echo "summary.json lacks the status"; exit 1; }
+expect 0 "specimen" -- "$bin" check "$src/examples/uct_paper_3mm.toml"
+
 echo "exit codes as documented"
