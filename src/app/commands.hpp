@@ -29,9 +29,8 @@ bool is_uct_file(const std::filesystem::path& path);
 int check_command(const ScenarioInput& input);
 int docs_command(const std::string& topic);
 
-// The built-in default case that `mpsoil` with no arguments runs.
-const char* default_scenario_toml();
-inline constexpr const char* kDefaultScenarioName = "demo_dam_break_2d";
+// The name of the built-in default case that `mpsoil` with no arguments
+// runs: the paper's UCT (lab/uct/uct_spec.hpp, default_uct_toml).
 inline constexpr const char* kDefaultUctName = "uct_paper_3mm";
 
 }  // namespace mpsoil::app

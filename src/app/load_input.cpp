@@ -9,9 +9,7 @@ Scenario load_input(const ScenarioInput& input) {
   // A UCT file generates its bodies; what `check` shows is that scenario.
   if (input.path && is_uct_file(*input.path)) return uct::load_uct(input.path, input.overrides).scenario;
   if (input.path) return load_scenario_file(*input.path, input.overrides);
-  Scenario sc = load_scenario_text(default_scenario_toml(), std::string(kDefaultScenarioName) + ".toml", input.overrides);
-  sc.name = kDefaultScenarioName;
-  return sc;
+  throw InputError("no scenario file given (the built-in default case is the UCT: mpsoil uct)");
 }
 
 }  // namespace mpsoil::app

@@ -3,6 +3,6 @@
 #include "scenario/scenario.hpp"
 
 namespace mpsoil::app {
-// The scenario named on the command line, or the built-in default case.
+// The scenario named on the command line (a plain scenario or a UCT file).
 Scenario load_input(const ScenarioInput& input);
 }  // namespace mpsoil::app
