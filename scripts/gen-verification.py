@@ -3,6 +3,7 @@
 tests write (build/<preset>/verification/*.json). The document is generated,
 never typed: rerun scripts/gen-verification.sh after a physics change."""
 import datetime
+import html
 import json
 import os
 import platform
@@ -31,6 +32,46 @@ def table(rows):
     out = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     for r in rows:
         out.append("| " + " | ".join(fmt(r.get(c, "")) for c in cols) + " |")
+    return "\n".join(out) + "\n"
+
+
+def svg_plot(plot, title):
+    """A line/point chart of plot["series"] as standalone SVG text."""
+    W, H, L, R, T, B = 640, 420, 60, 20, 30, 50
+    xs = [x for se in plot["series"] for x in se["x"]]
+    ys = [y for se in plot["series"] for y in se["y"]]
+    x0, x1 = min(0.0, min(xs)), max(xs)
+    y0, y1 = min(0.0, min(ys)), max(ys) * 1.05
+
+    def px(x):
+        return L + (x - x0) / (x1 - x0) * (W - L - R)
+
+    def py(y):
+        return H - B - (y - y0) / (y1 - y0) * (H - T - B)
+
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" font-family="sans-serif" font-size="12">',
+           f'<rect width="{W}" height="{H}" fill="white"/>',
+           f'<text x="{W / 2}" y="18" text-anchor="middle">{html.escape(title)}</text>',
+           f'<rect x="{L}" y="{T}" width="{W - L - R}" height="{H - T - B}" fill="none" stroke="black"/>']
+    for k in range(6):
+        xv = x0 + (x1 - x0) * k / 5
+        yv = y0 + (y1 - y0) * k / 5
+        out.append(f'<text x="{px(xv):.1f}" y="{H - B + 16}" text-anchor="middle">{xv:.3g}</text>')
+        out.append(f'<text x="{L - 6}" y="{py(yv) + 4:.1f}" text-anchor="end">{yv:.3g}</text>')
+    out.append(f'<text x="{W / 2}" y="{H - 10}" text-anchor="middle">{html.escape(plot["x_label"])}</text>')
+    out.append(f'<text x="14" y="{H / 2}" text-anchor="middle" transform="rotate(-90 14 {H / 2})">{html.escape(plot["y_label"])}</text>')
+    colours = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd"]
+    for n, se in enumerate(plot["series"]):
+        c = colours[n % len(colours)]
+        pts = list(zip(se["x"], se["y"]))
+        if se.get("style") == "points":
+            out += [f'<circle cx="{px(x):.1f}" cy="{py(y):.1f}" r="4" fill="{c}"/>' for x, y in pts]
+        else:
+            path = " ".join(f"{px(x):.1f},{py(y):.1f}" for x, y in pts)
+            out.append(f'<polyline points="{path}" fill="none" stroke="{c}" stroke-width="1.5"/>')
+        out.append(f'<rect x="{L + 12}" y="{T + 10 + 18 * n}" width="12" height="3" fill="{c}"/>')
+        out.append(f'<text x="{L + 30}" y="{T + 15 + 18 * n}">{html.escape(se["label"])}</text>')
+    out.append("</svg>")
     return "\n".join(out) + "\n"
 
 
@@ -71,6 +112,13 @@ def main():
             lines += [table(r["table"])]
         for plot in r.get("plots", []):
             lines += [f"![{r['case']}]({plot})", ""]
+        if r.get("plot"):
+            # Written beside the document; the link is relative to it.
+            svg_dir = os.path.join(os.path.dirname(os.path.abspath(out_path)), "verification")
+            os.makedirs(svg_dir, exist_ok=True)
+            with open(os.path.join(svg_dir, f"{r['case']}.svg"), "w") as f:
+                f.write(svg_plot(r["plot"], r.get("title", r["case"])))
+            lines += [f"![{r['case']}](verification/{r['case']}.svg)", ""]
     with open(out_path, "w") as f:
         f.write("\n".join(lines))
     print(f"wrote {out_path} from {len(records)} records")

@@ -330,8 +330,13 @@ Scenario load_scenario_table(const toml::table& root, std::string_view text, con
   sc.pressure.relaxation = pv.real("relaxation");
   sc.pressure.mixed_weight = pv.real("mixed_weight");
   sc.pressure.compressibility = pv.real("compressibility");
-  sc.pressure.surface_detection = pv.string("surface_detection") == "number_density" ? SurfaceDetection::NumberDensity
-                                                                                     : SurfaceDetection::NeighborCount;
+  const std::string& sd = pv.string("surface_detection");
+  sc.pressure.surface_detection = sd == "number_density"   ? SurfaceDetection::NumberDensity
+                                  : sd == "neighbor_count" ? SurfaceDetection::NeighborCount
+                                                           : SurfaceDetection::Asymmetry;
+  sc.pressure.asymmetry_threshold = pv.real("asymmetry_threshold");
+  sc.pressure.sparse_threshold = pv.real("sparse_threshold");
+  sc.pressure.gradient = pv.string("gradient") == "p_hat" ? GradientForm::PHat : GradientForm::Corrected;
   sc.pressure.surface_threshold = pv.real("surface_threshold");
   sc.pressure.neighbor_threshold = pv.real("neighbor_threshold");
   sc.pressure.clamp_negative = pv.boolean("clamp_negative");
@@ -360,6 +365,11 @@ Scenario load_scenario_table(const toml::table& root, std::string_view text, con
   sc.consistent.max_iterations = static_cast<int>(solv.integer("max_iterations"));
   sc.consistent.divergence_tolerance = solv.real("divergence_tolerance");
   sc.consistent.max_pressure_iterations = static_cast<int>(solv.integer("max_pressure_iterations"));
+
+  const ParamValues shv = parse_section(scenario_schema::shifting());
+  sc.shifting.enabled = shv.boolean("enabled");
+  sc.shifting.coefficient = shv.real("coefficient");
+  sc.shifting.max_shift = shv.real("max_shift") * sc.spacing;
 
   const ParamValues dv = parse_section(scenario_schema::domain());
 

@@ -64,16 +64,20 @@ struct TimeStepSettings {
 };
 
 enum class PressureSource { Density, Mixed };
-enum class SurfaceDetection { NumberDensity, NeighborCount };
+enum class SurfaceDetection { NumberDensity, NeighborCount, Asymmetry };
+enum class GradientForm { PHat, Corrected };
 
 struct PressureSettings {
   PressureSource source = PressureSource::Density;
   double relaxation = 0.2;
   double mixed_weight = 0.05;
   double compressibility = 0.45e-9;  // [1/Pa]
-  SurfaceDetection surface_detection = SurfaceDetection::NumberDensity;
+  SurfaceDetection surface_detection = SurfaceDetection::Asymmetry;
   double surface_threshold = 0.97;
   double neighbor_threshold = 0.85;
+  double asymmetry_threshold = 0.2;  // of |sum w x| / (n0 l0)
+  double sparse_threshold = 0.8;
+  GradientForm gradient = GradientForm::Corrected;
   bool clamp_negative = true;
   double tolerance = 1e-8;
   int max_iterations = 2000;
@@ -111,6 +115,13 @@ struct ConsistentSettings {
   int max_pressure_iterations = 40;    // Uzawa updates per step
 };
 
+// Particle shifting (solver/particle_shifting.hpp).
+struct ShiftingSettings {
+  bool enabled = true;
+  double coefficient = 0.05;  // D / l0^2 per step
+  double max_shift = 0.0;     // absolute [m] (0.05 l0 once loaded)
+};
+
 struct DomainSettings {
   Vec3 min{}, max{};
   std::array<bool, 3> periodic{false, false, false};
@@ -135,6 +146,7 @@ struct Scenario {
   CollisionSettings collision;
   Scheme scheme = Scheme::Classic;
   ConsistentSettings consistent;
+  ShiftingSettings shifting;
   DomainSettings domain;
   std::vector<MaterialSpec> materials;
   std::vector<BodySpec> bodies;

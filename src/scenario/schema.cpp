@@ -126,11 +126,22 @@ const Schema& pressure() {
                "mixed source only: weight gamma of the density term"),
           real("compressibility", Dimension{1, -1, 2}, 0.45e-9, at_least(0.0),
                "artificial compressibility alpha [1/Pa] added to the diagonal as alpha rho/dt^2 (Ikeda et al. 2001)"),
-          choice("surface_detection", "number_density", {"number_density", "neighbor_count"},
+          choice("surface_detection", "asymmetry", {"number_density", "neighbor_count", "asymmetry"},
                  "number_density: surface if n < beta n0; neighbor_count: surface if n < beta n0 or the "
-                 "neighbour count is below neighbor_threshold times the lattice count"),
+                 "neighbour count is below neighbor_threshold times the lattice count; asymmetry: surface if "
+                 "n < beta n0 and either |sum_j w_ij x_ij| / (n0 l0) > asymmetry_threshold (a one-sided "
+                 "neighbourhood) or n < sparse_threshold n0 (after Khayyer, Gotoh & Shao 2009)"),
           real("surface_threshold", u::kDimensionless, 0.97, between(0.5, 1.0), "beta of the number-density test"),
           real("neighbor_threshold", u::kDimensionless, 0.85, between(0.5, 1.0), "of the neighbour-count test"),
+          real("asymmetry_threshold", u::kDimensionless, 0.2, between(0.0, 1.0),
+               "of the asymmetry test; on the lattice a particle of the top row has 0.33 (R = 2.1 l0), one "
+               "row below 0.015"),
+          real("sparse_threshold", u::kDimensionless, 0.8, between(0.0, 1.0),
+               "of the asymmetry test: below this n/n0 a particle is surface whatever its neighbourhood"),
+          choice("gradient", "corrected", {"p_hat", "corrected"},
+                 "pressure gradient against p_hat = min over the neighbours: p_hat is paper Eq. 5 "
+                 "(Koshizuka & Oka 1996); corrected multiplies it by the corrective matrix (Khayyer & Gotoh "
+                 "2011), exact for a linear pressure on any particle arrangement"),
           boolean("clamp_negative", true, "set negative pressures to zero after the solve"),
           real("tolerance", u::kDimensionless, 1e-8, Range{.min = 0.0, .max = 0.1, .min_inclusive = false},
                "relative residual of the pressure solve"),
@@ -204,6 +215,20 @@ const Schema& solver() {
   return s;
 }
 
+const Schema& shifting() {
+  static const Schema s{
+      .name = "shifting",
+      .doc = "Particle shifting (after Xu et al. 2009, Lind et al. 2012): after the correction each interior "
+             "fluid particle moves by -coefficient l0^2 (d/n0) sum_j x_ij w_ij / r_ij^2, away from the crowded "
+             "side of its neighbourhood, at most max_shift; next to the free surface only along it.",
+      .params = {
+          boolean("enabled", true, "apply particle shifting"),
+          real("coefficient", u::kDimensionless, 0.05, between(0.0, 1.0), "D / l0^2 of the shift per step"),
+          real("max_shift", u::kDimensionless, 0.05, between(0.0, 1.0), "largest shift per step, in units of l0"),
+      }};
+  return s;
+}
+
 namespace {
 std::vector<std::string> model_names() {
   std::vector<std::string> v;
@@ -267,7 +292,7 @@ std::span<const MaterialPreset> material_presets() {
 
 const std::vector<const Schema*>& section_schemas() {
   static const std::vector<const Schema*> v = {&simulation(), &mps(), &time_step(), &pressure(),
-                                               &viscosity(),  &collision(), &solver(), &domain(), &output()};
+                                               &viscosity(),  &collision(), &solver(), &shifting(), &domain(), &output()};
   return v;
 }
 
@@ -278,7 +303,7 @@ const std::vector<std::string>& shape_names() {
 
 const std::vector<std::string>& top_level_sections() {
   static const std::vector<std::string> v = {"simulation", "mps",       "time_step", "pressure", "viscosity",
-                                             "collision",  "solver",    "domain",    "output",    "materials", "bodies"};
+                                             "collision",  "solver",    "shifting",  "domain",    "output",    "materials", "bodies"};
   return v;
 }
 

@@ -297,8 +297,9 @@ void Simulation::step_classic(double dt) {
 
   // 4. Correction, then the collision term.
   t0 = Clock::now();
-  pressure_.correct(ps, nl_, props_, consts_, dt);
+  pressure_.correct(ps, nl_, props_, consts_, sc_.pressure, dt);
   if (sc_.collision.enabled) report_.collisions = collision_.apply(ps, nl_, props_, consts_, sc_.collision, dt);
+  if (sc_.shifting.enabled) shifting_.apply(ps, nl_, consts_, sc_.shifting, pressure_.surface());
   wrap_periodic();
 }
 

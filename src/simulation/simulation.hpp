@@ -19,6 +19,7 @@
 #include "solver/collision.hpp"
 #include "solver/mps_constants.hpp"
 #include "solver/particle_properties.hpp"
+#include "solver/particle_shifting.hpp"
 #include "solver/pressure_step.hpp"
 #include "solver/stokes_step.hpp"
 #include "solver/viscosity_step.hpp"
@@ -104,6 +105,7 @@ class Simulation {
   bool shear_dependent_ = false;
   std::vector<int> free_slip_axis_;  // per body: the normal axis of a free-slip plate (consistent), or -1
   std::vector<BodyForce> consistent_forces_;
+  ParticleShifting shifting_;
   StepReport report_;
   double last_max_accel_ = 0.0;
   std::vector<double> u0x_, u0y_, u0z_;

@@ -4,6 +4,8 @@
 #include <chrono>
 
 #include "mps/pair_loop.hpp"
+#include "solver/free_surface.hpp"
+#include "solver/pressure_gradient.hpp"
 
 namespace mpsoil {
 
@@ -13,28 +15,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 }  // namespace
-
-std::size_t detect_free_surface(const ParticleSet& ps, const NeighborList& nl, const MpsConstants& c,
-                                const PressureSettings& settings, std::vector<std::uint8_t>& surface) {
-  const std::size_t n = ps.size();
-  surface.assign(n, 0);
-  const double n_limit = settings.surface_threshold * c.n0_nd;
-  const bool by_count = settings.surface_detection == SurfaceDetection::NeighborCount;
-  const double count_limit = settings.neighbor_threshold * c.neighbours_nd;
-  for_each_row(n, nl, [&](std::size_t i, auto periodic) {
-    if (!has_pressure(ps.role[i])) return;
-    bool s = ps.number_density[i] < n_limit;
-    if (!s && by_count) {
-      // The neighbour count sees a missing half-space that a compressed
-      // number density can hide (Tanaka & Masunaga 2010).
-      int count = 0;
-      for_each_pair<decltype(periodic)::value>(ps, nl, i, c.r_nd, [&](std::uint32_t, double, double, double, double, double) { ++count; });
-      s = count < count_limit;
-    }
-    surface[i] = s ? 1 : 0;
-  });
-  return static_cast<std::size_t>(std::count(surface.begin(), surface.end(), std::uint8_t{1}));
-}
 
 SolveStats PressureStep::solve(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props,
                                const MpsConstants& c, const PressureSettings& settings, double dt,
@@ -129,41 +109,20 @@ SolveStats PressureStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
 }
 
 void PressureStep::correct(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props,
-                           const MpsConstants& c, double dt) {
+                           const MpsConstants& c, const PressureSettings& settings, double dt) {
   const std::size_t n = ps.size();
-  dux_.assign(n, 0.0);
-  duy_.assign(n, 0.0);
-  duz_.assign(n, 0.0);
-  for_each_row(n, nl, [&](std::size_t i, auto periodic) {
-    if (ps.role[i] != ParticleRole::Fluid) return;
-    constexpr bool P = decltype(periodic)::value;
-    double p_min = ps.pressure[i];
-    for_each_pair<P>(ps, nl, i, c.r_nd, [&](std::uint32_t j, double, double, double, double, double) {
-      if (has_pressure(ps.role[j])) p_min = std::min(p_min, ps.pressure[j]);
-    });
-    double gx = 0, gy = 0, gz = 0;
-    for_each_pair<P>(ps, nl, i, c.r_nd, [&](std::uint32_t j, double dx, double dy, double dz, double r2, double w) {
-      if (!has_pressure(ps.role[j])) return;
-      const double f = (ps.pressure[j] - p_min) / r2 * w;
-      gx += f * dx;
-      gy += f * dy;
-      gz += f * dz;
-    });
-    const double s = -dt * c.grad_coef / props.density[i];
-    dux_[i] = s * gx;
-    duy_[i] = s * gy;
-    duz_[i] = s * gz;
-  });
+  pressure_gradient(ps, nl, c, settings.gradient, dux_, duy_, duz_);
   const bool three_d = c.dimension == 3;
   for (std::size_t i = 0; i < n; ++i) {
     if (ps.role[i] != ParticleRole::Fluid) continue;
-    ps.vx[i] += dux_[i];
-    ps.vy[i] += duy_[i];
-    ps.x[i] += dt * dux_[i];
-    ps.y[i] += dt * duy_[i];
+    const double s = -dt / props.density[i];
+    ps.vx[i] += s * dux_[i];
+    ps.vy[i] += s * duy_[i];
+    ps.x[i] += dt * s * dux_[i];
+    ps.y[i] += dt * s * duy_[i];
     if (three_d) {
-      ps.vz[i] += duz_[i];
-      ps.z[i] += dt * duz_[i];
+      ps.vz[i] += s * duz_[i];
+      ps.z[i] += dt * s * duz_[i];
     }
   }
 }

@@ -16,11 +16,6 @@
 
 namespace mpsoil {
 
-// Marks fluid and wall particles of the free surface (held at p = 0).
-// Uses ps.number_density, which must be current.
-std::size_t detect_free_surface(const ParticleSet& ps, const NeighborList& nl, const MpsConstants& c,
-                                const PressureSettings& settings, std::vector<std::uint8_t>& surface);
-
 class PressureStep {
  public:
   // Solves for p^{n+1} on the positions x* held in `ps` (number density
@@ -30,10 +25,9 @@ class PressureStep {
                    const PressureSettings& settings, double dt, const LinearSolveSettings& solve);
 
   // u <- u - (dt/rho) grad p and x <- x + dt * du for fluid particles, with
-  // the gradient of paper Eq. 5 taken against p_hat_i = min over the
-  // neighbourhood (Koshizuka & Oka 1996), which keeps it repulsive.
+  // the gradient of solver/pressure_gradient.hpp.
   void correct(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props, const MpsConstants& c,
-               double dt);
+               const PressureSettings& settings, double dt);
 
   const std::vector<std::uint8_t>& surface() const { return surface_; }
   std::size_t surface_count() const { return surface_count_; }

@@ -1,0 +1,63 @@
+#include "solver/particle_shifting.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "mps/pair_loop.hpp"
+
+namespace mpsoil {
+
+double ParticleShifting::apply(ParticleSet& ps, const NeighborList& nl, const MpsConstants& c,
+                               const ShiftingSettings& s, const std::vector<std::uint8_t>& surface) {
+  const std::size_t n = ps.size();
+  dx_.assign(n, 0.0);
+  dy_.assign(n, 0.0);
+  dz_.assign(n, 0.0);
+  const double coef = -s.coefficient * c.spacing * c.spacing * c.grad_coef;
+  for_each_row(n, nl, [&](std::size_t i, auto periodic) {
+    if (ps.role[i] != ParticleRole::Fluid || surface[i]) return;
+    constexpr bool P = decltype(periodic)::value;
+    double gx = 0, gy = 0, gz = 0;  // sum x w / r^2
+    double ax = 0, ay = 0, az = 0;  // sum x w: points into the fluid
+    bool near_surface = false;
+    for_each_pair<P>(ps, nl, i, c.r_nd, [&](std::uint32_t j, double rx, double ry, double rz, double r2, double w) {
+      gx += rx * w / r2;
+      gy += ry * w / r2;
+      gz += rz * w / r2;
+      ax += rx * w;
+      ay += ry * w;
+      az += rz * w;
+      near_surface = near_surface || surface[j];
+    });
+    double sx = coef * gx, sy = coef * gy, sz = coef * gz;
+    const double a2 = ax * ax + ay * ay + az * az;
+    if (near_surface && a2 > 0.0) {
+      const double along = (sx * ax + sy * ay + sz * az) / a2;
+      sx -= along * ax;
+      sy -= along * ay;
+      sz -= along * az;
+    }
+    const double len = std::sqrt(sx * sx + sy * sy + sz * sz);
+    if (len > s.max_shift) {
+      const double f = s.max_shift / len;
+      sx *= f;
+      sy *= f;
+      sz *= f;
+    }
+    dx_[i] = sx;
+    dy_[i] = sy;
+    dz_[i] = sz;
+  });
+  double largest = 0.0;
+  const bool three_d = c.dimension == 3;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ps.role[i] != ParticleRole::Fluid) continue;
+    ps.x[i] += dx_[i];
+    ps.y[i] += dy_[i];
+    if (three_d) ps.z[i] += dz_[i];
+    largest = std::max(largest, dx_[i] * dx_[i] + dy_[i] * dy_[i] + dz_[i] * dz_[i]);
+  }
+  return std::sqrt(largest);
+}
+
+}  // namespace mpsoil
