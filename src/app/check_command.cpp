@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "app/commands.hpp"
 #include "app/load_input.hpp"
@@ -40,6 +42,12 @@ int check_command(const ScenarioInput& input) {
              sc.frame_interval);
   for (const auto& m : sc.materials) print_values(fmt::format("[materials.{}]", m.name), m.model_params, 0);
 
+  for (const auto& b : sc.bodies)
+    if (b.mesh) {
+      fmt::print("\nbody {}:\n", b.name);
+      for (const auto& line : b.mesh->report()) fmt::print("  {}\n", line);
+    }
+
   const ParticleSetup setup = build_particles(sc);
   fmt::print("\nbodies:\n  {:<16} {:<12} {:<9} {:>10} {:>10} {:>10}\n", "name", "role", "shape", "fluid", "wall", "dummy");
   std::size_t total = 0;
@@ -50,7 +58,13 @@ int check_command(const ScenarioInput& input) {
     total += c.total();
   }
   fmt::print("  {:<16} {:<12} {:<9} {:>32}\n", "total", "", "", total);
-  if (setup.removed_overlaps) fmt::print("  ({} fluid particles inside solid walls were removed)\n", setup.removed_overlaps);
+  if (setup.removed_overlaps) {
+    std::vector<std::string> by_wall;
+    for (const auto& c : setup.bodies)
+      if (c.removed_fluid) by_wall.push_back(fmt::format("{} inside {}", c.removed_fluid, c.name));
+    fmt::print("  ({} fluid particles inside solid walls were removed: {})\n", setup.removed_overlaps,
+               fmt::join(by_wall, ", "));
+  }
 
   const double l0 = sc.spacing;
   const LatticeConstants nd = lattice_constants(sc.dimension, l0, sc.radius_number_density);

@@ -20,6 +20,10 @@ int run_command(const RunOptions& opt) {
   const int threads = opt.threads > 0 ? opt.threads : sc.threads;
   if (threads > 0) omp_set_num_threads(threads);
 
+  if (!opt.quiet)
+    for (const auto& b : sc.bodies)
+      if (b.mesh)
+        for (const auto& line : b.mesh->report()) fmt::print("mpsoil: body {}: {}\n", b.name, line);
   Simulation sim(sc, SimulationOptions{.out_dir = out, .quiet = opt.quiet});
   nlohmann::json info = make_run_info(sc.source_text, sc.source_path.string(), sc.resolved_json());
   for (const auto& b : sim.setup().bodies)

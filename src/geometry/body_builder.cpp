@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "geometry/wall_layers.hpp"
 
 namespace mpsoil {
 
@@ -29,14 +30,6 @@ void check_layers(int wall_layers, int dummy_layers, const char* who) {
                                  dummy_layers));
 }
 
-// Wall/Dummy role of a boundary point at distance d from the surface, or none
-// if it lies deeper than wall_layers + dummy_layers layers.
-std::optional<ParticleRole> layer_role(double d, double spacing, int wall_layers, int dummy_layers) {
-  const double q = d / spacing + kLatticeEpsilon;
-  if (!(q < static_cast<double>(wall_layers + dummy_layers))) return std::nullopt;
-  const int layer = static_cast<int>(std::floor(std::max(q, 0.0)));
-  return layer < wall_layers ? ParticleRole::Wall : ParticleRole::Dummy;
-}
 
 // Runs classify(point) -> optional<ParticleRole> over every lattice point of
 // `block` in parallel, one outermost-axis slice per task, and appends the

@@ -1,6 +1,10 @@
 #include "measure/wall_patches.hpp"
 
 #include <cmath>
+#include <memory>
+
+#include "geometry/mesh_distance.hpp"
+#include "geometry/mesh_patches.hpp"
 
 namespace mpsoil {
 
@@ -69,18 +73,25 @@ std::vector<Vec3> wall_patches(const Scenario& sc, const ParticleSet& ps) {
   const double l0 = sc.spacing;
   const double area = sc.dimension == 3 ? l0 * l0 : l0;
   std::vector<Vec3> out(ps.size(), Vec3{0, 0, 0});
+  // Mesh walls: a triangle grid per body, built once.
+  std::vector<std::unique_ptr<MeshDistance>> near(sc.bodies.size());
+  for (std::size_t b = 0; b < sc.bodies.size(); ++b)
+    if (sc.bodies[b].shape == ShapeKind::Mesh && sc.bodies[b].role != BodyRole::Fluid)
+      near[b] = std::make_unique<MeshDistance>(sc.bodies[b].mesh->mesh, l0);
   for (std::size_t i = 0; i < ps.size(); ++i) {
     if (ps.role[i] != ParticleRole::Wall) continue;
     const BodySpec& b = sc.bodies[ps.body[i]];
     const Vec3 p = ps.position(i);
     Vec3 an{0, 0, 0};
-    if (b.wall_form == WallForm::Container) {
+    if (b.shape == ShapeKind::Mesh) {
+      an = mesh_wall_patch(b.mesh->mesh, *near[ps.body[i]], p, l0, area);
+    } else if (b.wall_form == WallForm::Container) {
       an = container(b, p, sc.dimension, l0, area);
     } else if (b.shape == ShapeKind::Box) {
       an = solid_box(b, p, sc.dimension, l0, area);
     } else if (b.shape == ShapeKind::Cylinder) {
       an = cylinder(b, p, sc.dimension, l0, area);
-    } else {
+    } else if (b.shape == ShapeKind::Sphere) {
       an = sphere(b, p, l0, area);
     }
     out[ps.id[i]] = an;

@@ -17,6 +17,7 @@
 #include "params/toml_parse.hpp"
 #include "scenario/overrides.hpp"
 #include "scenario/schema.hpp"
+#include "units/units.hpp"
 
 namespace mpsoil {
 
@@ -103,7 +104,35 @@ unsigned parse_open_faces(const std::vector<std::string>& faces) {
   return mask;
 }
 
-BodySpec load_body(const toml::table& t, const Scenario& sc, std::size_t index) {
+// A mesh body: its file (relative to the scenario's folder), unit and
+// transform; the mesh is read, checked and placed here so that every problem
+// shows at load, before any particle is made.
+void load_mesh_body(BodySpec& b, const ParamValues& v, const Scenario& sc, const std::filesystem::path& base_dir,
+                    const std::string& label) {
+  if (sc.dimension != 3)
+    throw InputError(v.where("shape"), fmt::format("{}: shape = \"mesh\" needs a 3-D scenario (dimension = 3)", label));
+  b.mesh_file_given = v.string("file");
+  const std::filesystem::path given(b.mesh_file_given);
+  const std::filesystem::path file = given.is_absolute() ? given : base_dir / given;
+  const std::string& unit = v.string("unit");
+  try {
+    b.mesh_transform.unit = units::parse_as("1 " + unit, units::kLength);
+  } catch (const units::UnitError& e) {
+    throw InputError(v.where("unit"), fmt::format("{}: unit = \"{}\" is not a length unit ({}); e.g. \"mm\", \"m\", "
+                                                  "\"in\"",
+                                                  label, unit, e.what()));
+  }
+  b.mesh_transform.scale = v.real("scale");
+  b.mesh_transform.rotation_deg = to_vec3(v.vector("rotation"));
+  b.mesh_transform.translation = to_vec3(v.vector("translation"));
+  try {
+    b.mesh = std::make_shared<const ImportedMesh>(import_mesh(file, b.mesh_transform, v.boolean("allow_open_mesh")));
+  } catch (const InputError& e) {
+    throw InputError(v.where("file"), fmt::format("{}: mesh file '{}': {}", label, b.mesh_file_given, e.what()));
+  }
+}
+
+BodySpec load_body(const toml::table& t, const Scenario& sc, std::size_t index, const std::filesystem::path& base_dir) {
   const SourceLocation where = params::location_of(t.source());
   const std::string label0 = fmt::format("body #{}", index + 1);
   const toml::node* shape_node = t.get("shape");
@@ -139,8 +168,13 @@ BodySpec load_body(const toml::table& t, const Scenario& sc, std::size_t index) 
                                  params::did_you_mean(material, names), names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", "))));
   b.material = static_cast<std::size_t>(it - names.begin());
 
-  b.shape = shape == "box" ? ShapeKind::Box : shape == "cylinder" ? ShapeKind::Cylinder : ShapeKind::Sphere;
-  if (b.shape == ShapeKind::Box) {
+  b.shape = shape == "box"        ? ShapeKind::Box
+            : shape == "cylinder" ? ShapeKind::Cylinder
+            : shape == "sphere"   ? ShapeKind::Sphere
+                                  : ShapeKind::Mesh;
+  if (b.shape == ShapeKind::Mesh) {
+    load_mesh_body(b, v, sc, base_dir, ctx.label);
+  } else if (b.shape == ShapeKind::Box) {
     b.min = to_vec3(v.vector("min"));
     b.max = to_vec3(v.vector("max"));
     for (int a = 0; a < sc.dimension; ++a)
@@ -200,6 +234,9 @@ void resolve_domain(Scenario& sc, const ParamValues& dv) {
       if (b.shape == ShapeKind::Box) {
         blo = b.min[a];
         bhi = b.max[a];
+      } else if (b.shape == ShapeKind::Mesh) {
+        blo = b.mesh->lo[a];
+        bhi = b.mesh->hi[a];
       } else if (b.shape == ShapeKind::Sphere || a != b.axis) {
         blo = b.center[a] - b.radius;
         bhi = b.center[a] + b.radius;
@@ -380,7 +417,7 @@ Scenario load_scenario_table(const toml::table& root, std::string_view text, con
     throw InputError(params::location_of(bodies->source()), "'bodies' must be an array of tables: write each body as [[bodies]]");
   std::set<std::string> names;
   for (std::size_t i = 0; i < arr->size(); ++i) {
-    BodySpec b = load_body(*arr->get(i)->as_table(), sc, i);
+    BodySpec b = load_body(*arr->get(i)->as_table(), sc, i, std::filesystem::path(source_name).parent_path());
     if (!names.insert(b.name).second)
       throw InputError(b.where, fmt::format("body name '{}' is used twice; names must be unique", b.name));
     sc.bodies.push_back(std::move(b));

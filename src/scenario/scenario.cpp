@@ -7,6 +7,7 @@ const char* to_string(ShapeKind k) {
     case ShapeKind::Box: return "box";
     case ShapeKind::Cylinder: return "cylinder";
     case ShapeKind::Sphere: return "sphere";
+    case ShapeKind::Mesh: return "mesh";
   }
   return "?";
 }
@@ -56,6 +57,17 @@ nlohmann::json Scenario::resolved_json() const {
     if (b.shape == ShapeKind::Box) {
       jb["min"] = vec(b.min);
       jb["max"] = vec(b.max);
+    } else if (b.shape == ShapeKind::Mesh) {
+      jb["file"] = b.mesh_file_given;
+      jb["file_resolved"] = b.mesh->file.string();
+      jb["unit_m"] = b.mesh_transform.unit;
+      jb["scale"] = b.mesh_transform.scale;
+      jb["rotation"] = std::vector<double>(b.mesh_transform.rotation_deg.begin(), b.mesh_transform.rotation_deg.end());
+      jb["translation"] = vec(b.mesh_transform.translation);
+      jb["allow_open_mesh"] = b.mesh->allow_open;
+      jb["triangles"] = b.mesh->mesh.triangles.size();
+      jb["bounds_min"] = vec(b.mesh->lo);
+      jb["bounds_max"] = vec(b.mesh->hi);
     } else {
       jb["center"] = vec(b.center);
       jb["radius"] = b.radius;

@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "core/vec.hpp"
+#include "geometry/mesh_import.hpp"
 #include "models/material_model.hpp"
 #include "params/param_values.hpp"
 
@@ -26,7 +27,7 @@ struct MaterialSpec {
   SourceLocation where;
 };
 
-enum class ShapeKind { Box, Cylinder, Sphere };
+enum class ShapeKind { Box, Cylinder, Sphere, Mesh };
 enum class BodyRole { Fluid, FixedWall, MovingWall };
 enum class WallForm { Solid, Container };
 
@@ -46,6 +47,12 @@ struct BodySpec {
   int axis = 2;
   double radius = 0.0;
   double height = 0.0;
+  // Mesh: the STL file as given and resolved against the scenario file's
+  // folder, its placement, and the mesh itself — read, checked and placed at
+  // load, shared by copies of the scenario.
+  std::string mesh_file_given;
+  MeshTransform mesh_transform;
+  std::shared_ptr<const ImportedMesh> mesh;
   // Walls: solid body, or a container around the box (walls outside it).
   WallForm wall_form = WallForm::Solid;
   unsigned open_faces = 0;  // container faces left open: bit 2*axis (-), 2*axis+1 (+)

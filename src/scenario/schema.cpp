@@ -272,7 +272,7 @@ const std::vector<const Schema*>& section_schemas() {
 }
 
 const std::vector<std::string>& shape_names() {
-  static const std::vector<std::string> v = {"box", "cylinder", "sphere"};
+  static const std::vector<std::string> v = {"box", "cylinder", "sphere", "mesh"};
   return v;
 }
 
@@ -339,7 +339,24 @@ const Schema& shape_keys(std::string_view shape) {
                              .doc = "Sphere (a disk in 2-D).",
                              .params = {vector("center", u::kLength, std::nullopt, "centre"),
                                         real("radius", u::kLength, std::nullopt, greater_than(0.0), "radius")}};
+  static const Schema mesh{
+      .name = "mesh",
+      .doc = "A closed triangle mesh from CAD (STL, ASCII or binary, told apart by content; 3-D only). It is "
+             "checked before any particle is made (closed, consistently oriented, no degenerate or non-finite "
+             "triangles; a mesh that faces inward is reversed) and placed by p = translation + R (unit scale "
+             "p_file). A fluid body fills its inside; a solid wall gets its layers inside its surface.",
+      .params = {text("file", std::nullopt, "STL file, relative to the folder of the scenario file"),
+                 text("unit", std::nullopt,
+                      "length unit of the file's coordinates, e.g. \"mm\" (STL files carry no unit)"),
+                 real("scale", u::kDimensionless, 1.0, greater_than(0.0), "uniform scale factor"),
+                 vector("rotation", u::kDimensionless, std::vector<double>{0.0, 0.0, 0.0},
+                        "angles in degrees about the fixed x, then y, then z axis through the file's origin"),
+                 vector("translation", u::kLength, std::vector<double>{0.0, 0.0, 0.0}, "shift, applied last"),
+                 boolean("allow_open_mesh", false,
+                         "build the body even if the mesh has holes or non-manifold edges: a point is then inside "
+                         "where at least half of six axis rays (+-x, +-y, +-z) see it inside")}};
   if (shape == "box") return box;
+  if (shape == "mesh") return mesh;
   if (shape == "cylinder") return cylinder;
   if (shape == "sphere") return sphere;
   throw std::logic_error("unknown shape");

@@ -25,7 +25,7 @@ const params::Schema& material_common();
 // The full schema of a material with the given (registered) model: the
 // common keys followed by the model's own. Lives as long as the program.
 const params::Schema& material(std::string_view model);
-// Keys of a body with the given shape ("box", "cylinder", "sphere"):
+// Keys of a body with the given shape ("box", "cylinder", "sphere", "mesh"):
 // the common body keys followed by the shape's own.
 const params::Schema& body(std::string_view shape);
 const params::Schema& body_common();

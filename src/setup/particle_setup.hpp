@@ -14,6 +14,7 @@ namespace mpsoil {
 struct BodyParticleCounts {
   std::string name;
   std::size_t fluid = 0, wall = 0, dummy = 0;
+  std::size_t removed_fluid = 0;  // solid walls: fluid particles inside this wall, removed
   std::size_t total() const { return fluid + wall + dummy; }
 };
 
@@ -23,6 +24,8 @@ struct ParticleSetup {
   std::size_t removed_overlaps = 0;        // fluid particles dropped inside solid walls
 };
 
+// The primitive shape of a box, cylinder or sphere body (not of a mesh body:
+// those are built by geometry/mesh_bodies.hpp).
 std::unique_ptr<Shape> make_shape(const BodySpec& body, int dimension);
 
 // Walls are built first; fluid particles that fall inside a solid wall are
