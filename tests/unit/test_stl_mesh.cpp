@@ -408,3 +408,28 @@ TEST(MeshImport, TransformPlacesTheMesh) {
   const Vec3 r = t.apply({0, 0, 10});
   EXPECT_NEAR(r[0], 1.02, 1e-15);
 }
+
+TEST(StlReader, DamagedFilesParseOrFailCleanly) {
+  // Random truncations and byte changes of a valid ASCII and binary file:
+  // each is read or refused with an InputError — never another exception —
+  // and whatever is read goes through the mesh check.
+  const auto tris = cylinder_triangles({0, 0, 0}, 1.0, 2.0, 12, 2);
+  std::mt19937_64 rng(3);
+  for (const std::string& good : {ascii_stl(tris), binary_stl(tris)}) {
+    std::uniform_int_distribution<std::size_t> pos(0, good.size() - 1);
+    for (int trial = 0; trial < 400; ++trial) {
+      std::string bad = good;
+      if (trial % 2) {
+        bad.resize(pos(rng));
+      } else {
+        for (int k = 0; k < 1 + trial % 7; ++k) bad[pos(rng)] = static_cast<char>(rng() & 0xff);
+      }
+      try {
+        const TriangleSoup s = parse_stl(bad, "damaged.stl");
+        const MeshCheck c = check_mesh(s);
+        (void)unusable_reason(c, false);
+      } catch (const InputError&) {
+      }
+    }
+  }
+}
