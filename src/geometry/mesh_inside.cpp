@@ -85,6 +85,44 @@ MeshInside::MeshInside(const TriangleMesh& mesh, const Lattice& lattice, bool op
   vertices_.reserve(mesh.vertices.size());
   for (const auto& v : mesh.vertices) vertices_.push_back(snap(v, true));
   triangles_ = mesh.triangles;
+  for (std::size_t pass = 0; pass < (open_ ? 3u : 1u); ++pass) buckets_[pass] = make_buckets(pass);
+}
+
+MeshInside::Buckets MeshInside::make_buckets(std::size_t pass) const {
+  const Axes& ax = kAxes[pass];
+  Buckets g;
+  if (vertices_.empty()) return g;
+  Int lo_a = vertices_[0][ax[0]], hi_a = lo_a, lo_b = vertices_[0][ax[1]], hi_b = lo_b;
+  for (const auto& v : vertices_) {
+    lo_a = std::min(lo_a, v[ax[0]]), hi_a = std::max(hi_a, v[ax[0]]);
+    lo_b = std::min(lo_b, v[ax[1]]), hi_b = std::max(hi_b, v[ax[1]]);
+  }
+  // Cells of about one spacing, fewer where the mesh has few triangles for its size.
+  const double area = (static_cast<double>(hi_a - lo_a) + 1.0) * (static_cast<double>(hi_b - lo_b) + 1.0);
+  const double cells_wanted = std::clamp(2.0 * static_cast<double>(triangles_.size()), 1.0, 1048576.0);
+  g.cell = std::max<Int>(kSpacing, static_cast<Int>(std::ceil(std::sqrt(area / cells_wanted))));
+  g.origin_a = lo_a, g.origin_b = lo_b;
+  g.na = (hi_a - lo_a) / g.cell + 1, g.nb = (hi_b - lo_b) / g.cell + 1;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> pairs;
+  for (std::size_t t = 0; t < triangles_.size(); ++t) {
+    const auto& f = triangles_[t];
+    Int a0 = vertices_[f[0]][ax[0]], a1 = a0, b0 = vertices_[f[0]][ax[1]], b1 = b0;
+    for (const auto v : f) {
+      a0 = std::min(a0, vertices_[v][ax[0]]), a1 = std::max(a1, vertices_[v][ax[0]]);
+      b0 = std::min(b0, vertices_[v][ax[1]]), b1 = std::max(b1, vertices_[v][ax[1]]);
+    }
+    for (Int cb = (b0 - lo_b) / g.cell; cb <= (b1 - lo_b) / g.cell; ++cb)
+      for (Int ca = (a0 - lo_a) / g.cell; ca <= (a1 - lo_a) / g.cell; ++ca)
+        pairs.emplace_back(static_cast<std::uint64_t>(cb * g.na + ca), static_cast<std::uint32_t>(t));
+  }
+  std::sort(pairs.begin(), pairs.end());
+  const auto cells = static_cast<std::size_t>(g.na * g.nb);
+  g.start.assign(cells + 1, 0);
+  for (const auto& pr : pairs) ++g.start[pr.first + 1];
+  for (std::size_t c = 0; c < cells; ++c) g.start[c + 1] += g.start[c];
+  g.triangles.resize(pairs.size());
+  for (std::size_t i = 0; i < pairs.size(); ++i) g.triangles[i] = pairs[i].second;
+  return g;
 }
 
 MeshInside::Point MeshInside::snap(const Vec3& p, bool mesh_vertex) const {
@@ -204,8 +242,14 @@ bool MeshInside::contains(const Vec3& p) const {
   const std::size_t passes = open_ ? 3 : 1;
   for (std::size_t pass = 0; pass < passes; ++pass) {
     const Axes& ax = kAxes[pass];
+    const Buckets& g = buckets_[pass];
+    if (q[ax[0]] < g.origin_a || q[ax[1]] < g.origin_b) continue;  // no triangle projects here
+    const Int ca = (q[ax[0]] - g.origin_a) / g.cell, cb = (q[ax[1]] - g.origin_b) / g.cell;
+    if (ca >= g.na || cb >= g.nb) continue;
+    const auto cell = static_cast<std::size_t>(cb * g.na + ca);
     std::int32_t above = 0, all = 0;
-    for (const auto& f : triangles_) {
+    for (std::uint64_t i = g.start[cell]; i < g.start[cell + 1]; ++i) {
+      const auto& f = triangles_[g.triangles[i]];
       const auto x = cross_column(vertices_[f[0]], vertices_[f[1]], vertices_[f[2]], ax, q[ax[0]], q[ax[1]]);
       if (!x) continue;
       all += x->sign;

@@ -46,8 +46,9 @@ class MeshInside {
   // One byte per point of `block` (x fastest, then y, then z): 1 inside, 0 outside.
   std::vector<unsigned char> block_mask(const LatticeBlock& block) const;
 
-  // Any point, by the same rule, testing every triangle: for points that are
-  // not lattice points, and as an independent check in tests.
+  // Any point, by the same rule, testing the triangles whose projection's
+  // bounding box holds the point (a bucket grid per ray axis): for points
+  // that are not lattice points, and as an independent check in tests.
   bool contains(const Vec3& p) const;
 
   using Int = std::int64_t;
@@ -56,8 +57,18 @@ class MeshInside {
  private:
   Point snap(const Vec3& p, bool mesh_vertex) const;
 
+  // Triangles by the cell of their projected bounding box, for one ray axis.
+  struct Buckets {
+    Int origin_a = 0, origin_b = 0, cell = 1;
+    std::int64_t na = 0, nb = 0;
+    std::vector<std::uint64_t> start;  // CSR over na x nb cells
+    std::vector<std::uint32_t> triangles;
+  };
+  Buckets make_buckets(std::size_t pass) const;
+
   Lattice lattice_;
   bool open_;
+  std::array<Buckets, 3> buckets_;
   double quantum_;
   std::vector<Point> vertices_;
   std::vector<std::array<std::uint32_t, 3>> triangles_;

@@ -1,5 +1,8 @@
 #include "solver/wall_distance.hpp"
 
+#include <algorithm>
+
+#include "geometry/mesh_shape.hpp"
 #include "setup/particle_setup.hpp"
 
 namespace mpsoil {
@@ -15,7 +18,13 @@ WallDistance::WallDistance(const Scenario& sc) {
     double far = 0.0;
     for (int a = 0; a < sc.dimension; ++a) far += 1e3 * (sc.domain.max[a] - sc.domain.min[a] + hi[a] - lo[a]);
     Entry e;
-    if (body.shape == ShapeKind::Box) {
+    if (body.shape == ShapeKind::Mesh) {
+      // Exact up to a reach that covers a kernel radius beyond the wall's layers.
+      const double reach = std::max(sc.radius_laplacian, sc.radius_number_density) +
+                           (body.wall_layers + body.dummy_layers + 1) * sc.spacing;
+      e.shape = std::make_unique<MeshShape>(body.mesh->mesh, Lattice{.dimension = 3, .spacing = sc.spacing},
+                                            body.mesh->allow_open, reach);
+    } else if (body.shape == ShapeKind::Box) {
       for (int a = 0; a < sc.dimension; ++a) {
         if (sc.domain.periodic[a]) lo[a] -= far, hi[a] += far;
         if (body.wall_form == WallForm::Container) {

@@ -6,12 +6,14 @@
 
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 
 #include "core/error.hpp"
 #include "measure/wall_patches.hpp"
 #include "scenario/loader.hpp"
 #include "setup/particle_setup.hpp"
+#include "solver/wall_distance.hpp"
 
 using namespace mpsoil;
 namespace fs = std::filesystem;
@@ -138,4 +140,19 @@ TEST(MeshScenario, MistakesNameTheFileLineAndKey) {
   flat.replace(flat.find("gravity = [0, 0, 0]"), 19, "gravity = [0, 0]");
   e = error_of(flat, name);
   EXPECT_NE(e.find("needs a 3-D scenario"), std::string::npos) << e;
+}
+
+TEST(MeshScenario, WallDistanceOfAMeshPlateIsThatOfTheBoxPlate) {
+  // The consistent scheme's signed wall distance (Morris extension): across
+  // the faces of the top plate a mesh plate and a box plate agree.
+  const Scenario mesh = load_scenario_file(kSource / "examples/uct_from_stl/uct_from_stl.toml");
+  const Scenario prim = load_scenario_file(kSource / "examples/uct_specimen_3d.toml");
+  const WallDistance dm(mesh), dp(prim);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> xy(-0.039, 0.039), z(0.094, 0.116);
+  const Vec3 offset{0, 0, -0.002};
+  for (int i = 0; i < 500; ++i) {
+    const Vec3 p{xy(rng), xy(rng), z(rng)};
+    EXPECT_NEAR(dm(2, p, offset), dp(2, p, offset), 1e-12) << p[0] << " " << p[1] << " " << p[2];
+  }
 }
