@@ -80,6 +80,12 @@ ParamSpec choice_list(std::string key, std::vector<std::string> def, std::vector
                    .doc = std::move(doc)};
 }
 
+ParamSpec time_table(std::string key, units::Dimension dim, std::string doc) {
+  ParamSpec s{.key = std::move(key), .kind = Kind::TimeTable, .dimension = dim, .doc = std::move(doc)};
+  s.default_note = "none";
+  return s;
+}
+
 Range at_least(double v) { return Range{.min = v}; }
 Range greater_than(double v) { return Range{.min = v, .min_inclusive = false}; }
 Range between(double lo, double hi) { return Range{.min = lo, .max = hi}; }
@@ -96,6 +102,9 @@ std::string kind_name(const ParamSpec& spec) {
       return spec.dimension == units::kDimensionless ? "vector"
                                                       : fmt::format("vector [{}]", units::si_unit(spec.dimension));
     case Kind::ChoiceList: return "list of strings";
+    case Kind::TimeTable:
+      return fmt::format("table of rows [t [s], {} per axis]",
+                         spec.dimension == units::kDimensionless ? "value" : units::si_unit(spec.dimension));
   }
   return "value";
 }
@@ -113,7 +122,11 @@ std::string format_value(const ParamSpec& spec, const Value& value) {
         else if constexpr (std::is_same_v<T, bool>) return v ? "true" : "false";
         else if constexpr (std::is_same_v<T, std::string>) return fmt::format("\"{}\"", v);
         else if constexpr (std::is_same_v<T, std::vector<double>>) return fmt::format("[{:g}]{}", fmt::join(v, ", "), unit);
-        else return fmt::format("[{}]", fmt::join(v, ", "));
+        else if constexpr (std::is_same_v<T, TableRows>) {
+          std::vector<std::string> rows;
+          for (const auto& r : v) rows.push_back(fmt::format("[{:g}]", fmt::join(r, ", ")));
+          return fmt::format("[{}] (t in s, values in{})", fmt::join(rows, ", "), unit.empty() ? " SI" : unit);
+        } else return fmt::format("[{}]", fmt::join(v, ", "));
       },
       value);
 }

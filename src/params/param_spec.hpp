@@ -20,9 +20,13 @@ enum class Kind {
   Text,        // any string (names, paths)
   Vector,      // one real per spatial dimension (2 or 3), each with optional unit
   ChoiceList,  // a list of strings out of `choices`
+  TimeTable,   // rows [t, v_1 .. v_d]: a time [s] and one real per spatial dimension of `dimension`
 };
 
-using Value = std::variant<double, long long, bool, std::string, std::vector<double>, std::vector<std::string>>;
+// A TimeTable is a list of rows, each {t, v_1, .., v_d}.
+using TableRows = std::vector<std::vector<double>>;
+using Value =
+    std::variant<double, long long, bool, std::string, std::vector<double>, std::vector<std::string>, TableRows>;
 
 struct Range {
   double min = -std::numeric_limits<double>::infinity();
@@ -68,6 +72,9 @@ ParamSpec text(std::string key, std::optional<std::string> def, std::string doc)
 ParamSpec vector(std::string key, units::Dimension dim, std::optional<std::vector<double>> def, std::string doc);
 ParamSpec choice_list(std::string key, std::vector<std::string> def, std::vector<std::string> choices,
                       std::string doc);
+// A table in time: rows [t, v_1, .., v_d] with t >= 0 strictly increasing and
+// each v of dimension `dim`; never defaulted (absent means "no table").
+ParamSpec time_table(std::string key, units::Dimension dim, std::string doc);
 
 Range at_least(double v);
 Range greater_than(double v);

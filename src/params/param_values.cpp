@@ -48,6 +48,8 @@ const std::vector<std::string>& ParamValues::list(const std::string& key) const 
   return as<std::vector<std::string>>(*this, key);
 }
 
+const TableRows& ParamValues::table_rows(const std::string& key) const { return as<TableRows>(*this, key); }
+
 std::vector<std::string> ParamValues::keys() const {
   std::vector<std::string> k;
   if (schema_) {

@@ -32,6 +32,7 @@ class ParamValues {
   const std::string& string(const std::string& key) const;  // Choice and Text
   const std::vector<double>& vector(const std::string& key) const;
   const std::vector<std::string>& list(const std::string& key) const;
+  const TableRows& table_rows(const std::string& key) const;
 
   const Schema* schema() const { return schema_; }
   // In declaration order, for listings.

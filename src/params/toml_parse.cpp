@@ -78,6 +78,41 @@ std::string parse_choice(const toml::node& node, const ParamSpec& spec, const Pa
        fmt::format("\"{}\" is not allowed{}; allowed: \"{}\"", v, did_you_mean(v, spec.choices), fmt::join(spec.choices, "\", \"")));
 }
 
+// Rows [t, v_1, .., v_d]: each cell a number in SI or a string with a unit,
+// times >= 0 and strictly increasing (a table that goes back in time has no
+// meaning; one that stands still would make the velocity jump).
+TableRows parse_time_table(const toml::node& node, const ParamSpec& spec, const ParseContext& ctx) {
+  const std::string shape = fmt::format("rows [t, {}]", ctx.dimension == 2 ? "v_x, v_y" : "v_x, v_y, v_z");
+  auto a = node.as_array();
+  if (!a || a->empty())
+    fail(node, spec, ctx, fmt::format("expected a non-empty array of {}, got {}", shape, a ? "an empty array" : describe_node(node)));
+  TableRows rows;
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    const toml::node& row_node = *a->get(k);
+    ParamSpec cell = spec;  // each cell is read as a real of its column's unit
+    cell.kind = Kind::Real;
+    cell.key = fmt::format("{} (row {})", spec.key, k + 1);
+    auto row = row_node.as_array();
+    if (!row || static_cast<int>(row->size()) != 1 + ctx.dimension)
+      fail(row_node, cell, ctx,
+           fmt::format("expected a row of {} numbers [t, {}] (the scenario is {}-D), got {}", 1 + ctx.dimension,
+                       ctx.dimension == 2 ? "v_x, v_y" : "v_x, v_y, v_z", ctx.dimension,
+                       row ? fmt::format("{} entries", row->size()) : describe_node(row_node)));
+    ParamSpec time_cell = cell;
+    time_cell.dimension = units::kTime;
+    time_cell.range = at_least(0.0);
+    std::vector<double> r{parse_real(*row->get(0), time_cell, ctx)};
+    for (std::size_t c = 1; c < row->size(); ++c) r.push_back(parse_real(*row->get(c), cell, ctx));
+    if (!rows.empty() && !(r[0] > rows.back()[0]))
+      fail(*row->get(0), cell, ctx,
+           fmt::format("the time {:g} s does not come after the time {:g} s of row {}; the times of the table must "
+                       "increase strictly from row to row",
+                       r[0], rows.back()[0], k));
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
 }  // namespace
 
 Value parse_value(const toml::node& node, const ParamSpec& spec, const ParseContext& ctx) {
@@ -121,6 +156,7 @@ Value parse_value(const toml::node& node, const ParamSpec& spec, const ParseCont
       for (const auto& e : *a) v.push_back(parse_choice(e, spec, ctx));
       return v;
     }
+    case Kind::TimeTable: return parse_time_table(node, spec, ctx);
   }
   fail(node, spec, ctx, "unsupported parameter kind");
 }

@@ -215,6 +215,16 @@ BodySpec load_body(const toml::table& t, const Scenario& sc, std::size_t index, 
   b.velocity = v.has("velocity") ? to_vec3(v.vector("velocity")) : Vec3{0, 0, 0};
   if (b.role == BodyRole::FixedWall && norm(b.velocity) > 0.0)
     throw InputError(v.where("velocity"), fmt::format("{}: a fixed_wall cannot have a velocity; use role = \"moving_wall\"", ctx.label));
+  if (v.has("motion")) {
+    if (b.role != BodyRole::MovingWall)
+      throw InputError(v.where("motion"), fmt::format("{}: 'motion' prescribes the velocity of a moving_wall, and this "
+                                                      "body's role is '{}'", ctx.label, role));
+    if (v.has("velocity"))
+      throw InputError(v.where("motion"), fmt::format("{}: give either 'velocity' (constant) or 'motion' (a table in "
+                                                      "time), not both", ctx.label));
+    for (const auto& row : v.table_rows("motion"))
+      b.motion.push_back({row[0], to_vec3(std::vector<double>(row.begin() + 1, row.end()))});
+  }
   return b;
 }
 

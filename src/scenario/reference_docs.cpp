@@ -35,6 +35,7 @@ std::string allowed_text(const ParamSpec& p) {
     case params::Kind::Boolean: return "true, false";
     case params::Kind::Text: return "non-empty";
     case params::Kind::Vector: return fmt::format("{} components", "2 or 3 (the dimension)");
+    case params::Kind::TimeTable: return "rows of 1 + dimension numbers; t >= 0, strictly increasing";
     default: {
       if (!p.range.bounded()) return "any";
       const bool unit = p.kind == params::Kind::Real && !(p.dimension == units::kDimensionless);

@@ -83,6 +83,15 @@ nlohmann::json Scenario::resolved_json() const {
       jb["dummy_layers"] = b.dummy_layers;
     }
     jb["velocity"] = vec(b.velocity);
+    if (!b.motion.empty()) {
+      nlohmann::json rows = nlohmann::json::array();
+      for (const auto& k : b.motion) {
+        std::vector<double> row{k.time};
+        for (int a = 0; a < dimension; ++a) row.push_back(k.velocity[a]);
+        rows.push_back(row);
+      }
+      jb["motion"] = rows;
+    }
     j["bodies"].push_back(jb);
   }
   return j;

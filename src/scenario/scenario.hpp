@@ -34,6 +34,13 @@ enum class WallForm { Solid, Container };
 const char* to_string(ShapeKind k);
 const char* to_string(BodyRole r);
 
+// One row of a body's velocity table: from `time` on the velocity moves
+// linearly towards the next row's.
+struct VelocityKnot {
+  double time = 0.0;  // [s]
+  Vec3 velocity{};    // [m/s]
+};
+
 struct BodySpec {
   std::string name;
   ShapeKind shape = ShapeKind::Box;
@@ -59,7 +66,10 @@ struct BodySpec {
   int wall_layers = 2;
   int dummy_layers = 2;
   bool free_slip = false;  // walls: no tangential stress on the fluid
-  Vec3 velocity{};  // initial velocity (fluid) or prescribed velocity (moving wall)
+  Vec3 velocity{};  // initial velocity (fluid) or prescribed constant velocity (moving wall)
+  // Moving walls: a prescribed velocity in time instead of the constant one,
+  // times strictly increasing (see simulation/body_motion.hpp). Empty: use `velocity`.
+  std::vector<VelocityKnot> motion;
   SourceLocation where;
 };
 

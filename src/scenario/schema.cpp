@@ -338,6 +338,10 @@ const Schema& body_common() {
             p.default_note = "zero";
             return p;
           }(),
+          time_table("motion", u::kVelocity,
+                     "moving_wall only, instead of velocity: the prescribed velocity as a table of rows [t, v_x, "
+                     "v_y(, v_z)], e.g. [[0, 0, 0], [\"2 s\", \"1 mm/s\", 0]]; linear between rows, the first row's "
+                     "velocity before it and the last row's after it"),
       }};
   return s;
 }

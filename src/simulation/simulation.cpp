@@ -9,6 +9,7 @@
 
 #include "measure/wall_patches.hpp"
 #include "mps/operators.hpp"
+#include "simulation/body_motion.hpp"
 
 namespace mpsoil {
 
@@ -35,13 +36,7 @@ Simulation::Simulation(const Scenario& scenario, SimulationOptions options)
   state_.body_displacement.assign(sc_.bodies.size(), Vec3{0, 0, 0});
   // Wall particles carry their body's velocity from the start.
   ParticleSet& ps = state_.particles;
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    if (ps.role[i] == ParticleRole::Fluid) continue;
-    const Vec3& v = sc_.bodies[ps.body[i]].velocity;
-    ps.vx[i] = v[0];
-    ps.vy[i] = v[1];
-    ps.vz[i] = v[2];
-  }
+  set_wall_velocities(sc_, ps, 0.0);
   wall_patches_ = wall_patches(sc_, ps);
   for (const auto& m : sc_.materials) shear_dependent_ = shear_dependent_ || m.instance->shear_dependent();
   free_slip_axis_.assign(sc_.bodies.size(), -1);
@@ -165,19 +160,7 @@ double Simulation::choose_dt() const {
 }
 
 void Simulation::move_walls(double dt) {
-  ParticleSet& ps = state_.particles;
-  const bool three_d = sc_.dimension == 3;
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    if (ps.role[i] == ParticleRole::Fluid) continue;
-    const BodySpec& b = sc_.bodies[ps.body[i]];
-    if (b.role != BodyRole::MovingWall) continue;
-    ps.x[i] += dt * b.velocity[0];
-    ps.y[i] += dt * b.velocity[1];
-    if (three_d) ps.z[i] += dt * b.velocity[2];
-  }
-  for (std::size_t b = 0; b < sc_.bodies.size(); ++b)
-    if (sc_.bodies[b].role == BodyRole::MovingWall)
-      state_.body_displacement[b] = state_.body_displacement[b] + dt * sc_.bodies[b].velocity;
+  advance_moving_walls(sc_, state_.particles, state_.time, dt, state_.body_displacement);
 }
 
 void Simulation::check_state() const {
