@@ -12,7 +12,8 @@ namespace mpsoil {
 
 std::vector<BodyForce> measure_body_forces(const ParticleSet& ps, const NeighborList& nl,
                                            const ParticleProperties& props, const MpsConstants& c,
-                                           const std::vector<Vec3>& patches, std::size_t body_count) {
+                                           const std::vector<Vec3>& patches, std::size_t body_count,
+                                           std::span<const WallSurfacePoint> no_slip_surface) {
   const std::size_t n = ps.size();
   // Per-thread accumulators, summed in thread order: deterministic for a
   // fixed thread count.
@@ -33,10 +34,12 @@ std::vector<BodyForce> measure_body_forces(const ParticleSet& ps, const Neighbor
       }
       if (ps.role[i] != ParticleRole::Fluid) continue;
       const double eta_i = props.viscosity[i];
-      for_each_pair<true>(ps, nl, i, c.r_lap, [&](std::uint32_t j, double, double, double, double, double w) {
+      for_each_pair<true>(ps, nl, i, c.r_lap, [&](std::uint32_t j, double dx, double dy, double dz, double, double w) {
         if (ps.role[j] == ParticleRole::Fluid || !props.no_slip[j]) return;
         BodyForce& f = mine[ps.body[j]];
-        const double a = c.volume * c.lap_coef * pair_viscosity(eta_i, 0.0, false) * w;
+        const double mirror =
+            no_slip_surface.empty() ? 1.0 : mirror_factor(no_slip_surface[ps.id[j]], dx, dy, dz, 0.5 * c.spacing);
+        const double a = c.volume * c.lap_coef * pair_viscosity(eta_i, 0.0, false) * w * mirror;
         f.viscous[0] += a * (ps.vx[i] - ps.vx[j]);
         f.viscous[1] += a * (ps.vy[i] - ps.vy[j]);
         f.viscous[2] += a * (ps.vz[i] - ps.vz[j]);

@@ -395,6 +395,7 @@ Scenario load_scenario_table(const toml::table& root, std::string_view text, con
   const ParamValues vv = parse_section(scenario_schema::viscosity());
   const std::string& vm = vv.string("method");
   sc.viscosity.method = vm == "auto" ? ViscosityMethod::Auto : vm == "explicit" ? ViscosityMethod::Explicit : ViscosityMethod::Implicit;
+  sc.viscosity.wall = vv.string("no_slip_wall") == "mirror" ? NoSlipWall::Mirror : NoSlipWall::WallVelocity;
   sc.viscosity.tolerance = vv.real("tolerance");
   sc.viscosity.max_iterations = static_cast<int>(vv.integer("max_iterations"));
   sc.viscosity.preconditioner = vv.string("preconditioner");

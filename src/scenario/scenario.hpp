@@ -103,9 +103,13 @@ struct PressureSettings {
 };
 
 enum class ViscosityMethod { Auto, Explicit, Implicit };
+// How a no-slip wall enters the viscous term: its particles carry the
+// fluid's velocity mirrored through the wall surface, or the wall's own.
+enum class NoSlipWall { Mirror, WallVelocity };
 
 struct ViscositySettings {
   ViscosityMethod method = ViscosityMethod::Auto;
+  NoSlipWall wall = NoSlipWall::Mirror;
   double tolerance = 1e-8;
   int max_iterations = 2000;
   std::string preconditioner = "auto";

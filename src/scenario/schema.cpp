@@ -163,6 +163,12 @@ const Schema& viscosity() {
           choice("method", "auto", {"auto", "explicit", "implicit"},
                  "auto: implicit (backward Euler) whenever the explicit limit rho l0^2/(2 d eta) would force a "
                  "smaller step than the other limits, else explicit"),
+          choice("no_slip_wall", "mirror", {"mirror", "wall_velocity"},
+                 "how no-slip walls hold the fluid. mirror: wall and dummy particles take the fluid particle's "
+                 "velocity mirrored through the wall surface (Morris et al. 1997), so no-slip holds on the surface "
+                 "half a spacing outside the last fluid row (channel-flow error second order in l0); "
+                 "wall_velocity: they carry the wall's own velocity (classic MPS), which moves the no-slip plane "
+                 "about 0.85 l0 into the wall (first order in l0, see docs/VERIFICATION.md)"),
           real("tolerance", u::kDimensionless, 1e-8, Range{.min = 0.0, .max = 0.1, .min_inclusive = false},
                "relative residual of the implicit viscosity solve"),
           integer("max_iterations", 2000, between(1, 1000000), "iteration limit of the viscosity solve"),

@@ -64,6 +64,7 @@ Simulation::Simulation(const Scenario& scenario, SimulationOptions options)
       free_slip_axis_[b] = axis;
     }
   }
+  if (sc_.viscosity.wall == NoSlipWall::Mirror) viscosity_.set_no_slip_surface(wall_surface_points(sc_, ps));
   wrap_periodic();
   rebuild_neighbors(true);
   number_density(ps, nl_, consts_.r_nd, ps.number_density);
@@ -327,7 +328,8 @@ std::vector<BodyForce> Simulation::body_forces() const {
     if (consistent_forces_.empty()) return std::vector<BodyForce>(sc_.bodies.size());
     return consistent_forces_;
   }
-  return measure_body_forces(state_.particles, nl_, props_, consts_, wall_patches_, sc_.bodies.size());
+  return measure_body_forces(state_.particles, nl_, props_, consts_, wall_patches_, sc_.bodies.size(),
+                             viscosity_.no_slip_surface());
 }
 
 void Simulation::write_frame() {

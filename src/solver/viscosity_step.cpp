@@ -41,9 +41,10 @@ void ViscosityStep::apply_explicit(ParticleSet& ps, const NeighborList& nl, cons
     if (ps.role[i] != ParticleRole::Fluid) return;
     double sx = 0, sy = 0, sz = 0;
     const double eta_i = props.viscosity[i];
-    for_each_pair<decltype(periodic)::value>(ps, nl, i, c.r_lap, [&](std::uint32_t j, double, double, double, double, double w) {
+    for_each_pair<decltype(periodic)::value>(ps, nl, i, c.r_lap, [&](std::uint32_t j, double dx, double dy, double dz, double, double w) {
       if (!viscous_partner(ps, props, j)) return;
-      const double k = pair_viscosity(eta_i, props.viscosity[j], ps.role[j] == ParticleRole::Fluid) * w;
+      const bool fluid = ps.role[j] == ParticleRole::Fluid;
+      const double k = pair_viscosity(eta_i, props.viscosity[j], fluid) * w * (fluid ? 1.0 : wall_factor(ps, j, dx, dy, dz, c.spacing));
       sx += k * (ps.vx[j] - ps.vx[i]);
       sy += k * (ps.vy[j] - ps.vy[i]);
       sz += k * (ps.vz[j] - ps.vz[i]);
@@ -102,10 +103,11 @@ SolveStats ViscosityStep::apply_implicit(ParticleSet& ps, const NeighborList& nl
     double by = rho_dt * ps.vy[i] + props.density[i] * g[1];
     double bz = rho_dt * ps.vz[i] + props.density[i] * g[2];
     std::size_t k = 1;
-    for_each_pair<decltype(periodic)::value>(ps, nl, i, c.r_lap, [&](std::uint32_t j, double, double, double, double, double w) {
+    for_each_pair<decltype(periodic)::value>(ps, nl, i, c.r_lap, [&](std::uint32_t j, double dx, double dy, double dz, double, double w) {
       if (!viscous_partner(ps, props, j)) return;
       const bool fluid = ps.role[j] == ParticleRole::Fluid;
-      const double a = c.lap_coef * pair_viscosity(eta_i, props.viscosity[j], fluid) * w;
+      const double a = c.lap_coef * pair_viscosity(eta_i, props.viscosity[j], fluid) * w *
+                       (fluid ? 1.0 : wall_factor(ps, j, dx, dy, dz, c.spacing));
       diag += a;
       if (fluid) {
         cols[k] = row_of_[j];
