@@ -10,6 +10,9 @@ import platform
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import profile_svg  # noqa: E402
+
 
 def fmt(v):
     if isinstance(v, dict):
@@ -111,7 +114,16 @@ def main():
         if r.get("table"):
             lines += [table(r["table"])]
         for plot in r.get("plots", []):
-            lines += [f"![{r['case']}]({plot})", ""]
+            if isinstance(plot, dict):
+                # Written next to the document, in verification/; only the
+                # record decides the bytes.
+                rel = os.path.join("verification", plot["file"])
+                os.makedirs(os.path.join(os.path.dirname(out_path) or ".", "verification"), exist_ok=True)
+                with open(os.path.join(os.path.dirname(out_path) or ".", rel), "w") as f:
+                    f.write(profile_svg.render(plot))
+                lines += [f"![{plot['title']}]({rel})", ""]
+            else:
+                lines += [f"![{r['case']}]({plot})", ""]
         if r.get("plot"):
             # Written beside the document; the link is relative to it.
             svg_dir = os.path.join(os.path.dirname(os.path.abspath(out_path)), "verification")
