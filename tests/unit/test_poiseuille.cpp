@@ -37,7 +37,8 @@ struct ChannelRun {
 // Laplacian radius 4 l0 allows: the flow does not depend on x, and a short
 // period keeps the explicit runs fast), at dt = dt_over_limit times the
 // explicit viscous limit.
-ChannelRun run_case(double l0, bool implicit, double dt_over_limit, const std::string& wall = "mirror") {
+ChannelRun run_case(double l0, bool implicit, double dt_over_limit, const std::string& wall = "mirror",
+                    const std::string& extra = "") {
   const double limit = l0 * l0 / (2.0 * 2.0 * kNu);  // rho l0^2 / (2 d eta)
   const double dt = dt_over_limit * limit;
   const double period = 8 * l0;
@@ -49,7 +50,7 @@ ChannelRun run_case(double l0, bool implicit, double dt_over_limit, const std::s
        fmt::format("viscosity.no_slip_wall=\"{}\"", wall), fmt::format("time_step.dt_max={}", dt),
        fmt::format("time_step.dt_initial={}", dt), fmt::format("domain.max=[{}, 0.15]", period),
        fmt::format("bodies.channel.max=[{}, 0.1]", period),
-       fmt::format("bodies.bottom.max=[{}, 0.0]", period), fmt::format("bodies.top.max=[{}, 0.13]", period)});
+       fmt::format("bodies.bottom.max=[{}, 0.0]", period), fmt::format("bodies.top.max=[{}, 0.13]", period), extra.empty() ? "shifting.enabled=false" : extra});
   Simulation sim(sc, {});
   EXPECT_NEAR(explicit_viscosity_limit(sim.constants(), 1000.0, 10.0), limit, 1e-15);
   ChannelRun run{.l0 = l0, .dt = dt, .dt_explicit = limit};
@@ -134,6 +135,11 @@ TEST(Poiseuille, ExplicitViscosityMatchesTheSeriesAndConverges) {
   }
   expect_converges(runs[0], runs[1]);
   const bool passed = !::testing::Test::HasFailure();
+  // For the record, not asserted: the same fine run with particle shifting
+  // on (the default of [shifting], off in the example).
+  const ChannelRun shifted = run_case(0.0025, false, 1.0, "mirror", "shifting.enabled=true");
+  nlohmann::json table = rows_of("explicit", runs);
+  table.push_back(rows_of("explicit, shifting on", {shifted})[0]);
   record_verification(
       "poiseuille_explicit",
       {{"title", "Plane Poiseuille start-up, explicit viscosity (SPEC §6)"},
@@ -158,8 +164,11 @@ TEST(Poiseuille, ExplicitViscosityMatchesTheSeriesAndConverges) {
         "curvature) "
         "towards a floor of ~0.5 %: once the rows have slid past each other, the MPS Laplacian of a function "
         "of y "
-        "on the sheared lattice is ~0.5 % weaker than on the aligned lattice that fixes lambda."},
-       {"table", rows_of("explicit", runs)},
+        "on the sheared lattice is ~0.5 % weaker than on the aligned lattice that fixes lambda. The example "
+        "switches particle shifting off (a periodic channel keeps a uniform lattice, nothing to undo); the last "
+        "row is the fine run with shifting on: shifting every step on the sheared rows moves them across the "
+        "flow, and the cross-flow (max |u_y|) and the error show what that does to a parallel flow."},
+       {"table", table},
        {"plots",
         {profile_plot("poiseuille_explicit.svg", "Poiseuille start-up, explicit viscosity", runs)}}});
 }
