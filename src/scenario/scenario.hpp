@@ -130,9 +130,9 @@ enum class Scheme { Classic, Consistent };
 struct ConsistentSettings {
   double penalty = 10.0;           // kappa / (eta + rho l0^2/dt) of the Uzawa iteration
   double stabilization = 0.5;      // c_s of the hourglass term
-  double tolerance = 1e-6;         // relative residual of each velocity solve
+  double tolerance = 1e-5;         // relative residual of each velocity solve
   int max_iterations = 5000;       // CG iterations per velocity solve
-  double divergence_tolerance = 1e-4;  // rms(div u) / rms(shear rate)
+  double divergence_tolerance = 1e-3;  // rms(div u) / rms(shear rate)
   int max_pressure_iterations = 40;    // Uzawa updates per step
 };
 

@@ -209,10 +209,10 @@ const Schema& solver() {
           real("stabilization", u::kDimensionless, 0.5, between(0.0, 10.0),
                "consistent: weight c_s of the term that suppresses zero-energy (hourglass) velocity modes; "
                "it vanishes for linear velocity fields"),
-          real("tolerance", u::kDimensionless, 1e-6, Range{.min = 0.0, .max = 0.1, .min_inclusive = false},
-               "consistent: relative residual of each velocity solve (block-Jacobi CG)"),
+          real("tolerance", u::kDimensionless, 1e-5, Range{.min = 0.0, .max = 0.1, .min_inclusive = false},
+               "consistent: relative residual of each velocity solve (block-Jacobi CG), relative to the whole load"),
           integer("max_iterations", 5000, between(1, 10000000), "consistent: CG iterations per velocity solve"),
-          real("divergence_tolerance", u::kDimensionless, 1e-4, Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
+          real("divergence_tolerance", u::kDimensionless, 1e-3, Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
                "consistent: the pressure iteration stops when rms(div u) falls below this times the rms shear rate"),
           integer("max_pressure_iterations", 40, between(1, 10000),
                   "consistent: pressure (Uzawa) updates per step; reaching it without meeting "

@@ -172,3 +172,54 @@ dt_max = 6
 
 }  // namespace
 }  // namespace mpsoil::uct
+
+namespace mpsoil::uct {
+namespace {
+
+UctOutcome run_paper_ground(int dim, double l0_mm, double yield_parameter) {
+  const std::string text = fmt::format(R"(
+[uct]
+dimension = {}
+particle_spacing = "{} mm"
+plate_thickness = "{} mm"
+material = "soil"
+[materials.soil]
+preset = "ground"
+yield_parameter = {}
+)",
+                                       dim, l0_mm, 3 * l0_mm, yield_parameter);
+  return run_uct(load_uct_text(text, "collapse.toml", {}), UctRunOptions{});
+}
+
+// Paper Fig. 6: with C_y = 1e-2 the specimen flows under its own weight; with
+// the Table 1 value 1e-4 it stands and is loaded to 20 % strain.
+TEST(UctCollapse, LargeYieldParameterCollapsesAndTheTableValueDoesNot) {
+  const UctOutcome soft = run_paper_ground(2, 5.0, 1e-2);
+  EXPECT_EQ(soft.status, UctStatus::Collapsed) << soft.message;
+  EXPECT_NE(soft.message.find("own weight"), std::string::npos) << soft.message;
+  const UctOutcome firm = run_paper_ground(2, 5.0, 1e-4);
+  EXPECT_EQ(firm.status, UctStatus::Completed) << firm.message;
+  ASSERT_TRUE(firm.strength);
+  EXPECT_GT(firm.strength->qu, 10e3);
+  const UctOutcome soft3 = run_paper_ground(3, 8.0, 1e-2);
+  EXPECT_EQ(soft3.status, UctStatus::Collapsed) << soft3.message;
+  testing::record_verification(
+      "uct_collapse",
+      {{"title", "Collapse of a specimen with C_y = 1e-2 (paper Fig. 6), none with C_y = 1e-4"},
+       {"quantity", "status of the paper's UCT with the Table 1 ground and C_y changed"},
+       {"measured", fmt::format("C_y 1e-2: {} (2-D 5 mm; 3-D 8 mm: {}); C_y 1e-4: {}, q_u {:.1f} kPa (2-D)",
+                                to_string(soft.status), to_string(soft3.status), to_string(firm.status),
+                                firm.strength->qu / 1e3)},
+       {"reference", "paper: collapse for C_y > 1e-3, a standing specimen at 1e-4"},
+       {"error", "-"},
+       {"tolerance", "statuses as the paper"},
+       {"passed", soft.status == UctStatus::Collapsed && firm.status == UctStatus::Completed &&
+                      soft3.status == UctStatus::Collapsed},
+       {"notes", soft.message + ". Collapse is declared when the soil spreads beyond 2 radii or the top plate sees "
+                                "less than the self-weight stress rho g H0 once loading has begun (the soft "
+                                "specimen sags faster than the plate descends, and the no-slip plate holds it in "
+                                "tension)."}});
+}
+
+}  // namespace
+}  // namespace mpsoil::uct

@@ -43,6 +43,7 @@ std::vector<CsvColumn> uct_columns() {
           {"stress", "Pa"},
           {"max_shear_rate", "1/s"},
           {"fluid_fraction", "-"},
+          {"spread", "-"},
           {"dt", "s"},
           {"velocity_iterations", "-"},
           {"pressure_iterations", "-"}};
@@ -105,6 +106,8 @@ UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
 
   SimulationOptions so{.out_dir = options.out_dir, .quiet = options.quiet};
   std::vector<CurvePoint> curve;
+  const double soil_density = sc.materials[sc.bodies[kSpecimen].material].density;
+  const double self_weight_stress = soil_density * c.spec.gravity * c.spec.height;
   so.observer = [&](const Simulation& sim) {
     const ParticleSet& ps = sim.state().particles;
     if (out.area == 0.0) {
@@ -135,6 +138,7 @@ UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
       spread = std::max(spread, lateral);
     }
     r.fluid_fraction = fluid ? double(yielded) / double(fluid) : 0.0;
+    r.spread = spread / rad;
     r.dt = sim.last_report().dt;
     r.velocity_iterations = sim.last_report().viscosity.iterations;
     r.pressure_iterations = sim.last_report().pressure.iterations;
@@ -143,15 +147,23 @@ UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
     if (csv)
       csv->row({r.time, r.strain, r.top_pressure, r.top_viscous, r.top_pressure + r.top_viscous, r.bottom_pressure,
                 r.bottom_viscous, r.bottom_pressure + r.bottom_viscous, r.stress_nominal, r.stress, r.max_shear_rate,
-                r.fluid_fraction, r.dt, double(r.velocity_iterations), double(r.pressure_iterations)});
+                r.fluid_fraction, r.spread, r.dt, double(r.velocity_iterations), double(r.pressure_iterations)});
     if (sim.state().step > 0) curve.push_back({r.strain, r.stress});
-    if (spread > c.spec.collapse_spread * rad) {
+    // Collapse (paper Fig. 6: the sample flows like a fluid): it spreads far
+    // beyond barrelling, or it cannot carry its own weight — the top plate
+    // sees less than the self-weight stress rho g H0 once loading has begun.
+    std::string collapse;
+    if (spread > c.spec.collapse_spread * rad)
+      collapse = fmt::format("soil spread to {:.1f} mm from the axis ({:.2f} radii)", spread * 1e3, spread / rad);
+    else if (sim.state().step > 0 && c.spec.gravity > 0 && r.stress < self_weight_stress)
+      collapse = fmt::format("it cannot carry its own weight: the axial stress {:.4g} kPa is below rho g H0 = {:.4g} kPa",
+                             r.stress / 1e3, self_weight_stress / 1e3);
+    if (!collapse.empty()) {
       out.status = UctStatus::Collapsed;
       out.event_time = r.time;
       out.event_strain = r.strain;
-      out.message = fmt::format("the specimen collapsed: soil spread to {:.1f} mm from the axis ({:.2f} radii) at "
-                                "t = {:.4g} s, strain {:.2f} %",
-                                spread * 1e3, spread / rad, r.time, 100 * r.strain);
+      out.message = fmt::format("the specimen collapsed at t = {:.4g} s, strain {:.2f} %: {}", r.time, 100 * r.strain,
+                                collapse);
       return false;
     }
     if (c.spec.stop == StopRule::Jis && jis_may_stop(curve)) {

@@ -19,6 +19,7 @@ struct UctRow {
   double top_pressure = 0, top_viscous = 0, bottom_pressure = 0, bottom_viscous = 0;  // axial, compression > 0
   double stress_nominal = 0, stress = 0;  // F_top / A0 and (F_top / A0)(1 - eps)
   double max_shear_rate = 0, fluid_fraction = 0, dt = 0;
+  double spread = 0;  // largest distance of soil from the axis / initial radius
   int velocity_iterations = 0, pressure_iterations = 0;
 };
 

@@ -212,14 +212,15 @@ void generate(toml::table& root, const UctSpec& s, const ParamValues& uct_values
   root.insert("domain", std::move(domain));
 
   // Defaults that suit a quasi-static test unless the file sets them: the
-  // consistent scheme, and 200 steps over the test (0.1 % strain each).
+  // consistent scheme, and 100 steps over the test (0.2 % strain each at the default rate:
+  // halving it changed q_u by 0.17 % at l0 = 8 mm, docs/PERFORMANCE.md), 20 frames.
   auto section = [&](const char* name) -> toml::table& {
     if (!root.get(name)) root.insert(name, toml::table{});
     return *root.get(name)->as_table();
   };
   if (!section("solver").get("scheme")) section("solver").insert("scheme", "consistent");
-  if (!section("time_step").get("dt_max")) section("time_step").insert("dt_max", s.duration / 200.0);
-  if (!section("output").get("frame_interval")) section("output").insert("frame_interval", s.duration / 40.0);
+  if (!section("time_step").get("dt_max")) section("time_step").insert("dt_max", s.duration / 100.0);
+  if (!section("output").get("frame_interval")) section("output").insert("frame_interval", s.duration / 20.0);
 }
 
 }  // namespace
