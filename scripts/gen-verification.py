@@ -79,12 +79,17 @@ def svg_plot(plot, title):
 
 
 def main():
-    rec_dir, out_path = sys.argv[1], sys.argv[2]
+    # Record folders: the tests' (first), then any further ones (the UCT
+    # studies of scripts/uct-studies.sh), the output path last.
+    rec_dirs, out_path = sys.argv[1:-1], sys.argv[-1]
     records = []
-    for name in sorted(os.listdir(rec_dir)):
-        if name.endswith(".json"):
-            with open(os.path.join(rec_dir, name)) as f:
-                records.append(json.load(f))
+    for rec_dir in rec_dirs:
+        if not os.path.isdir(rec_dir):
+            continue
+        for name in sorted(os.listdir(rec_dir)):
+            if name.endswith(".json"):
+                with open(os.path.join(rec_dir, name)) as f:
+                    records.append(json.load(f))
     rev = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True, text=True).stdout.strip()
     lines = [
         "# Verification",

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs the verification tests (release build) and regenerates
-# docs/VERIFICATION.md from the records they write.
+# docs/VERIFICATION.md from the records they write (and the UCT study
+# records of scripts/uct-studies.sh where present).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh --with-tests
@@ -8,4 +9,6 @@ cd "$(dirname "$0")/.."
 cmake --build --preset release
 rm -rf build/release/verification
 ctest --preset release -j "$(nproc)"
-/usr/bin/python3 scripts/gen-verification.py build/release/verification docs/VERIFICATION.md
+# The UCT studies (scripts/uct-studies.sh, minutes) are included when their
+# records exist; they are not rerun here.
+/usr/bin/python3 scripts/gen-verification.py build/release/verification build/release/studies docs/VERIFICATION.md
