@@ -1,14 +1,20 @@
+#include <fmt/format.h>
+
 #include <cstdio>
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
+#include "lab/uct/uct_spec.hpp"
 #include "scenario/reference_docs.hpp"
 
 namespace mpsoil::app {
 
 int docs_command(const std::string& topic) {
   if (topic != "scenario") throw InputError("mpsoil docs: unknown topic '" + topic + "'; topics: scenario");
-  const std::string md = scenario_reference_markdown();
+  std::string md = scenario_reference_markdown();
+  // The UCT front end's own section (lab/uct sits on top of the scenario).
+  md += fmt::format("### [uct] (UCT files: `mpsoil uct FILE`)\n\n{}\n\n", uct::uct_schema().doc);
+  schema_table_markdown(md, uct::uct_schema());
   std::fwrite(md.data(), 1, md.size(), stdout);
   return kExitSuccess;
 }

@@ -3,10 +3,10 @@
 // frames, and prints q_u, eps_f and E50.
 #include <fmt/format.h>
 #include <omp.h>
+#include <toml++/toml.h>
 
 #include <fstream>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "app/commands.hpp"
 #include "app/run_setup.hpp"
@@ -38,20 +38,25 @@ int uct_command(const RunOptions& opt) {
   const int threads = opt.threads > 0 ? opt.threads : c.scenario.threads;
   if (threads > 0) omp_set_num_threads(threads);
 
-  nlohmann::json info = make_run_info(c.scenario.source_text, c.scenario.source_path.string(), c.scenario.resolved_json());
+  nlohmann::json info =
+      make_run_info(c.scenario.source_text, c.scenario.source_path.string(), c.scenario.resolved_json());
   info["test"] = "uct";
   write_run_json(out, info);
   if (!opt.quiet)
-    fmt::print("mpsoil uct: {}-D, D = {:g} mm, H = {:g} mm, l0 = {:g} mm, {} %/min, {:g} s, {} plates, scheme {} -> {}\n",
-               c.spec.dimension, c.spec.diameter * 1e3, c.spec.height * 1e3, c.spec.spacing * 1e3,
-               c.spec.strain_rate * 6000.0, c.spec.duration, c.spec.free_slip ? "free-slip" : "no-slip",
-               c.scenario.scheme == Scheme::Consistent ? "consistent" : "classic", out.string());
+    fmt::print(
+        "mpsoil uct: {}-D, D = {:g} mm, H = {:g} mm, l0 = {:g} mm, {} %/min, {:g} s, {} plates, scheme {} -> "
+        "{}\n",
+        c.spec.dimension, c.spec.diameter * 1e3, c.spec.height * 1e3, c.spec.spacing * 1e3,
+        c.spec.strain_rate * 6000.0, c.spec.duration, c.spec.free_slip ? "free-slip" : "no-slip",
+        c.scenario.scheme == Scheme::Consistent ? "consistent" : "classic", out.string());
   const uct::UctOutcome o = uct::run_uct(c, uct::UctRunOptions{.out_dir = out, .quiet = opt.quiet});
   if (o.strength)
-    fmt::print("q_u = {:.2f} kPa at strain {:.2f} %, E50 = {:.3g} MPa ({}; {} steps, {:.1f} s)\n", o.strength->qu / 1e3,
-               100 * o.strength->strain_at_qu, o.strength->e50 / 1e6, uct::to_string(o.status), o.steps, o.wall_seconds);
+    fmt::print("q_u = {:.2f} kPa at strain {:.2f} %, E50 = {:.3g} MPa ({}; {} steps, {:.1f} s)\n",
+               o.strength->qu / 1e3, 100 * o.strength->strain_at_qu, o.strength->e50 / 1e6,
+               uct::to_string(o.status), o.steps, o.wall_seconds);
   else
-    fmt::print("no strength: the specimen carried no load ({}; {} steps)\n", uct::to_string(o.status), o.steps);
+    fmt::print("no strength: the specimen carried no load ({}; {} steps)\n", uct::to_string(o.status),
+               o.steps);
   switch (o.status) {
     case uct::UctStatus::Collapsed:
       fmt::print(stderr, "{}\n", o.message);
@@ -59,7 +64,8 @@ int uct_command(const RunOptions& opt) {
     case uct::UctStatus::Failed:
       fmt::print(stderr, "error: {}\n", o.message);
       return kExitRuntimeFailure;
-    default: return kExitSuccess;
+    default:
+      return kExitSuccess;
   }
 }
 

@@ -2,7 +2,8 @@
 
 namespace mpsoil {
 
-BinghamBiviscosityModel::BinghamBiviscosityModel(double yield_stress, double plastic_viscosity, double yield_parameter)
+BinghamBiviscosityModel::BinghamBiviscosityModel(double yield_stress, double plastic_viscosity,
+                                                 double yield_parameter)
     : yield_stress_(yield_stress),
       plastic_viscosity_(plastic_viscosity),
       critical_shear_rate_(2.0 * yield_parameter * yield_stress / plastic_viscosity),
@@ -22,23 +23,26 @@ const params::Schema& BinghamBiviscosityModel::schema() {
   // error, never a silent guess (the preset 'ground' gives the paper's).
   static const params::Schema s{
       .name = "bingham",
-      .doc = "Bingham fluid, bi-viscosity form (paper Eqs. 9-11; SPEC §2): critical shear rate "
-             "gamma_c = 2 C_y tau_y / eta_p; fluid state (gamma >= gamma_c) eta = eta_p + tau_y/gamma; rigid state "
-             "eta_r = eta_p (1 + 1/(2 C_y)).",
-      .params = {params::real("yield_stress", units::kPressure, std::nullopt, params::greater_than(0.0),
-                              "yield value tau_y (paper Table 1 ground: 60 kPa)"),
-                 params::real("plastic_viscosity", units::kViscosity, std::nullopt, params::greater_than(0.0),
-                              "plastic viscosity eta_p (paper Table 1 ground: 17000 Pa*s)"),
-                 params::real("yield_parameter", units::kDimensionless, std::nullopt,
-                              params::Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
-                              "yield parameter C_y: the rigid state is 1 + 1/(2 C_y) times as viscous as eta_p "
-                              "(paper Table 1 ground: 1e-4)")}};
+      .doc =
+          "Bingham fluid, bi-viscosity form (paper Eqs. 9-11; SPEC §2): critical shear rate "
+          "gamma_c = 2 C_y tau_y / eta_p; fluid state (gamma >= gamma_c) eta = eta_p + tau_y/gamma; rigid "
+          "state "
+          "eta_r = eta_p (1 + 1/(2 C_y)).",
+      .params = {
+          params::real("yield_stress", units::kPressure, std::nullopt, params::greater_than(0.0),
+                       "yield value tau_y (paper Table 1 ground: 60 kPa)"),
+          params::real("plastic_viscosity", units::kViscosity, std::nullopt, params::greater_than(0.0),
+                       "plastic viscosity eta_p (paper Table 1 ground: 17000 Pa*s)"),
+          params::real("yield_parameter", units::kDimensionless, std::nullopt,
+                       params::Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
+                       "yield parameter C_y: the rigid state is 1 + 1/(2 C_y) times as viscous as eta_p "
+                       "(paper Table 1 ground: 1e-4)")}};
   return s;
 }
 
 std::unique_ptr<MaterialModel> BinghamBiviscosityModel::create(const params::ParamValues& values) {
-  return std::make_unique<BinghamBiviscosityModel>(values.real("yield_stress"), values.real("plastic_viscosity"),
-                                                   values.real("yield_parameter"));
+  return std::make_unique<BinghamBiviscosityModel>(
+      values.real("yield_stress"), values.real("plastic_viscosity"), values.real("yield_parameter"));
 }
 
 }  // namespace mpsoil

@@ -68,8 +68,9 @@ void GradientStencil::build(const ParticleSet& ps, const NeighborList& nl, doubl
   offsets_.assign(rows + 1, 0);
   for_each_row(rows, nl, [&](std::size_t r, auto periodic) {
     std::size_t count = 0;
-    for_each_pair<decltype(periodic)::value>(ps, nl, row_particle_[r], radius,
-                                             [&](std::uint32_t, double, double, double, double, double) { ++count; });
+    for_each_pair<decltype(periodic)::value>(
+        ps, nl, row_particle_[r], radius,
+        [&](std::uint32_t, double, double, double, double, double) { ++count; });
     offsets_[r + 1] = count;
   });
   for (std::size_t r = 0; r < rows; ++r) offsets_[r + 1] += offsets_[r];
@@ -86,19 +87,20 @@ void GradientStencil::build(const ParticleSet& ps, const NeighborList& nl, doubl
     std::size_t k = offsets_[r];
     std::array<double, 9> m{};
     double wr2 = 0.0;
-    for_each_pair<decltype(periodic)::value>(ps, nl, row_particle_[r], radius,
-                                             [&](std::uint32_t j, double dx, double dy, double dz, double r2, double w) {
-                                               nbr_[k] = j;
-                                               pair_row_[k] = static_cast<std::uint32_t>(r);
-                                               x_[k] = {dx, dy, dz};
-                                               w_[k] = w;
-                                               const double f = w / r2;
-                                               const double d[3] = {dx, dy, dz};
-                                               for (int p = 0; p < 3; ++p)
-                                                 for (int q = 0; q < 3; ++q) m[3 * p + q] += f * d[p] * d[q];
-                                               wr2 += w * r2;
-                                               ++k;
-                                             });
+    for_each_pair<decltype(periodic)::value>(
+        ps, nl, row_particle_[r], radius,
+        [&](std::uint32_t j, double dx, double dy, double dz, double r2, double w) {
+          nbr_[k] = j;
+          pair_row_[k] = static_cast<std::uint32_t>(r);
+          x_[k] = {dx, dy, dz};
+          w_[k] = w;
+          const double f = w / r2;
+          const double d[3] = {dx, dy, dz};
+          for (int p = 0; p < 3; ++p)
+            for (int q = 0; q < 3; ++q) m[3 * p + q] += f * d[p] * d[q];
+          wr2 += w * r2;
+          ++k;
+        });
     const std::array<double, 9> c = invert_moment(m, dim);
     std::array<double, 3> self{0, 0, 0};
     for (std::size_t q = offsets_[r]; q < offsets_[r + 1]; ++q) {
@@ -149,7 +151,8 @@ void shear_rates(const ParticleSet& ps, const GradientStencil& st, std::vector<d
   const auto rows = static_cast<std::ptrdiff_t>(st.rows());
 #pragma omp parallel for schedule(static) if (rows > 4096)
   for (std::ptrdiff_t r = 0; r < rows; ++r)
-    out[st.row_particle(static_cast<std::size_t>(r))] = shear_rate_of(st.velocity_gradient(ps, static_cast<std::size_t>(r)));
+    out[st.row_particle(static_cast<std::size_t>(r))] =
+        shear_rate_of(st.velocity_gradient(ps, static_cast<std::size_t>(r)));
 }
 
 }  // namespace mpsoil

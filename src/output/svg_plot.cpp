@@ -48,42 +48,48 @@ std::string svg_line_plot(const PlotSpec& spec, const std::vector<PlotSeries>& s
                      xml_escape(spec.title));
   for (double t = x0; t <= x1 + 1e-9 * xs; t += xs) {
     const double X = left + (t - x0) / (x1 - x0) * (W - left - right);
-    out += fmt::format("<line x1=\"{:.1f}\" y1=\"{}\" x2=\"{:.1f}\" y2=\"{}\" stroke=\"#ddd\"/>"
-                       "<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{:g}</text>\n",
-                       X, top, X, H - bottom, X, H - bottom + 16, t);
+    out += fmt::format(
+        "<line x1=\"{:.1f}\" y1=\"{}\" x2=\"{:.1f}\" y2=\"{}\" stroke=\"#ddd\"/>"
+        "<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{:g}</text>\n",
+        X, top, X, H - bottom, X, H - bottom + 16, t);
   }
   for (double t = y0; t <= y1 + 1e-9 * ys; t += ys) {
     const double Y = H - bottom - (t - y0) / (y1 - y0) * (H - top - bottom);
-    out += fmt::format("<line x1=\"{}\" y1=\"{:.1f}\" x2=\"{}\" y2=\"{:.1f}\" stroke=\"#ddd\"/>"
-                       "<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{:g}</text>\n",
-                       left, Y, W - right, Y, left - 6, Y + 4, t);
+    out += fmt::format(
+        "<line x1=\"{}\" y1=\"{:.1f}\" x2=\"{}\" y2=\"{:.1f}\" stroke=\"#ddd\"/>"
+        "<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{:g}</text>\n",
+        left, Y, W - right, Y, left - 6, Y + 4, t);
   }
-  out += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"black\"/>\n", left, top,
-                     W - left - right, H - top - bottom);
-  out += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", (left + W - right) / 2, H - 15,
-                     xml_escape(spec.x_label));
+  out += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"black\"/>\n",
+                     left, top, W - left - right, H - top - bottom);
+  out += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", (left + W - right) / 2,
+                     H - 15, xml_escape(spec.x_label));
   out += fmt::format("<text transform=\"translate(18,{}) rotate(-90)\" text-anchor=\"middle\">{}</text>\n",
                      (top + H - bottom) / 2, xml_escape(spec.y_label));
   double legend_y = top + 16;
   for (const auto& s : series) {
     std::string path;
-    for (auto [x, y] : s.points) path += fmt::format("{}{:.1f},{:.1f}", path.empty() ? "M" : " L", px(x), py(y));
+    for (auto [x, y] : s.points)
+      path += fmt::format("{}{:.1f},{:.1f}", path.empty() ? "M" : " L", px(x), py(y));
     if (!path.empty())
-      out += fmt::format("<path d=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.8\"{}/>\n", path, s.color,
-                         s.dashed ? " stroke-dasharray=\"6,4\"" : "");
+      out += fmt::format("<path d=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.8\"{}/>\n", path,
+                         s.color, s.dashed ? " stroke-dasharray=\"6,4\"" : "");
     if (s.markers)
       for (auto [x, y] : s.points)
-        out += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"2.5\" fill=\"{}\"/>\n", px(x), py(y), s.color);
-    out += fmt::format("<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"2\"{}/>"
-                       "<text x=\"{}\" y=\"{}\">{}</text>\n",
-                       W - right - 190, legend_y, W - right - 165, legend_y, s.color,
-                       s.dashed ? " stroke-dasharray=\"6,4\"" : "", W - right - 158, legend_y + 4, xml_escape(s.label));
+        out += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"2.5\" fill=\"{}\"/>\n", px(x), py(y),
+                           s.color);
+    out += fmt::format(
+        "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"2\"{}/>"
+        "<text x=\"{}\" y=\"{}\">{}</text>\n",
+        W - right - 190, legend_y, W - right - 165, legend_y, s.color,
+        s.dashed ? " stroke-dasharray=\"6,4\"" : "", W - right - 158, legend_y + 4, xml_escape(s.label));
     legend_y += 16;
   }
   for (const auto& m : markers)
-    out += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4\" fill=\"none\" stroke=\"#d62728\" stroke-width=\"2\"/>"
-                       "<text x=\"{:.1f}\" y=\"{:.1f}\" fill=\"#d62728\">{}</text>\n",
-                       px(m.x), py(m.y), px(m.x) + 6, py(m.y) - 8, xml_escape(m.label));
+    out += fmt::format(
+        "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4\" fill=\"none\" stroke=\"#d62728\" stroke-width=\"2\"/>"
+        "<text x=\"{:.1f}\" y=\"{:.1f}\" fill=\"#d62728\">{}</text>\n",
+        px(m.x), py(m.y), px(m.x) + 6, py(m.y) - 8, xml_escape(m.label));
   out += "</svg>\n";
   return out;
 }

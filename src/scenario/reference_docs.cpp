@@ -44,15 +44,15 @@ std::string allowed_text(const ParamSpec& p) {
   }
 }
 
-void table(std::string& md, const Schema& s) {
+}  // namespace
+
+void schema_table_markdown(std::string& md, const params::Schema& s) {
   md += "| key | type | default | allowed | meaning |\n|---|---|---|---|---|\n";
   for (const auto& p : s.params)
     md += fmt::format("| `{}` | {} | {} | {} | {} |\n", p.key, cell(params::kind_name(p)), cell(default_text(p)),
                       cell(allowed_text(p)), cell(p.doc));
   md += "\n";
 }
-
-}  // namespace
 
 std::string scenario_reference_markdown() {
   std::string md;
@@ -148,10 +148,10 @@ shape for `wall = "solid"` (a plate), outside a box for `wall = "container"`
   md += "## Sections\n\n";
   for (const Schema* s : scenario_schema::section_schemas()) {
     md += fmt::format("### [{}]\n\n{}\n\n", s->name, s->doc);
-    table(md, *s);
+    schema_table_markdown(md, *s);
   }
   md += fmt::format("### [materials.NAME]\n\n{}\n\n", scenario_schema::material_common().doc);
-  table(md, scenario_schema::material_common());
+  schema_table_markdown(md, scenario_schema::material_common());
   md += "Presets:\n\n";
   for (const auto& p : scenario_schema::material_presets()) {
     std::string keys = p.toml;
@@ -162,14 +162,14 @@ shape for `wall = "solid"` (a plate), outside a box for `wall = "container"`
   md += "\n";
   for (const auto& m : material_models()) {
     md += fmt::format("#### model = \"{}\"\n\n{}\n\n", m.name, m.schema().doc);
-    table(md, m.schema());
+    schema_table_markdown(md, m.schema());
   }
   md += fmt::format("### [[bodies]]\n\n{}\n\n", scenario_schema::body_common().doc);
-  table(md, scenario_schema::body_common());
+  schema_table_markdown(md, scenario_schema::body_common());
   for (const auto& shape : scenario_schema::shape_names()) {
     const Schema& s = scenario_schema::shape_keys(shape);
     md += fmt::format("#### shape = \"{}\"\n\n{}\n\n", shape, s.doc);
-    table(md, s);
+    schema_table_markdown(md, s);
   }
   return md;
 }

@@ -19,21 +19,16 @@ Mat3 invert_free(Mat3 m, std::uint8_t fixed) {
       for (int k = 0; k < 3; ++k) m[3 * c + k] = m[3 * k + c] = 0.0;
       m[4 * c] = 1.0;
     }
-  const double c00 = m[4] * m[8] - m[5] * m[7], c01 = m[5] * m[6] - m[3] * m[8], c02 = m[3] * m[7] - m[4] * m[6];
+  const double c00 = m[4] * m[8] - m[5] * m[7], c01 = m[5] * m[6] - m[3] * m[8],
+               c02 = m[3] * m[7] - m[4] * m[6];
   const double det = m[0] * c00 + m[1] * c01 + m[2] * c02;
   Mat3 inv{};
   if (!(std::abs(det) > 0.0)) {
     for (int c = 0; c < 3; ++c) inv[4 * c] = m[4 * c] > 0 ? 1.0 / m[4 * c] : 0.0;
   } else {
-    inv = {c00 / det,
-           (m[2] * m[7] - m[1] * m[8]) / det,
-           (m[1] * m[5] - m[2] * m[4]) / det,
-           c01 / det,
-           (m[0] * m[8] - m[2] * m[6]) / det,
-           (m[2] * m[3] - m[0] * m[5]) / det,
-           c02 / det,
-           (m[1] * m[6] - m[0] * m[7]) / det,
-           (m[0] * m[4] - m[1] * m[3]) / det};
+    inv = {c00 / det, (m[2] * m[7] - m[1] * m[8]) / det, (m[1] * m[5] - m[2] * m[4]) / det,
+           c01 / det, (m[0] * m[8] - m[2] * m[6]) / det, (m[2] * m[3] - m[0] * m[5]) / det,
+           c02 / det, (m[1] * m[6] - m[0] * m[7]) / det, (m[0] * m[4] - m[1] * m[3]) / det};
   }
   for (int c = 0; c < 3; ++c)
     if (fixed >> c & 1)
@@ -58,8 +53,8 @@ double masked_dot(std::span<const double> a, std::span<const double> b) {
 
 }  // namespace
 
-void StokesStep::set_coefficients(const ParticleSet& ps, const ParticleProperties& props, const MpsConstants& c,
-                                  double dt, const ConsistentSettings& s) {
+void StokesStep::set_coefficients(const ParticleSet& ps, const ParticleProperties& props,
+                                  const MpsConstants& c, double dt, const ConsistentSettings& s) {
   const std::size_t rows = st_.rows();
   v_eta_.resize(rows);
   v_kappa_.resize(rows);
@@ -111,7 +106,8 @@ void StokesStep::apply(std::span<const double> u, std::span<double> y, bool iner
       const auto& m = pair_scale_[k];
       std::array<double, 3> sk;
       for (int p = 0; p < 3; ++p) {
-        const double res = m[p] * (uj[p] - ui[p]) - (L[3 * p] * x[0] + L[3 * p + 1] * x[1] + L[3 * p + 2] * x[2]);
+        const double res =
+            m[p] * (uj[p] - ui[p]) - (L[3 * p] * x[0] + L[3 * p + 1] * x[1] + L[3 * p + 2] * x[2]);
         sk[p] = cs * st_.weight(k) * res;
       }
       s_[k] = sk;
@@ -249,7 +245,8 @@ int StokesStep::pcg(std::span<double> u, std::span<const double> b, double tol, 
     parallel_for(n_, [&](std::size_t p) {
       const Mat3& j = jacobi_[p];
       const double* x = &in[3 * p];
-      for (int c = 0; c < 3; ++c) out[3 * p + c] = j[3 * c] * x[0] + j[3 * c + 1] * x[1] + j[3 * c + 2] * x[2];
+      for (int c = 0; c < 3; ++c)
+        out[3 * p + c] = j[3 * c] * x[0] + j[3 * c + 1] * x[1] + j[3 * c + 2] * x[2];
     });
   };
   // Reference: the residual with the free components at zero, i.e. the
@@ -364,7 +361,8 @@ StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
     double rel = 0.0;
     const int its = pcg(u_, b_, s.tolerance, s.max_iterations, rel);
     cg_total += its;
-    result.velocity = SolveStats{.iterations = cg_total, .relative_residual = rel, .converged = rel <= s.tolerance};
+    result.velocity =
+        SolveStats{.iterations = cg_total, .relative_residual = rel, .converged = rel <= s.tolerance};
     // Divergence of the new velocity and the Uzawa update.
     apply(u_, ad_, false);
     double div2 = 0.0, gam2 = 0.0;

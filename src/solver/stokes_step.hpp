@@ -43,8 +43,8 @@
 namespace mpsoil {
 
 struct StokesResult {
-  SolveStats velocity;       // the last velocity solve; iterations = all CG iterations of the step
-  SolveStats pressure;       // iterations = Uzawa updates; relative_residual = rms(div u) / rate scale
+  SolveStats velocity;  // the last velocity solve; iterations = all CG iterations of the step
+  SolveStats pressure;  // iterations = Uzawa updates; relative_residual = rms(div u) / rate scale
 };
 
 class StokesStep {
@@ -60,10 +60,10 @@ class StokesStep {
   // the free tangential velocity of free-slip walls), ps.pressure p^{n+1}
   // for fluid particles; positions are not moved. `ps.pressure` on entry is
   // the start value of the pressure iteration (the last step's pressure).
-  StokesResult solve(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props, const MpsConstants& c,
-                     const Vec3& gravity, double dt, const ConsistentSettings& settings,
-                     std::span<const std::uint8_t> fixed_components, const WallDistance& walls,
-                     std::span<const Vec3> body_offsets);
+  StokesResult solve(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props,
+                     const MpsConstants& c, const Vec3& gravity, double dt,
+                     const ConsistentSettings& settings, std::span<const std::uint8_t> fixed_components,
+                     const WallDistance& walls, std::span<const Vec3> body_offsets);
 
   // The force of the fluid on every particle of the last solve (zero on
   // fluid particles), split into pressure and viscous parts [N, N/m in 2-D].
@@ -75,8 +75,8 @@ class StokesStep {
   // The Morris factors 1 + d_j/d_i of fluid-wall pairs (see pair_scale_).
   void set_wall_factors(const ParticleSet& ps, const MpsConstants& c, const WallDistance& walls,
                         std::span<const Vec3> body_offsets);
-  void set_coefficients(const ParticleSet& ps, const ParticleProperties& props, const MpsConstants& c, double dt,
-                        const ConsistentSettings& s);
+  void set_coefficients(const ParticleSet& ps, const ParticleProperties& props, const MpsConstants& c,
+                        double dt, const ConsistentSettings& s);
   // y = A u for the quadratic part of the energy (inertia included when
   // `inertia`); also leaves L-derived per-row data (Q, div) for u.
   void apply(std::span<const double> u, std::span<double> y, bool inertia);
@@ -90,10 +90,10 @@ class StokesStep {
   std::vector<std::uint8_t> fixed_;
   // Per row: V eta, V kappa, stabilisation coefficient, V rho / dt.
   std::vector<double> v_eta_, v_kappa_, stab_, v_rho_dt_;
-  std::vector<double> p_;                      // per row, the pressure iterate
-  std::vector<std::array<double, 9>> q_;       // per row, dE/dL
-  std::vector<std::array<double, 9>> lgrad_;   // per row, L of the last apply
-  std::vector<std::array<double, 3>> s_;       // per pair, the stabilisation force
+  std::vector<double> p_;                     // per row, the pressure iterate
+  std::vector<std::array<double, 9>> q_;      // per row, dE/dL
+  std::vector<std::array<double, 9>> lgrad_;  // per row, L of the last apply
+  std::vector<std::array<double, 3>> s_;      // per pair, the stabilisation force
   // Per pair and component: the relative velocity u_j - u_i enters as
   // m (u_j - u_i). m = 1 but for the prescribed components of a wall
   // neighbour, where m = 1 + d_j/d_i extends the fluid's profile linearly

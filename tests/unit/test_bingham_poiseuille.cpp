@@ -73,9 +73,9 @@ shape = "box"
 min = [0.0, 0.1]
 max = [{px}, {tt}]
 )",
-                                       fmt::arg("l0", l0), fmt::arg("g", kG), fmt::arg("px", 8 * l0), fmt::arg("tau", kTau),
-                                       fmt::arg("etap", kEtaP), fmt::arg("cy", c_y), fmt::arg("t", 3 * l0),
-                                       fmt::arg("tt", 0.1 + 3 * l0));
+                                       fmt::arg("l0", l0), fmt::arg("g", kG), fmt::arg("px", 8 * l0),
+                                       fmt::arg("tau", kTau), fmt::arg("etap", kEtaP), fmt::arg("cy", c_y),
+                                       fmt::arg("t", 3 * l0), fmt::arg("tt", 0.1 + 3 * l0));
   const Scenario sc = load_scenario_text(toml, "bingham_poiseuille.toml");
   Simulation sim(sc, SimulationOptions{});
   for (int k = 0; k < kSteps; ++k) sim.step();
@@ -112,8 +112,11 @@ TEST(BinghamPoiseuille, PlugWidthAndVelocityConsistentScheme) {
       EXPECT_LT(r.width_error, 0.05) << "C_y " << c_y << " l0 " << l0;
       ok = ok && r.velocity_error < 0.05 && r.width_error < 0.05;
       worst = std::max({worst, r.velocity_error, r.width_error});
-      rows.push_back({{"C_y", c_y}, {"l0 [mm]", l0}, {"plug velocity error", r.velocity_error},
-                      {"plug width error", r.width_error}, {"profile L2 error", r.profile_error}});
+      rows.push_back({{"C_y", c_y},
+                      {"l0 [mm]", l0},
+                      {"plug velocity error", r.velocity_error},
+                      {"plug width error", r.width_error},
+                      {"profile L2 error", r.profile_error}});
     }
     EXPECT_LT(fine.velocity_error, coarse.velocity_error) << "C_y " << c_y;
     EXPECT_LT(fine.profile_error, coarse.profile_error) << "C_y " << c_y;
@@ -122,18 +125,20 @@ TEST(BinghamPoiseuille, PlugWidthAndVelocityConsistentScheme) {
   testing::record_verification(
       "bingham_poiseuille",
       {{"title", "Bingham plane Poiseuille, bi-viscosity, consistent scheme"},
-       {"quantity", "plug velocity and plug half-width (from the yielded profile) against the Bingham solution"},
+       {"quantity",
+        "plug velocity and plug half-width (from the yielded profile) against the Bingham solution"},
        {"measured", fmt::format("worst relative error {:.3g}", worst)},
        {"exact", "y0 = tau_y/G = 10 mm, u_p = G (h - y0)^2/(2 eta_p) = 0.8 m/s"},
        {"error", worst},
        {"tolerance", "5 %; errors fall with l0"},
        {"passed", ok},
-       {"notes", "h = 50 mm, G = 1e4 Pa/m, tau_y = 100 Pa, eta_p = 10 Pa*s, rho = 1 (Stokes regime), 40 steps. Longer "
-                 "runs degrade as the sheared rows disorder (L2 error 6.7 % after 0.4 s at 2.5 mm, C_y 1e-2). "
-                 "The gap between the bi-viscosity and the Bingham solution (about G y0^2/(2 eta_r), 0.1 % of u_p "
-                 "at C_y = 1e-2) is below the discretisation error at these sizes, so 'closer as C_y falls' "
-                 "cannot be seen here: the plug error is slightly larger at C_y = 1e-3, where the lagged "
-                 "viscosity converges more slowly."},
+       {"notes",
+        "h = 50 mm, G = 1e4 Pa/m, tau_y = 100 Pa, eta_p = 10 Pa*s, rho = 1 (Stokes regime), 40 steps. Longer "
+        "runs degrade as the sheared rows disorder (L2 error 6.7 % after 0.4 s at 2.5 mm, C_y 1e-2). "
+        "The gap between the bi-viscosity and the Bingham solution (about G y0^2/(2 eta_r), 0.1 % of u_p "
+        "at C_y = 1e-2) is below the discretisation error at these sizes, so 'closer as C_y falls' "
+        "cannot be seen here: the plug error is slightly larger at C_y = 1e-3, where the lagged "
+        "viscosity converges more slowly."},
        {"table", rows}});
 }
 

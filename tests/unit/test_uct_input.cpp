@@ -51,12 +51,15 @@ void expect_input_error(const std::string& text, const std::string& fragment) {
 }
 
 TEST(UctInput, BinghamWithoutItsParametersIsRefused) {
-  const std::string base = "[uct]\nmaterial = \"soil\"\n[materials.soil]\nmodel = \"bingham\"\ndensity = 1600\n";
+  const std::string base =
+      "[uct]\nmaterial = \"soil\"\n[materials.soil]\nmodel = \"bingham\"\ndensity = 1600\n";
   expect_input_error(base + "plastic_viscosity = 17000\nyield_parameter = 1e-4\n", "yield_stress");
   expect_input_error(base + "yield_stress = 60000\nyield_parameter = 1e-4\n", "plastic_viscosity");
   expect_input_error(base + "yield_stress = 60000\nplastic_viscosity = 17000\n", "yield_parameter");
-  expect_input_error(base + "yield_stress = -1\nplastic_viscosity = 17000\nyield_parameter = 1e-4\n", "yield_stress");
-  expect_input_error(base + "yield_stress = 6e4\nplastic_viscosity = 0\nyield_parameter = 1e-4\n", "plastic_viscosity");
+  expect_input_error(base + "yield_stress = -1\nplastic_viscosity = 17000\nyield_parameter = 1e-4\n",
+                     "yield_stress");
+  expect_input_error(base + "yield_stress = 6e4\nplastic_viscosity = 0\nyield_parameter = 1e-4\n",
+                     "plastic_viscosity");
 }
 
 TEST(UctInput, BadTestParametersAreRefused) {
@@ -86,6 +89,19 @@ TEST(UctInput, DefaultIsThePapersTest) {
   const UctCase d = load_uct(std::nullopt, {"uct.density=1172", "uct.particle_spacing=2 mm"});
   EXPECT_DOUBLE_EQ(d.scenario.materials[d.scenario.bodies[0].material].density, 1172.0);
   EXPECT_DOUBLE_EQ(d.scenario.spacing, 0.002);
+  // The soil parameters, through [uct] or through the material table.
+  for (const auto& set : {std::vector<std::string>{"uct.plastic_viscosity=10000", "uct.yield_parameter=1e-3"},
+                          std::vector<std::string>{"materials.ground.plastic_viscosity=10000",
+                                                   "materials.ground.yield_parameter=1e-3"}}) {
+    const UctCase e = load_uct(std::nullopt, set);
+    const MaterialSpec& m = e.scenario.materials[e.scenario.bodies[0].material];
+    EXPECT_EQ(m.model, "bingham");
+    EXPECT_DOUBLE_EQ(m.model_params.real("plastic_viscosity"), 10000.0);
+    EXPECT_DOUBLE_EQ(m.model_params.real("yield_parameter"), 1e-3);
+    EXPECT_DOUBLE_EQ(m.model_params.real("yield_stress"), 60000.0);  // from the preset
+  }
+  // A yield parameter through [uct] on a Newtonian soil is the model's error, not silently dropped.
+  expect_input_error("[uct]\nmaterial = \"water\"\nyield_parameter = 1e-3\n", "yield_parameter");
 }
 
 }  // namespace

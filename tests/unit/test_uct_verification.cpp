@@ -26,23 +26,31 @@ struct Material {
 // Newtonian eta = 1000 Pa*s.
 double newtonian_exact(double e, int d) { return (d == 3 ? 3.0 : 4.0) * 1000.0 * e; }
 // Bingham tau_y = 100 Pa, eta_p = 10 Pa*s, C_y = 1e-4: gamma_c = 2e-3 1/s, far below the test's shear rate.
-double fluid_exact(double e, int d) { return d == 3 ? std::sqrt(3.0) * 100.0 + 3.0 * 10.0 * e : 2.0 * 100.0 + 4.0 * 10.0 * e; }
+double fluid_exact(double e, int d) {
+  return d == 3 ? std::sqrt(3.0) * 100.0 + 3.0 * 10.0 * e : 2.0 * 100.0 + 4.0 * 10.0 * e;
+}
 // C_y = 0.1: gamma_c = 2 1/s, above it; eta_r = 10 (1 + 1/0.2) = 60 Pa*s.
 double rigid_exact(double e, int d) { return (d == 3 ? 3.0 : 4.0) * 60.0 * e; }
 
 const Material kMaterials[] = {
     {"newtonian", "model = \"newtonian\"\ndensity = 1000\nviscosity = 1000\n", newtonian_exact},
-    {"bingham_fluid", "model = \"bingham\"\ndensity = 1000\nyield_stress = 100\nplastic_viscosity = 10\nyield_parameter = 1e-4\n",
+    {"bingham_fluid",
+     "model = \"bingham\"\ndensity = 1000\nyield_stress = 100\nplastic_viscosity = 10\nyield_parameter = "
+     "1e-4\n",
      fluid_exact},
-    {"bingham_rigid", "model = \"bingham\"\ndensity = 1000\nyield_stress = 100\nplastic_viscosity = 10\nyield_parameter = 0.1\n",
+    {"bingham_rigid",
+     "model = \"bingham\"\ndensity = 1000\nyield_stress = 100\nplastic_viscosity = 10\nyield_parameter = "
+     "0.1\n",
      rigid_exact},
 };
 
 constexpr double kRate = 0.01;  // [1/s]
 
 // Relative error of the area-corrected stress after three steps.
-double compression_error(const Material& m, int dim, double l0, const char* scheme, double* measured, double* exact) {
-  const std::string text = fmt::format(R"(
+double compression_error(const Material& m, int dim, double l0, const char* scheme, double* measured,
+                         double* exact) {
+  const std::string text =
+      fmt::format(R"(
 [uct]
 dimension = {dim}
 diameter = "20 mm"
@@ -62,8 +70,8 @@ scheme = "{scheme}"
 [materials.soil]
 {mat}
 )",
-                                       fmt::arg("dim", dim), fmt::arg("t", 3 * l0), fmt::arg("l0", l0),
-                                       fmt::arg("rate", kRate), fmt::arg("scheme", scheme), fmt::arg("mat", m.toml));
+                  fmt::arg("dim", dim), fmt::arg("t", 3 * l0), fmt::arg("l0", l0), fmt::arg("rate", kRate),
+                  fmt::arg("scheme", scheme), fmt::arg("mat", m.toml));
   const UctCase c = load_uct_text(text, "compression.toml", {});
   const UctOutcome o = run_uct(c, UctRunOptions{});
   EXPECT_EQ(o.status, UctStatus::Completed) << o.message;
@@ -84,10 +92,12 @@ TEST(UctVerification, HomogeneousCompressionConsistentScheme) {
     for (const Material& m : kMaterials) {
       double err_prev = -1.0;
       for (double l0 : {4.0, 2.0}) {
-        if (dim == 3 && l0 == 2.0 && m.exact != newtonian_exact) continue;  // one halving in 3-D keeps the suite fast
+        if (dim == 3 && l0 == 2.0 && m.exact != newtonian_exact)
+          continue;  // one halving in 3-D keeps the suite fast
         double measured = 0, exact = 0;
         const double err = compression_error(m, dim, l0, "consistent", &measured, &exact);
-        EXPECT_LT(err, 0.05) << m.name << " " << dim << "-D l0 = " << l0 << " mm: " << measured << " vs " << exact;
+        EXPECT_LT(err, 0.05) << m.name << " " << dim << "-D l0 = " << l0 << " mm: " << measured << " vs "
+                             << exact;
         // "Does not grow" with refinement: a halving may not add more than
         // round-off-level noise (0.2 % of the stress).
         if (err_prev >= 0) {
@@ -96,8 +106,12 @@ TEST(UctVerification, HomogeneousCompressionConsistentScheme) {
         ok = ok && err < 0.05 && (err_prev < 0 || err <= err_prev + 2e-3);
         err_prev = err;
         worst = std::max(worst, err);
-        rows.push_back({{"dimension", dim}, {"material", m.name}, {"l0 [mm]", l0}, {"stress [Pa]", measured},
-                        {"exact [Pa]", exact}, {"error", err}});
+        rows.push_back({{"dimension", dim},
+                        {"material", m.name},
+                        {"l0 [mm]", l0},
+                        {"stress [Pa]", measured},
+                        {"exact [Pa]", exact},
+                        {"error", err}});
       }
     }
   }
@@ -106,12 +120,16 @@ TEST(UctVerification, HomogeneousCompressionConsistentScheme) {
       {{"title", "Homogeneous compression between frictionless plates (consistent scheme)"},
        {"quantity", "area-corrected axial stress after 3 steps, no gravity, D 20 mm x H 40 mm"},
        {"measured", fmt::format("worst relative error {:.3g}", worst)},
-       {"exact", "3-D: 3 eta e, sqrt(3) tau_y + 3 eta_p e, 3 eta_r e; plane strain: 4 eta e, 2 tau_y + 4 eta_p e, 4 eta_r e"},
+       {"exact",
+        "3-D: 3 eta e, sqrt(3) tau_y + 3 eta_p e, 3 eta_r e; plane strain: 4 eta e, 2 tau_y + 4 eta_p e, 4 "
+        "eta_r e"},
        {"error", worst},
-       {"tolerance", "5 % at every size; a halving of l0 may not raise the error by more than 0.2 % of the stress"},
+       {"tolerance",
+        "5 % at every size; a halving of l0 may not raise the error by more than 0.2 % of the stress"},
        {"passed", ok},
-       {"notes", "Newtonian eta = 1000 Pa*s; Bingham tau_y 100 Pa, eta_p 10 Pa*s, C_y 1e-4 (fluid state) and 0.1 "
-                 "(rigid state, eta_r = 60 Pa*s); strain rate 0.01 1/s; A0 = N l0^d / H0 of the particle specimen."},
+       {"notes",
+        "Newtonian eta = 1000 Pa*s; Bingham tau_y 100 Pa, eta_p 10 Pa*s, C_y 1e-4 (fluid state) and 0.1 "
+        "(rigid state, eta_r = 60 Pa*s); strain rate 0.01 1/s; A0 = N l0^d / H0 of the particle specimen."},
        {"table", rows}});
 }
 
@@ -122,8 +140,12 @@ TEST(UctVerification, HomogeneousCompressionClassicSchemeMeasured) {
     double measured = 0, exact = 0;
     const double err = compression_error(kMaterials[0], dim, 4.0, "classic", &measured, &exact);
     worst = std::max(worst, err);
-    rows.push_back({{"dimension", dim}, {"material", "newtonian"}, {"l0 [mm]", 4.0}, {"stress [Pa]", measured},
-                    {"exact [Pa]", exact}, {"error", err}});
+    rows.push_back({{"dimension", dim},
+                    {"material", "newtonian"},
+                    {"l0 [mm]", 4.0},
+                    {"stress [Pa]", measured},
+                    {"exact [Pa]", exact},
+                    {"error", err}});
   }
   // Recorded, not asserted (issue 4 item 5): the classic scheme is kept to
   // reproduce the paper's software, whose plate stress SPEC §4 says is wrong.
@@ -136,8 +158,9 @@ TEST(UctVerification, HomogeneousCompressionClassicSchemeMeasured) {
        {"error", worst},
        {"tolerance", "none (classic scheme)"},
        {"passed", true},
-       {"notes", "Free-slip walls carry no viscous stress in the classic scheme and the density-source pressure "
-                 "scales with 1/dt^2, so at the quasi-static step the plate sees almost nothing."},
+       {"notes",
+        "Free-slip walls carry no viscous stress in the classic scheme and the density-source pressure "
+        "scales with 1/dt^2, so at the quasi-static step the plate sees almost nothing."},
        {"table", rows}});
 }
 
@@ -215,10 +238,11 @@ TEST(UctCollapse, LargeYieldParameterCollapsesAndTheTableValueDoesNot) {
        {"tolerance", "statuses as the paper"},
        {"passed", soft.status == UctStatus::Collapsed && firm.status == UctStatus::Completed &&
                       soft3.status == UctStatus::Collapsed},
-       {"notes", soft.message + ". Collapse is declared when the soil spreads beyond 2 radii or the top plate sees "
-                                "less than the self-weight stress rho g H0 once loading has begun (the soft "
-                                "specimen sags faster than the plate descends, and the no-slip plate holds it in "
-                                "tension)."}});
+       {"notes", soft.message +
+                     ". Collapse is declared when the soil spreads beyond 2 radii or the top plate sees "
+                     "less than the self-weight stress rho g H0 once loading has begun (the soft "
+                     "specimen sags faster than the plate descends, and the no-slip plate holds it in "
+                     "tension)."}});
 }
 
 }  // namespace

@@ -14,11 +14,11 @@ struct CurvePoint {
 };
 
 struct Strength {
-  double qu = 0.0;          // [Pa]
+  double qu = 0.0;            // [Pa]
   double strain_at_qu = 0.0;  // eps_f [-]
-  double e50 = 0.0;         // [Pa]
-  double strain_50 = 0.0;   // strain where the stress first reaches qu/2 [-]
-  bool peak_found = false;  // a maximum before 15 % strain (else q_u = stress at 15 %)
+  double e50 = 0.0;           // [Pa]
+  double strain_50 = 0.0;     // strain where the stress first reaches qu/2 [-]
+  bool peak_found = false;    // a maximum before 15 % strain (else q_u = stress at 15 %)
 };
 
 inline constexpr double kJisStrainLimit = 0.15;

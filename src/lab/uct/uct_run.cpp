@@ -18,10 +18,14 @@ namespace mpsoil::uct {
 
 const char* to_string(UctStatus s) {
   switch (s) {
-    case UctStatus::Completed: return "completed";
-    case UctStatus::StoppedAfterPeak: return "stopped-after-peak";
-    case UctStatus::Collapsed: return "collapsed";
-    case UctStatus::Failed: return "failed";
+    case UctStatus::Completed:
+      return "completed";
+    case UctStatus::StoppedAfterPeak:
+      return "stopped-after-peak";
+    case UctStatus::Collapsed:
+      return "collapsed";
+    case UctStatus::Failed:
+      return "failed";
   }
   return "?";
 }
@@ -51,7 +55,8 @@ std::vector<CsvColumn> uct_columns() {
 
 std::vector<std::pair<double, double>> read_measured(const std::filesystem::path& path) {
   std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open the measured curve ([uct] measured)", path.string()));
+  if (!in)
+    throw InputError(fmt::format("{}: cannot open the measured curve ([uct] measured)", path.string()));
   std::vector<std::pair<double, double>> pts;
   std::string line;
   int lineno = 0;
@@ -77,18 +82,21 @@ void write_plot(const std::filesystem::path& file, const UctCase& c, const UctOu
   for (const UctRow& r : o.rows) sim.points.emplace_back(r.strain, r.stress);
   std::vector<PlotSeries> series{sim};
   if (!c.spec.measured.empty()) {
-    PlotSeries m{.label = "measured", .points = read_measured(c.spec.measured), .color = "#2ca02c", .markers = true};
+    PlotSeries m{
+        .label = "measured", .points = read_measured(c.spec.measured), .color = "#2ca02c", .markers = true};
     series.push_back(std::move(m));
   }
   std::vector<PlotMarker> marks;
   if (o.strength)
-    marks.push_back({o.strength->strain_at_qu, o.strength->qu,
-                     fmt::format("q_u = {:.2f} kPa at {:.2f} %", o.strength->qu / 1e3, 100 * o.strength->strain_at_qu)});
-  const PlotSpec spec{.title = fmt::format("UCT, l0 = {:g} mm ({})", c.spec.spacing * 1e3, to_string(o.status)),
-                      .x_label = "axial strain [%]",
-                      .y_label = c.spec.dimension == 3 ? "axial stress [kPa]" : "axial stress [kPa] (plane strain)",
-                      .x_scale = 100.0,
-                      .y_scale = 1e-3};
+    marks.push_back(
+        {o.strength->strain_at_qu, o.strength->qu,
+         fmt::format("q_u = {:.2f} kPa at {:.2f} %", o.strength->qu / 1e3, 100 * o.strength->strain_at_qu)});
+  const PlotSpec spec{
+      .title = fmt::format("UCT, l0 = {:g} mm ({})", c.spec.spacing * 1e3, to_string(o.status)),
+      .x_label = "axial strain [%]",
+      .y_label = c.spec.dimension == 3 ? "axial stress [kPa]" : "axial stress [kPa] (plane strain)",
+      .x_scale = 100.0,
+      .y_scale = 1e-3};
   write_file_atomic(file, svg_line_plot(spec, series, marks));
 }
 
@@ -145,25 +153,28 @@ UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
     out.rows.push_back(r);
     out.steps = sim.state().step;
     if (csv)
-      csv->row({r.time, r.strain, r.top_pressure, r.top_viscous, r.top_pressure + r.top_viscous, r.bottom_pressure,
-                r.bottom_viscous, r.bottom_pressure + r.bottom_viscous, r.stress_nominal, r.stress, r.max_shear_rate,
-                r.fluid_fraction, r.spread, r.dt, double(r.velocity_iterations), double(r.pressure_iterations)});
+      csv->row({r.time, r.strain, r.top_pressure, r.top_viscous, r.top_pressure + r.top_viscous,
+                r.bottom_pressure, r.bottom_viscous, r.bottom_pressure + r.bottom_viscous, r.stress_nominal,
+                r.stress, r.max_shear_rate, r.fluid_fraction, r.spread, r.dt, double(r.velocity_iterations),
+                double(r.pressure_iterations)});
     if (sim.state().step > 0) curve.push_back({r.strain, r.stress});
     // Collapse (paper Fig. 6: the sample flows like a fluid): it spreads far
     // beyond barrelling, or it cannot carry its own weight — the top plate
     // sees less than the self-weight stress rho g H0 once loading has begun.
     std::string collapse;
     if (spread > c.spec.collapse_spread * rad)
-      collapse = fmt::format("soil spread to {:.1f} mm from the axis ({:.2f} radii)", spread * 1e3, spread / rad);
+      collapse =
+          fmt::format("soil spread to {:.1f} mm from the axis ({:.2f} radii)", spread * 1e3, spread / rad);
     else if (sim.state().step > 0 && c.spec.gravity > 0 && r.stress < self_weight_stress)
-      collapse = fmt::format("it cannot carry its own weight: the axial stress {:.4g} kPa is below rho g H0 = {:.4g} kPa",
-                             r.stress / 1e3, self_weight_stress / 1e3);
+      collapse = fmt::format(
+          "it cannot carry its own weight: the axial stress {:.4g} kPa is below rho g H0 = {:.4g} kPa",
+          r.stress / 1e3, self_weight_stress / 1e3);
     if (!collapse.empty()) {
       out.status = UctStatus::Collapsed;
       out.event_time = r.time;
       out.event_strain = r.strain;
-      out.message = fmt::format("the specimen collapsed at t = {:.4g} s, strain {:.2f} %: {}", r.time, 100 * r.strain,
-                                collapse);
+      out.message = fmt::format("the specimen collapsed at t = {:.4g} s, strain {:.2f} %: {}", r.time,
+                                100 * r.strain, collapse);
       return false;
     }
     if (c.spec.stop == StopRule::Jis && jis_may_stop(curve)) {
@@ -193,7 +204,8 @@ UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
     nlohmann::json j;
     j["status"] = to_string(out.status);
     if (!out.message.empty()) j["message"] = out.message;
-    if (out.status == UctStatus::Collapsed || out.status == UctStatus::Failed || out.status == UctStatus::StoppedAfterPeak) {
+    if (out.status == UctStatus::Collapsed || out.status == UctStatus::Failed ||
+        out.status == UctStatus::StoppedAfterPeak) {
       j["event_time_s"] = out.event_time;
       j["event_strain"] = out.event_strain;
     }

@@ -16,7 +16,8 @@ const char* to_string(UctStatus s);
 
 struct UctRow {
   double time = 0, strain = 0;
-  double top_pressure = 0, top_viscous = 0, bottom_pressure = 0, bottom_viscous = 0;  // axial, compression > 0
+  double top_pressure = 0, top_viscous = 0, bottom_pressure = 0,
+         bottom_viscous = 0;              // axial, compression > 0
   double stress_nominal = 0, stress = 0;  // F_top / A0 and (F_top / A0)(1 - eps)
   double max_shear_rate = 0, fluid_fraction = 0, dt = 0;
   double spread = 0;  // largest distance of soil from the axis / initial radius
@@ -27,13 +28,13 @@ struct UctOutcome {
   UctStatus status = UctStatus::Completed;
   std::optional<Strength> strength;
   std::vector<UctRow> rows;
-  std::string message;        // why it collapsed or failed
-  double event_time = 0.0;    // collapse or failure time [s]
+  std::string message;      // why it collapsed or failed
+  double event_time = 0.0;  // collapse or failure time [s]
   double event_strain = 0.0;
   double wall_seconds = 0.0;
   std::size_t steps = 0;
-  double area = 0.0;          // A0 [m^2] (per unit depth [m] in 2-D)
-  double height = 0.0;        // H0 [m]
+  double area = 0.0;    // A0 [m^2] (per unit depth [m] in 2-D)
+  double height = 0.0;  // H0 [m]
 };
 
 struct UctRunOptions {

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -9,7 +10,6 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "params/toml_parse.hpp"
 #include "scenario/loader.hpp"
@@ -24,10 +24,12 @@ namespace u = units;
 const Schema& uct_schema() {
   static const Schema s{
       .name = "uct",
-      .doc = "Unconfined compression test (SPEC §5, JIS A 1216): a soil cylinder between two rigid plates, the "
-             "bottom one fixed, the top one moving down at a constant axial strain rate. Every default is the "
-             "paper's test; the specimen and plates are generated, so a UCT file has no [simulation], [[bodies]] "
-             "or [domain] of its own.",
+      .doc =
+          "Unconfined compression test (SPEC §5, JIS A 1216): a soil cylinder between two rigid plates, the "
+          "bottom one fixed, the top one moving down at a constant axial strain rate. Every default is the "
+          "paper's test; the specimen and plates are generated, so a UCT file has no [simulation], "
+          "[[bodies]] "
+          "or [domain] of its own.",
       .params = {
           integer("dimension", 3, between(2, 3), "3: the cylinder; 2: its plane-strain axial section"),
           real("diameter", u::kLength, 0.05, greater_than(0.0), "specimen diameter D (JIS: 35 or 50 mm)"),
@@ -37,31 +39,57 @@ const Schema& uct_schema() {
                "diameter of the loading plates (wider than the specimen)"),
           real("particle_spacing", u::kLength, 0.003, greater_than(0.0), "particle size l0"),
           text("material", std::string("ground"),
-               "the soil: a built-in preset (ground = paper Table 1) or the name of a [materials.<name>] table "
+               "the soil: a built-in preset (ground = paper Table 1) or the name of a [materials.<name>] "
+               "table "
                "in this file"),
           [] {
-            auto p = real("density", u::kDensity, std::nullopt, greater_than(0.0), "soil density (overrides the material's)");
+            auto p = real("density", u::kDensity, std::nullopt, greater_than(0.0),
+                          "soil density (overrides the material's)");
+            p.default_note = "the material's";
+            return p;
+          }(),
+          [] {
+            auto p = real("yield_stress", u::kPressure, std::nullopt, greater_than(0.0),
+                          "Bingham soil: yield value tau_y (overrides the material's)");
+            p.default_note = "the material's";
+            return p;
+          }(),
+          [] {
+            auto p = real("plastic_viscosity", u::kViscosity, std::nullopt, greater_than(0.0),
+                          "Bingham soil: plastic viscosity eta_p (overrides the material's)");
+            p.default_note = "the material's";
+            return p;
+          }(),
+          [] {
+            auto p = real("yield_parameter", u::kDimensionless, std::nullopt,
+                          Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
+                          "Bingham soil: yield parameter C_y (overrides the material's)");
             p.default_note = "the material's";
             return p;
           }(),
           real("strain_rate", u::kRate, 1.0 / 6000.0, greater_than(0.0),
                "axial strain rate of the top plate, of the initial height (JIS: 1 %/min)"),
-          real("duration", u::kTime, 1200.0, greater_than(0.0), "test time (1200 s at 1 %/min = 20 % strain)"),
+          real("duration", u::kTime, 1200.0, greater_than(0.0),
+               "test time (1200 s at 1 %/min = 20 % strain)"),
           choice("plate_contact", "no_slip", {"no_slip", "free_slip"},
                  "no_slip: the soil sticks to the plates (end restraint); free_slip: frictionless plates"),
-          real("gravity", u::kAcceleration, 9.81, at_least(0.0), "gravity along the specimen axis, downwards"),
-          choice("stop", "none", {"none", "jis"},
-                 "none: run the whole duration; jis: stop as JIS A 1216 allows (2 % strain past the peak, the "
-                 "load down to 2/3 of the peak, or 15 % strain)"),
+          real("gravity", u::kAcceleration, 9.81, at_least(0.0),
+               "gravity along the specimen axis, downwards"),
+          choice(
+              "stop", "none", {"none", "jis"},
+              "none: run the whole duration; jis: stop as JIS A 1216 allows (2 % strain past the peak, the "
+              "load down to 2/3 of the peak, or 15 % strain)"),
           [] {
-            auto p = text("measured", std::nullopt,
-                          "CSV of a measured curve (columns: strain [-], stress [Pa]; header line allowed) drawn "
-                          "over the simulated one in the plot; relative to the file");
+            auto p =
+                text("measured", std::nullopt,
+                     "CSV of a measured curve (columns: strain [-], stress [Pa]; header line allowed) drawn "
+                     "over the simulated one in the plot; relative to the file");
             p.default_note = "none";
             return p;
           }(),
           real("collapse_spread", u::kDimensionless, 2.0, greater_than(1.0),
-               "the specimen has collapsed when soil spreads beyond this many radii from the axis, or sags away "
+               "the specimen has collapsed when soil spreads beyond this many radii from the axis, or sags "
+               "away "
                "from the top plate"),
       }};
   return s;
@@ -81,16 +109,18 @@ toml::array vec(int dim, double x, double y, double z) {
 void refuse_generated_sections(const toml::table& root) {
   for (const char* key : {"simulation", "bodies", "domain"})
     if (const toml::node* n = root.get(key))
-      throw InputError(location_of(n->source()),
-                       fmt::format("a UCT file must not have '{}': the specimen, plates and loading are generated "
-                                   "from [uct] (see `mpsoil docs scenario`, section uct)",
-                                   key));
+      throw InputError(
+          location_of(n->source()),
+          fmt::format("a UCT file must not have '{}': the specimen, plates and loading are generated "
+                      "from [uct] (see `mpsoil docs scenario`, section uct)",
+                      key));
 }
 
 UctSpec read_spec(const toml::table& root, const std::string& source_name) {
   const toml::table empty;
   const toml::node* node = root.get("uct");
-  if (node && !node->is_table()) throw InputError(location_of(node->source()), "'uct' must be a table ([uct])");
+  if (node && !node->is_table())
+    throw InputError(location_of(node->source()), "'uct' must be a table ([uct])");
   const toml::table& t = node ? *node->as_table() : empty;
   const ParamValues v = parse_table(t, uct_schema(), ParseContext{.dimension = 3, .label = "[uct]"});
   UctSpec s;
@@ -119,18 +149,21 @@ UctSpec read_spec(const toml::table& root, const std::string& source_name) {
                                  "particle_spacing = {:g} mm allows at least {:g} mm",
                                  s.diameter * 1e3, s.height * 1e3, s.spacing * 1e3, 5 * s.spacing * 1e3));
   if (s.plate_diameter < s.diameter)
-    throw InputError(where("plate_diameter"),
-                     fmt::format("[uct]: plate_diameter = {:g} mm must not be smaller than the specimen diameter "
-                                 "{:g} mm",
-                                 s.plate_diameter * 1e3, s.diameter * 1e3));
+    throw InputError(
+        where("plate_diameter"),
+        fmt::format("[uct]: plate_diameter = {:g} mm must not be smaller than the specimen diameter "
+                    "{:g} mm",
+                    s.plate_diameter * 1e3, s.diameter * 1e3));
   if (s.plate_thickness < 2 * s.spacing)
-    throw InputError(where("plate_thickness"),
-                     fmt::format("[uct]: plate_thickness = {:g} mm holds fewer than 2 particle layers of {:g} mm",
-                                 s.plate_thickness * 1e3, s.spacing * 1e3));
+    throw InputError(
+        where("plate_thickness"),
+        fmt::format("[uct]: plate_thickness = {:g} mm holds fewer than 2 particle layers of {:g} mm",
+                    s.plate_thickness * 1e3, s.spacing * 1e3));
   if (s.strain_rate * s.duration >= 0.9)
-    throw InputError(where("duration"), fmt::format("[uct]: strain_rate x duration = {:.3g} would press the plates "
-                                                    "together (it must stay below 0.9)",
-                                                    s.strain_rate * s.duration));
+    throw InputError(where("duration"),
+                     fmt::format("[uct]: strain_rate x duration = {:.3g} would press the plates "
+                                 "together (it must stay below 0.9)",
+                                 s.strain_rate * s.duration));
   // Plates and specimen ends on lattice cell faces (multiples of l0): the
   // wall surface the solver uses is then exactly where the particles put it,
   // half a spacing beyond the last layer (see solver/wall_distance.hpp).
@@ -157,18 +190,28 @@ void generate(toml::table& root, const UctSpec& s, const ParamValues& uct_values
     root.insert("materials", toml::table{});
     mats = root.get("materials")->as_table();
   }
+  // A table named after a preset that says neither preset nor model (e.g.
+  // made by --set materials.ground.yield_parameter=1e-3) starts from that
+  // preset.
+  const auto presets = scenario_schema::material_preset_names();
+  const bool is_preset = std::find(presets.begin(), presets.end(), soil) != presets.end();
+  if (toml::node* existing = mats->get(soil); existing && existing->is_table() && is_preset &&
+                                              !existing->as_table()->get("preset") &&
+                                              !existing->as_table()->get("model"))
+    existing->as_table()->insert("preset", soil);
   if (!mats->get(soil)) {
-    const auto presets = scenario_schema::material_preset_names();
-    if (std::find(presets.begin(), presets.end(), soil) == presets.end())
-      throw InputError(uct_values.where("material"),
-                       fmt::format("[uct]: material '{}' is neither a [materials.{}] table of this file nor a "
-                                   "built-in preset ({})",
-                                   soil, soil, fmt::join(presets, ", ")));
+    if (!is_preset)
+      throw InputError(
+          uct_values.where("material"),
+          fmt::format("[uct]: material '{}' is neither a [materials.{}] table of this file nor a "
+                      "built-in preset ({})",
+                      soil, soil, fmt::join(presets, ", ")));
     toml::table m;
     m.insert("preset", soil);
     mats->insert(soil, std::move(m));
   }
-  if (uct_values.has("density")) mats->get(soil)->as_table()->insert_or_assign("density", uct_values.real("density"));
+  for (const char* key : {"density", "yield_stress", "plastic_viscosity", "yield_parameter"})
+    if (uct_values.has(key)) mats->get(soil)->as_table()->insert_or_assign(key, uct_values.real(key));
   if (!mats->get("plate")) {
     toml::table steel;
     steel.insert("density", 7850.0);
@@ -176,7 +219,8 @@ void generate(toml::table& root, const UctSpec& s, const ParamValues& uct_values
   }
 
   const char* axis = dim == 3 ? "z" : "y";
-  auto cylinder = [&](const char* name, const char* role, const char* material, double radius, double z0, double len) {
+  auto cylinder = [&](const char* name, const char* role, const char* material, double radius, double z0,
+                      double len) {
     toml::table b;
     b.insert("name", name);
     b.insert("role", role);
@@ -233,7 +277,8 @@ const char* default_uct_toml() {
 )";
 }
 
-UctCase load_uct_text(std::string_view text, const std::string& source_name, const std::vector<std::string>& overrides) {
+UctCase load_uct_text(std::string_view text, const std::string& source_name,
+                      const std::vector<std::string>& overrides) {
   toml::table root = parse_scenario_toml(text, source_name);
   refuse_generated_sections(root);
   apply_overrides(root, overrides);
@@ -242,8 +287,8 @@ UctCase load_uct_text(std::string_view text, const std::string& source_name, con
   c.spec = read_spec(root, source_name);
   const toml::table empty;
   const toml::node* node = root.get("uct");
-  const ParamValues values =
-      parse_table(node ? *node->as_table() : empty, uct_schema(), ParseContext{.dimension = 3, .label = "[uct]"});
+  const ParamValues values = parse_table(node ? *node->as_table() : empty, uct_schema(),
+                                         ParseContext{.dimension = 3, .label = "[uct]"});
   generate(root, c.spec, values);
   root.erase("uct");
   c.scenario = load_scenario_table(root, text, source_name);
@@ -252,13 +297,15 @@ UctCase load_uct_text(std::string_view text, const std::string& source_name, con
   return c;
 }
 
-UctCase load_uct(const std::optional<std::filesystem::path>& path, const std::vector<std::string>& overrides) {
+UctCase load_uct(const std::optional<std::filesystem::path>& path,
+                 const std::vector<std::string>& overrides) {
   if (!path) {
     UctCase c = load_uct_text(default_uct_toml(), "uct_paper_3mm", overrides);
     return c;
   }
   std::ifstream in(*path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open the UCT file ({})", path->string(), std::strerror(errno)));
+  if (!in)
+    throw InputError(fmt::format("{}: cannot open the UCT file ({})", path->string(), std::strerror(errno)));
   std::stringstream ss;
   ss << in.rdbuf();
   UctCase c = load_uct_text(ss.str(), path->string(), overrides);

@@ -17,17 +17,17 @@ namespace mpsoil::uct {
 enum class StopRule { None, Jis };
 
 struct UctSpec {
-  int dimension = 3;            // 2: the plane-strain section
-  double diameter = 0.05;       // [m]
-  double height = 0.10;         // [m]
+  int dimension = 3;       // 2: the plane-strain section
+  double diameter = 0.05;  // [m]
+  double height = 0.10;    // [m]
   double plate_thickness = 0.01;
   double plate_diameter = 0.07;
-  double spacing = 0.003;       // l0 [m]
+  double spacing = 0.003;             // l0 [m]
   double strain_rate = 1.0 / 6000.0;  // [1/s] (1 %/min)
-  double duration = 1200.0;     // [s]
-  bool free_slip = false;       // plate contact
-  double gravity = 9.81;        // [m/s^2], downwards along the specimen axis
-  std::string material = "ground";  // a preset or a [materials.<name>] table
+  double duration = 1200.0;           // [s]
+  bool free_slip = false;             // plate contact
+  double gravity = 9.81;              // [m/s^2], downwards along the specimen axis
+  std::string material = "ground";    // a preset or a [materials.<name>] table
   StopRule stop = StopRule::None;
   std::filesystem::path measured;  // optional CSV (strain, stress) to overlay
   double collapse_spread = 2.0;    // lateral extent / radius beyond which the specimen has collapsed
@@ -43,7 +43,8 @@ struct UctCase {
 // Loads a UCT file (or the built-in default when `path` is empty): its [uct]
 // section, the material it names, and the other scenario sections.
 UctCase load_uct(const std::optional<std::filesystem::path>& path, const std::vector<std::string>& overrides);
-UctCase load_uct_text(std::string_view text, const std::string& source_name, const std::vector<std::string>& overrides);
+UctCase load_uct_text(std::string_view text, const std::string& source_name,
+                      const std::vector<std::string>& overrides);
 
 // The built-in default: the paper's 3 mm Table 1 test.
 const char* default_uct_toml();
