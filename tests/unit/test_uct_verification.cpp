@@ -92,8 +92,6 @@ TEST(UctVerification, HomogeneousCompressionConsistentScheme) {
     for (const Material& m : kMaterials) {
       double err_prev = -1.0;
       for (double l0 : {4.0, 2.0}) {
-        if (dim == 3 && l0 == 2.0 && m.exact != newtonian_exact)
-          continue;  // one halving in 3-D keeps the suite fast
         double measured = 0, exact = 0;
         const double err = compression_error(m, dim, l0, "consistent", &measured, &exact);
         EXPECT_LT(err, 0.05) << m.name << " " << dim << "-D l0 = " << l0 << " mm: " << measured << " vs "

@@ -60,14 +60,17 @@ std::vector<std::pair<double, double>> read_measured(const std::filesystem::path
   std::vector<std::pair<double, double>> pts;
   std::string line;
   int lineno = 0;
+  bool first = true;
   while (std::getline(in, line)) {
     ++lineno;
     if (line.empty() || line[0] == '#') continue;
     std::replace(line.begin(), line.end(), ',', ' ');
     std::istringstream ss(line);
     double e, s;
+    const bool header_allowed = first;
+    first = false;
     if (!(ss >> e >> s)) {
-      if (pts.empty()) continue;  // a header line
+      if (header_allowed) continue;  // the first line may be a header
       throw InputError(SourceLocation{path.string(), lineno, 1},
                        "measured curve: expected two numbers, strain [-] and stress [Pa]");
     }
@@ -77,13 +80,13 @@ std::vector<std::pair<double, double>> read_measured(const std::filesystem::path
   return pts;
 }
 
-void write_plot(const std::filesystem::path& file, const UctCase& c, const UctOutcome& o) {
+void write_plot(const std::filesystem::path& file, const UctCase& c, const UctOutcome& o,
+                const std::vector<std::pair<double, double>>& measured) {
   PlotSeries sim{.label = "simulated (area-corrected)"};
   for (const UctRow& r : o.rows) sim.points.emplace_back(r.strain, r.stress);
   std::vector<PlotSeries> series{sim};
-  if (!c.spec.measured.empty()) {
-    PlotSeries m{
-        .label = "measured", .points = read_measured(c.spec.measured), .color = "#2ca02c", .markers = true};
+  if (!measured.empty()) {
+    PlotSeries m{.label = "measured", .points = measured, .color = "#2ca02c", .markers = true};
     series.push_back(std::move(m));
   }
   std::vector<PlotMarker> marks;
@@ -108,6 +111,9 @@ UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
   const int axis = sc.dimension - 1;
   UctOutcome out;
   out.height = c.spec.height;
+  // Read before the run: a bad file is bad input, not a failure after it.
+  const std::vector<std::pair<double, double>> measured =
+      c.spec.measured.empty() ? std::vector<std::pair<double, double>>{} : read_measured(c.spec.measured);
 
   std::optional<CsvWriter> csv;
   if (!options.out_dir.empty()) csv.emplace(options.out_dir / "uct.csv", uct_columns());
@@ -228,7 +234,7 @@ UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
     j["particle_spacing_m"] = sc.spacing;
     j["dimension"] = sc.dimension;
     write_file_atomic(options.out_dir / "summary.json", j.dump(2) + "\n");
-    write_plot(options.out_dir / "stress_strain.svg", c, out);
+    write_plot(options.out_dir / "stress_strain.svg", c, out, measured);
   }
   return out;
 }
