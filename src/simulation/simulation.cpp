@@ -40,6 +40,7 @@ Simulation::Simulation(const Scenario& scenario, SimulationOptions options)
   wall_patches_ = wall_patches(sc_, ps);
   for (const auto& m : sc_.materials) shear_dependent_ = shear_dependent_ || m.instance->shear_dependent();
   free_slip_axis_.assign(sc_.bodies.size(), -1);
+  consistent_forces_.assign(sc_.bodies.size(), BodyForce{});  // no force before the first step
   if (sc_.scheme == Scheme::Consistent) {
     wall_distance_.emplace(sc_);
     for (std::size_t b = 0; b < sc_.bodies.size(); ++b) {
@@ -160,6 +161,17 @@ double Simulation::choose_dt() const {
   return dt;
 }
 
+void Simulation::advance_fluid(double dt) {
+  ParticleSet& ps = state_.particles;
+  const bool three_d = sc_.dimension == 3;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.role[i] != ParticleRole::Fluid) continue;
+    ps.x[i] += dt * ps.vx[i];
+    ps.y[i] += dt * ps.vy[i];
+    if (three_d) ps.z[i] += dt * ps.vz[i];
+  }
+}
+
 void Simulation::move_walls(double dt) {
   advance_moving_walls(sc_, state_.particles, state_.time, dt, state_.body_displacement);
 }
@@ -252,13 +264,7 @@ void Simulation::step_classic(double dt) {
                                      report_.viscosity.iterations));
 
   // 2. Move to x* = x^n + dt u*; walls follow their prescribed motion.
-  const bool three_d = sc_.dimension == 3;
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    if (ps.role[i] != ParticleRole::Fluid) continue;
-    ps.x[i] += dt * ps.vx[i];
-    ps.y[i] += dt * ps.vy[i];
-    if (three_d) ps.z[i] += dt * ps.vz[i];
-  }
+  advance_fluid(dt);
   move_walls(dt);
   wrap_periodic();
 
@@ -312,22 +318,13 @@ void Simulation::step_consistent(double dt) {
     f.pressure = f.pressure + fp[i];
     f.viscous = f.viscous + fv[i];
   }
-  const bool three_d = sc_.dimension == 3;
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    if (ps.role[i] != ParticleRole::Fluid) continue;
-    ps.x[i] += dt * ps.vx[i];
-    ps.y[i] += dt * ps.vy[i];
-    if (three_d) ps.z[i] += dt * ps.vz[i];
-  }
+  advance_fluid(dt);
   move_walls(dt);
   wrap_periodic();
 }
 
 std::vector<BodyForce> Simulation::body_forces() const {
-  if (sc_.scheme == Scheme::Consistent) {
-    if (consistent_forces_.empty()) return std::vector<BodyForce>(sc_.bodies.size());
-    return consistent_forces_;
-  }
+  if (sc_.scheme == Scheme::Consistent) return consistent_forces_;
   return measure_body_forces(state_.particles, nl_, props_, consts_, wall_patches_, sc_.bodies.size(),
                              viscosity_.no_slip_surface());
 }

@@ -80,6 +80,7 @@ class Simulation {
   std::vector<std::uint8_t> fixed_components() const;
   double choose_dt() const;
   bool use_implicit_viscosity(double dt_other) const;
+  void advance_fluid(double dt);  // x += dt u for fluid particles
   void move_walls(double dt);
   void wrap_periodic();
   void check_state() const;

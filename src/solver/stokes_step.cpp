@@ -53,8 +53,8 @@ double masked_dot(std::span<const double> a, std::span<const double> b) {
 
 }  // namespace
 
-void StokesStep::set_coefficients(const ParticleSet& ps, const ParticleProperties& props,
-                                  const MpsConstants& c, double dt, const ConsistentSettings& s) {
+void StokesStep::set_coefficients(const ParticleProperties& props, const MpsConstants& c, double dt,
+                                  const ConsistentSettings& s) {
   const std::size_t rows = st_.rows();
   v_eta_.resize(rows);
   v_kappa_.resize(rows);
@@ -74,7 +74,6 @@ void StokesStep::set_coefficients(const ParticleSet& ps, const ParticlePropertie
     stab_[r] = st_.weighted_r2(r) > 0 ? 2.0 * vol * eta * s.stabilization / st_.weighted_r2(r) : 0.0;
     v_rho_dt_[r] = vol * rho / dt;
   }
-  (void)ps;
 }
 
 void StokesStep::apply(std::span<const double> u, std::span<double> y, bool inertia) {
@@ -143,8 +142,7 @@ void StokesStep::apply(std::span<const double> u, std::span<double> y, bool iner
   });
 }
 
-void StokesStep::pressure_rhs(const ParticleSet& ps, std::span<double> b) const {
-  (void)ps;
+void StokesStep::pressure_rhs(std::span<double> b) const {
   parallel_for(n_, [&](std::size_t p) {
     double acc[3] = {0, 0, 0};
     for (std::size_t t = st_.rev_begin(p); t < st_.rev_end(p); ++t) {
@@ -296,8 +294,7 @@ int StokesStep::pcg(std::span<double> u, std::span<const double> b, double tol, 
   return it;
 }
 
-void StokesStep::compute_reactions(std::span<const double> u, const ParticleSet& ps) {
-  apply(u, ad_, false);  // leaves q_, s_ and lgrad_ for u
+void StokesStep::compute_reactions(const ParticleSet& ps) {
   reaction_p_.assign(n_, Vec3{0, 0, 0});
   reaction_v_.assign(n_, Vec3{0, 0, 0});
   parallel_for(n_, [&](std::size_t p) {
@@ -328,7 +325,7 @@ StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
                                std::span<const Vec3> body_offsets) {
   n_ = ps.size();
   st_.build(ps, nl, c.r_nd);
-  set_coefficients(ps, props, c, dt, s);
+  set_coefficients(props, c, dt, s);
   const std::size_t rows = st_.rows();
   fixed_.assign(fixed_components.begin(), fixed_components.end());
   for (std::size_t p = 0; p < n_; ++p)
@@ -357,20 +354,22 @@ StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
   int cg_total = 0;
   double div_measure = 0.0;
   for (int it = 1; it <= s.max_pressure_iterations; ++it) {
-    pressure_rhs(ps, b_);
+    pressure_rhs(b_);
     double rel = 0.0;
     const int its = pcg(u_, b_, s.tolerance, s.max_iterations, rel);
     cg_total += its;
     result.velocity =
         SolveStats{.iterations = cg_total, .relative_residual = rel, .converged = rel <= s.tolerance};
-    // Divergence of the new velocity and the Uzawa update.
+    // Divergence of the new velocity and the Uzawa update. This apply also
+    // leaves q_, s_ and lgrad_ of the final velocity for compute_reactions.
     apply(u_, ad_, false);
     double div2 = 0.0, gam2 = 0.0;
     for (std::size_t r = 0; r < rows; ++r) {
       const Mat3& L = lgrad_[r];
       const double div = L[0] + L[4] + L[8];
       div2 += div * div;
-      gam2 += shear_rate_of(L) * shear_rate_of(L);
+      const double gamma = shear_rate_of(L);
+      gam2 += gamma * gamma;
       p_[r] -= v_kappa_[r] * div;
     }
     const double rms_div = rows ? std::sqrt(div2 / double(rows)) : 0.0;
@@ -386,7 +385,7 @@ StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
     }
   }
 
-  compute_reactions(u_, ps);
+  compute_reactions(ps);
   for (std::size_t p = 0; p < n_; ++p) {
     if (fixed_[p] == kAllFixed) continue;
     ps.vx[p] = u_[3 * p];

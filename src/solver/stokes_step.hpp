@@ -75,15 +75,17 @@ class StokesStep {
   // The Morris factors 1 + d_j/d_i of fluid-wall pairs (see pair_scale_).
   void set_wall_factors(const ParticleSet& ps, const MpsConstants& c, const WallDistance& walls,
                         std::span<const Vec3> body_offsets);
-  void set_coefficients(const ParticleSet& ps, const ParticleProperties& props, const MpsConstants& c,
-                        double dt, const ConsistentSettings& s);
+  void set_coefficients(const ParticleProperties& props, const MpsConstants& c, double dt,
+                        const ConsistentSettings& s);
   // y = A u for the quadratic part of the energy (inertia included when
   // `inertia`); also leaves L-derived per-row data (Q, div) for u.
   void apply(std::span<const double> u, std::span<double> y, bool inertia);
-  void pressure_rhs(const ParticleSet& ps, std::span<double> b) const;
+  void pressure_rhs(std::span<double> b) const;
   void compute_block_jacobi();
   int pcg(std::span<double> u, std::span<const double> b, double tol, int max_it, double& rel_res);
-  void compute_reactions(std::span<const double> u, const ParticleSet& ps);
+  // Wall reactions of the final velocity, from the q_, s_ and lgrad_ that the
+  // last apply of solve() left for it.
+  void compute_reactions(const ParticleSet& ps);
 
   GradientStencil st_;
   std::size_t n_ = 0;

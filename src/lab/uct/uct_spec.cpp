@@ -116,13 +116,16 @@ void refuse_generated_sections(const toml::table& root) {
                       key));
 }
 
-UctSpec read_spec(const toml::table& root, const std::string& source_name) {
+ParamValues parse_uct_table(const toml::table& root) {
   const toml::table empty;
   const toml::node* node = root.get("uct");
   if (node && !node->is_table())
     throw InputError(location_of(node->source()), "'uct' must be a table ([uct])");
   const toml::table& t = node ? *node->as_table() : empty;
-  const ParamValues v = parse_table(t, uct_schema(), ParseContext{.dimension = 3, .label = "[uct]"});
+  return parse_table(t, uct_schema(), ParseContext{.dimension = 3, .label = "[uct]"});
+}
+
+UctSpec read_spec(const ParamValues& v, const std::string& source_name) {
   UctSpec s;
   s.dimension = static_cast<int>(v.integer("dimension"));
   s.diameter = v.real("diameter");
@@ -280,20 +283,15 @@ const char* default_uct_toml() {
 UctCase load_uct_text(std::string_view text, const std::string& source_name,
                       const std::vector<std::string>& overrides) {
   toml::table root = parse_scenario_toml(text, source_name);
-  refuse_generated_sections(root);
   apply_overrides(root, overrides);
-  refuse_generated_sections(root);
+  refuse_generated_sections(root);  // after --set, which could add them too
   UctCase c;
-  c.spec = read_spec(root, source_name);
-  const toml::table empty;
-  const toml::node* node = root.get("uct");
-  const ParamValues values = parse_table(node ? *node->as_table() : empty, uct_schema(),
-                                         ParseContext{.dimension = 3, .label = "[uct]"});
+  const ParamValues values = parse_uct_table(root);
+  c.spec = read_spec(values, source_name);
   generate(root, c.spec, values);
   root.erase("uct");
   c.scenario = load_scenario_table(root, text, source_name);
   c.scenario.sections.insert(c.scenario.sections.begin(), {"uct", values});
-  // The soil must be a Bingham or Newtonian fluid body; nothing else to check.
   return c;
 }
 
