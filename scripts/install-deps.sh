@@ -9,6 +9,7 @@ set -euo pipefail
 BUILD_PKGS=(
   build-essential cmake ninja-build pkg-config git
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libeigen3-dev
+  libnlopt-dev libopenmpi-dev openmpi-bin
 )
 # Test and benchmark packages (needed by ./test.sh).
 TEST_PKGS=(

@@ -7,4 +7,9 @@ target_include_directories(mpsoil_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE
 target_link_libraries(mpsoil_lib
   PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen PkgConfig::TOMLPP
   PRIVATE mpsoil_warnings)
+target_link_libraries(mpsoil_lib PRIVATE PkgConfig::NLOPT)
+if(MPI_CXX_FOUND)
+  target_link_libraries(mpsoil_lib PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(mpsoil_lib PRIVATE MPSOIL_HAVE_MPI=1)
+endif()
 set_target_properties(mpsoil_lib PROPERTIES OUTPUT_NAME mpsoil)

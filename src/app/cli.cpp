@@ -17,20 +17,79 @@ namespace {
 void add_scenario_options(CLI::App* cmd, ScenarioInput& in, bool required) {
   auto* opt = cmd->add_option("scenario", in.path, "scenario file (TOML), see docs/scenario.md");
   if (required) opt->required();
-  cmd->add_option("--set", in.overrides, "override a scenario value: path=value (e.g. simulation.end_time=2s)")
+  cmd->add_option("--set", in.overrides,
+                  "override a scenario value: path=value (e.g. simulation.end_time=2s)")
       ->take_all()
       ->allow_extra_args(false);
 }
+
+void add_study_options(CLI::App* cmd, StudyOptions& s, const char* default_out) {
+  cmd->add_option("--out,-o", s.out_dir, default_out);
+  cmd->add_flag("--resume", s.resume,
+                "continue the study in --out from its journal: finished trials are reused, not run again");
+  cmd->add_flag("--force", s.force, "start anew over an existing journal in --out");
+  cmd->add_flag("--quiet,-q", s.quiet, "no progress lines");
+  cmd->add_option("--runs-at-once,-j", s.runs_at_once,
+                  "trial processes at once (per MPI rank; default: as many as there are trials to run, up to "
+                  "the cores)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option(
+         "--threads-per-run", s.threads_per_run,
+         "OpenMP threads of each trial (default: the cores shared among the runs at once; fix it for "
+         "bitwise-reproducible studies)")
+      ->check(CLI::NonNegativeNumber);
+}
+
+// The calibration flags are shorthands for [calibrate] keys: they become
+// --set calibrate.<key>=... so that flags and files share one parser.
+struct CalibrateFlags {
+  std::string target_strength, target_failure_strain, target_curve, tolerance;
+  std::vector<std::string> free, bounds;
+  int max_trials = 0;
+
+  void append_to(std::vector<std::string>& overrides) const {
+    const auto quoted = [](const std::string& v) {
+      std::string q = "\"";
+      for (char c : v) q += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+      return q + "\"";
+    };
+    if (!target_strength.empty()) overrides.push_back("calibrate.target_strength=" + target_strength);
+    if (!target_failure_strain.empty())
+      overrides.push_back("calibrate.target_failure_strain=" + target_failure_strain);
+    if (!target_curve.empty()) overrides.push_back("calibrate.target_curve=" + quoted(target_curve));
+    if (!tolerance.empty()) overrides.push_back("calibrate.tolerance=" + tolerance);
+    if (max_trials > 0) overrides.push_back("calibrate.max_trials=" + std::to_string(max_trials));
+    if (!free.empty()) {
+      std::string list = "calibrate.free=[";
+      for (std::size_t i = 0; i < free.size(); ++i) list += (i ? "," : "") + quoted(free[i]);
+      overrides.push_back(list + "]");
+    }
+    for (const std::string& b : bounds) {
+      const auto eq = b.find('='), colon = b.find(':', eq == std::string::npos ? 0 : eq);
+      if (eq == std::string::npos || colon == std::string::npos)
+        throw InputError(
+            fmt::format("--bounds '{}': expected NAME=LOWER:UPPER, e.g. "
+                        "plastic_viscosity=\"5000 Pa*s:50000 Pa*s\"",
+                        b));
+      overrides.push_back(fmt::format("calibrate.bounds.{}=[{}, {}]", b.substr(0, eq),
+                                      quoted(b.substr(eq + 1, colon - eq - 1)), quoted(b.substr(colon + 1))));
+    }
+  }
+};
 
 }  // namespace
 
 int run_cli(int argc, char** argv) {
   CLI::App app{fmt::format(
       "mpsoil {} — MPS particle simulation of soil (Bingham fluid) and water for geotechnical engineering.\n"
-      "With no sub-command, runs the built-in default case: the paper's unconfined compression test (mpsoil uct).\n"
-      "Exit codes: 0 success, 1 runtime failure, 2 bad usage or input, 3 UCT specimen collapsed.",
+      "With no sub-command, runs the built-in default case: the paper's unconfined compression test (mpsoil "
+      "uct).\n"
+      "Exit codes: 0 success, 1 runtime failure, 2 bad usage or input, 3 UCT specimen collapsed, 4 "
+      "calibration "
+      "target not reached.",
       build_info::version)};
-  app.set_version_flag("--version", fmt::format("mpsoil {} ({})", build_info::version, build_info::git_revision));
+  app.set_version_flag("--version",
+                       fmt::format("mpsoil {} ({})", build_info::version, build_info::git_revision));
   app.require_subcommand(0, 1);
 
   RunOptions run;
@@ -43,13 +102,55 @@ int run_cli(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
 
   RunOptions uct;
-  auto* uct_cmd = app.add_subcommand(
-      "uct", "unconfined compression test (SPEC §5); no file: the paper's 3 mm Table 1 test. Exit code 3: collapsed");
+  auto* uct_cmd = app.add_subcommand("uct",
+                                     "unconfined compression test (SPEC §5); no file: the paper's 3 mm Table "
+                                     "1 test. Exit code 3: collapsed");
   add_scenario_options(uct_cmd, uct.input, false);
-  uct_cmd->add_option("--out,-o", uct.out_dir, "output folder (default: out/<file name> or out/uct_paper_3mm)");
+  uct_cmd->add_option("--out,-o", uct.out_dir,
+                      "output folder (default: out/<file name> or out/uct_paper_3mm)");
   uct_cmd->add_flag("--force", uct.force, "write into an output folder that already holds results");
   uct_cmd->add_flag("--quiet,-q", uct.quiet, "no progress output");
-  uct_cmd->add_option("--threads", uct.threads, "OpenMP threads (default: every core)")->check(CLI::NonNegativeNumber);
+  uct_cmd->add_option("--threads", uct.threads, "OpenMP threads (default: every core)")
+      ->check(CLI::NonNegativeNumber);
+
+  StudyOptions calibrate;
+  CalibrateFlags cal_flags;
+  auto* calibrate_cmd = app.add_subcommand(
+      "calibrate",
+      "back-calculate soil parameters: run the UCT of FILE (a UCT file with a [calibrate] table; none: the "
+      "paper's UCT) until q_u (and eps_f, or a measured curve) matches the target. Exit code 4: target not "
+      "reached");
+  calibrate_cmd->add_option("file", calibrate.input.path,
+                            "calibration file (TOML), see docs/scenario.md [calibrate]");
+  calibrate_cmd
+      ->add_option(
+          "--set", calibrate.input.overrides,
+          "override a value of the test or of [calibrate]: path=value (e.g. uct.particle_spacing=2mm)")
+      ->take_all()
+      ->allow_extra_args(false);
+  calibrate_cmd->add_option("--target-strength", cal_flags.target_strength, "target q_u, e.g. \"60 kPa\"");
+  calibrate_cmd->add_option("--target-failure-strain", cal_flags.target_failure_strain,
+                            "target eps_f, e.g. \"5 %\"");
+  calibrate_cmd->add_option("--target-curve", cal_flags.target_curve,
+                            "measured curve CSV (strain, stress [Pa]) to fit");
+  calibrate_cmd->add_option("--free", cal_flags.free, "free parameters (default plastic_viscosity)");
+  calibrate_cmd->add_option("--bounds", cal_flags.bounds, "bounds of a free parameter: NAME=LOWER:UPPER");
+  calibrate_cmd->add_option("--tolerance", cal_flags.tolerance, "relative tolerance on q_u (default 1 %)");
+  calibrate_cmd->add_option("--max-trials", cal_flags.max_trials, "the most simulations (default 12)")
+      ->check(CLI::PositiveNumber);
+  add_study_options(calibrate_cmd, calibrate, "study folder (default: out/<file name>, or out/calibrate)");
+
+  StudyOptions sweep;
+  auto* sweep_cmd = app.add_subcommand(
+      "sweep",
+      "a UCT parameter study: run the UCT of STUDY (a UCT file with a [sweep] table) at every point");
+  sweep_cmd->add_option("study", sweep.input.path, "study file (TOML), see docs/scenario.md [sweep]")
+      ->required();
+  sweep_cmd
+      ->add_option("--set", sweep.input.overrides, "override a value of the test or of [sweep]: path=value")
+      ->take_all()
+      ->allow_extra_args(false);
+  add_study_options(sweep_cmd, sweep, "study folder (default: out/<file name>)");
 
   ScenarioInput check;
   auto* check_cmd = app.add_subcommand(
@@ -65,7 +166,8 @@ int run_cli(int argc, char** argv) {
   app.add_option("--out,-o", def.out_dir, "output folder of the default case (default: out/uct_paper_3mm)");
   app.add_flag("--force", def.force, "write into an output folder that already holds results");
   app.add_flag("--quiet,-q", def.quiet, "no progress output");
-  app.add_option("--threads", def.threads, "OpenMP threads (default: every core)")->check(CLI::NonNegativeNumber);
+  app.add_option("--threads", def.threads, "OpenMP threads (default: every core)")
+      ->check(CLI::NonNegativeNumber);
 
   try {
     app.parse(argc, argv);
@@ -83,6 +185,15 @@ int run_cli(int argc, char** argv) {
     if (*uct_cmd) {
       if (def.quiet) uct.quiet = true;
       return uct_command(uct);
+    }
+    if (*calibrate_cmd) {
+      if (def.quiet) calibrate.quiet = true;
+      cal_flags.append_to(calibrate.input.overrides);
+      return calibrate_command(calibrate);
+    }
+    if (*sweep_cmd) {
+      if (def.quiet) sweep.quiet = true;
+      return sweep_command(sweep);
     }
     if (*check_cmd) return check_command(check);
     if (*docs_cmd) return docs_command(topic);

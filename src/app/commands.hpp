@@ -10,18 +10,34 @@ namespace mpsoil::app {
 
 struct ScenarioInput {
   std::optional<std::filesystem::path> path;  // none: the built-in default case
-  std::vector<std::string> overrides;          // --set path=value
+  std::vector<std::string> overrides;         // --set path=value
 };
 
 struct RunOptions {
   ScenarioInput input;
   std::optional<std::filesystem::path> out_dir;  // default: out/<scenario name>
-  bool force = false;   // allow writing into an existing output folder
-  bool quiet = false;   // no progress output
-  int threads = 0;      // 0: the scenario's setting
+  bool force = false;                            // allow writing into an existing output folder
+  bool quiet = false;                            // no progress output
+  int threads = 0;                               // 0: the scenario's setting
+};
+
+// A study made of UCT trials: a calibration or a sweep.
+struct StudyOptions {
+  ScenarioInput input;                           // the calibration / study file and --set values
+  std::optional<std::filesystem::path> out_dir;  // default: out/<file name>
+  bool force = false;                            // start anew over an existing journal
+  bool resume = false;                           // continue from the journal, reusing its trials
+  bool quiet = false;
+  int runs_at_once = 0;     // trial processes at once per rank; 0: automatic
+  int threads_per_run = 0;  // OpenMP threads per trial; 0: the cores shared among the runs
 };
 
 int run_command(const RunOptions& options);
+// `mpsoil calibrate`: back-calculation of soil parameters. Exit code 4: the
+// target was not reached (the report names the closest trial).
+int calibrate_command(const StudyOptions& options);
+// `mpsoil sweep`: a UCT parameter study.
+int sweep_command(const StudyOptions& options);
 // The unconfined compression test; input.path empty = the paper's default.
 int uct_command(const RunOptions& options);
 // Whether a scenario file is a UCT file (has a [uct] table).

@@ -36,6 +36,7 @@ enum ExitCode : int {
   kExitRuntimeFailure = 1,
   kExitBadInput = 2,
   kExitCollapsed = 3,  // a UCT whose specimen collapsed (a result, not a crash)
+  kExitNotConverged = 4,  // a calibration that ended without reaching its target
 };
 
 }  // namespace mpsoil

@@ -9,6 +9,7 @@
 #include <optional>
 #include <sstream>
 
+#include "lab/uct/measured_curve.hpp"
 #include "output/atomic_file.hpp"
 #include "output/csv_writer.hpp"
 #include "output/svg_plot.hpp"
@@ -53,33 +54,6 @@ std::vector<CsvColumn> uct_columns() {
           {"pressure_iterations", "-"}};
 }
 
-std::vector<std::pair<double, double>> read_measured(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in)
-    throw InputError(fmt::format("{}: cannot open the measured curve ([uct] measured)", path.string()));
-  std::vector<std::pair<double, double>> pts;
-  std::string line;
-  int lineno = 0;
-  bool first = true;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty() || line[0] == '#') continue;
-    std::replace(line.begin(), line.end(), ',', ' ');
-    std::istringstream ss(line);
-    double e, s;
-    const bool header_allowed = first;
-    first = false;
-    if (!(ss >> e >> s)) {
-      if (header_allowed) continue;  // the first line may be a header
-      throw InputError(SourceLocation{path.string(), lineno, 1},
-                       "measured curve: expected two numbers, strain [-] and stress [Pa]");
-    }
-    pts.emplace_back(e, s);
-  }
-  if (pts.empty()) throw InputError(fmt::format("{}: no data rows (strain, stress)", path.string()));
-  return pts;
-}
-
 void write_plot(const std::filesystem::path& file, const UctCase& c, const UctOutcome& o,
                 const std::vector<std::pair<double, double>>& measured) {
   PlotSeries sim{.label = "simulated (area-corrected)"};
@@ -113,7 +87,8 @@ UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
   out.height = c.spec.height;
   // Read before the run: a bad file is bad input, not a failure after it.
   const std::vector<std::pair<double, double>> measured =
-      c.spec.measured.empty() ? std::vector<std::pair<double, double>>{} : read_measured(c.spec.measured);
+      c.spec.measured.empty() ? std::vector<std::pair<double, double>>{}
+                              : read_measured_curve(c.spec.measured, "[uct] measured", false);
 
   std::optional<CsvWriter> csv;
   if (!options.out_dir.empty()) csv.emplace(options.out_dir / "uct.csv", uct_columns());

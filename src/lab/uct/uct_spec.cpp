@@ -284,6 +284,10 @@ UctCase load_uct_text(std::string_view text, const std::string& source_name,
                       const std::vector<std::string>& overrides) {
   toml::table root = parse_scenario_toml(text, source_name);
   apply_overrides(root, overrides);
+  // A calibration or sweep file is a UCT file with one more table: its base
+  // test. Those tables belong to `mpsoil calibrate` / `mpsoil sweep`, which
+  // read them; the test itself ignores them.
+  for (const char* lab_table : kLabTables) root.erase(lab_table);
   refuse_generated_sections(root);  // after --set, which could add them too
   UctCase c;
   const ParamValues values = parse_uct_table(root);

@@ -46,6 +46,10 @@ UctCase load_uct(const std::optional<std::filesystem::path>& path, const std::ve
 UctCase load_uct_text(std::string_view text, const std::string& source_name,
                       const std::vector<std::string>& overrides);
 
+// Tables of a UCT file that belong to the commands built on the test
+// (calibration, sweeps); the UCT itself ignores them.
+inline constexpr const char* kLabTables[] = {"calibrate", "sweep"};
+
 // The built-in default: the paper's 3 mm Table 1 test.
 const char* default_uct_toml();
 

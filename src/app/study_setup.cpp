@@ -1,0 +1,49 @@
+#include "app/study_setup.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+
+#include "core/error.hpp"
+
+namespace mpsoil::app {
+
+namespace fs = std::filesystem;
+
+Study open_study(const StudyOptions& opt, const trials::StudyInput& input, const trials::MpiWorld& world) {
+  Study s;
+  const std::string name = input.file ? input.file->stem().string() : input.lab_name;
+  s.dir = opt.out_dir ? *opt.out_dir : fs::path("out") / name;
+  if (world.leader()) {
+    if (opt.force && !opt.resume) fs::remove_all(s.dir / "trials");
+    s.journal = std::make_unique<trials::Journal>(s.dir / "journal.jsonl", input.journal_header(), opt.resume,
+                                                  opt.force);
+  }
+  trials::TrialSetup setup{.program = trials::current_executable(),
+                           .scenario = input.file,
+                           .overrides = input.test_overrides,
+                           .study_dir = s.dir};
+  s.executor = std::make_unique<trials::TrialExecutor>(
+      setup,
+      trials::ParallelOptions{.runs_at_once = opt.runs_at_once, .threads_per_run = opt.threads_per_run},
+      s.journal.get(), world);
+  return s;
+}
+
+int run_study(const std::function<int()>& body) {
+  const trials::MpiWorld& world = trials::MpiWorld::get();
+  if (world.size() == 1) return body();
+  int code = kExitRuntimeFailure;
+  try {
+    return body();
+  } catch (const InputError& e) {
+    if (world.leader()) std::fprintf(stderr, "error: %s\n", e.what());
+    code = kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error (rank %d): %s\n", world.rank(), e.what());
+  }
+  std::fflush(stderr);
+  world.abort(code);
+}
+
+}  // namespace mpsoil::app

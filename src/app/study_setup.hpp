@@ -1,0 +1,28 @@
+#pragma once
+// What `mpsoil calibrate` and `mpsoil sweep` share: the study folder, its
+// journal, the trial executor, progress lines, and the MPI rule that an
+// error on one rank ends all of them.
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "app/commands.hpp"
+#include "lab/trials/study_input.hpp"
+#include "lab/trials/trial_executor.hpp"
+
+namespace mpsoil::app {
+
+struct Study {
+  std::filesystem::path dir;
+  std::unique_ptr<trials::Journal> journal;  // rank 0 only
+  std::unique_ptr<trials::TrialExecutor> executor;
+};
+
+// Opens the study folder and its journal (rank 0) and makes the executor.
+Study open_study(const StudyOptions& options, const trials::StudyInput& input, const trials::MpiWorld& world);
+
+// Runs `body`; under MPI an exception on any rank ends every rank with the
+// code the CLI would give it (so no rank waits forever for a dead leader).
+int run_study(const std::function<int()>& body);
+
+}  // namespace mpsoil::app

@@ -1,0 +1,200 @@
+#include "lab/calibration/calibration_spec.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "lab/calibration/free_parameters.hpp"
+#include "params/closest.hpp"
+#include "params/toml_parse.hpp"
+
+namespace mpsoil::calibration {
+
+using namespace params;
+namespace u = units;
+
+double FreeParameter::to_search(double v) const { return log_scale ? std::log(v) : v; }
+double FreeParameter::from_search(double s) const { return log_scale ? std::exp(s) : s; }
+
+const Schema& calibrate_schema() {
+  static const Schema s{
+      .name = "calibrate",
+      .doc =
+          "Back-calculation of soil parameters (`mpsoil calibrate`): the UCT of this file is run with the "
+          "free parameters varied until it matches the target. A calibration file is a UCT file with this "
+          "table; `[calibrate.bounds]` gives `name = [lower, upper]` per free parameter (defaults: "
+          "plastic_viscosity 1e3 ... 1e5 Pa*s, yield_parameter 1e-6 ... 1e-2, yield_stress 10 ... 300 kPa, "
+          "density 500 ... 2500 kg/m^3). One free parameter and a strength target: a bracketing, "
+          "safeguarded root finder on log q_u; otherwise NLopt minimises the objective of `optimizer`.",
+      .params = {
+          [] {
+            auto p = real("target_strength", u::kPressure, std::nullopt, greater_than(0.0),
+                          "target unconfined compressive strength q_u");
+            p.default_note = "none (give this or target_curve)";
+            return p;
+          }(),
+          [] {
+            auto p = real("target_failure_strain", u::kDimensionless, std::nullopt,
+                          Range{.min = 0.0, .max = 0.9, .min_inclusive = false},
+                          "target strain at q_u, eps_f (with target_strength)");
+            p.default_note = "none";
+            return p;
+          }(),
+          [] {
+            auto p = text("target_curve", std::nullopt,
+                          "CSV of a measured stress-strain curve to fit (strain [-], stress [Pa], strictly "
+                          "increasing strain), relative to the file; objective: RMS gap / peak stress");
+            p.default_note = "none";
+            return p;
+          }(),
+          choice_list("free", {"plastic_viscosity"}, calibratable_names(),
+                      "the parameters to fit; every other keeps its [uct] or material value"),
+          boolean("fix_yield_stress", true,
+                  "the paper's method: tau_y = the target q_u (or the target curve's peak) in every trial"),
+          real("tolerance", u::kDimensionless, 0.01, Range{.min = 0.0, .max = 0.5, .min_inclusive = false},
+               "stop when |q_u / target - 1| is at most this"),
+          real("strain_tolerance", u::kDimensionless, 0.05,
+               Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
+               "with target_failure_strain: stop when |eps_f / target - 1| is at most this, too"),
+          real("curve_tolerance", u::kDimensionless, 0.02,
+               Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
+               "with target_curve: stop when the RMS gap / peak target stress is at most this"),
+          real("failure_strain_weight", u::kDimensionless, 1.0, at_least(0.0),
+               "weight of the eps_f error in the objective (q_u error)^2 + w (eps_f error)^2"),
+          integer("max_trials", 12, between(2, 1000), "the most simulations the calibration may run"),
+          choice("optimizer", "auto", {"auto", "bobyqa", "cobyla", "sbplx", "neldermead"},
+                 "NLopt's derivative-free method for several parameters or a curve target; auto: bobyqa for "
+                 "two or more parameters, cobyla for one"),
+      }};
+  return s;
+}
+
+namespace {
+
+FreeParameter make_free(const Calibratable& c) {
+  return FreeParameter{.name = c.name,
+                       .lower = c.lower,
+                       .upper = c.upper,
+                       .log_scale = c.log_scale,
+                       .unit = c.unit,
+                       .unit_scale = c.unit_scale};
+}
+
+void read_bounds(const toml::table& bounds, std::vector<FreeParameter>& free) {
+  std::vector<std::string> free_names;
+  for (const FreeParameter& f : free) free_names.push_back(f.name);
+  for (const auto& [key, node] : bounds) {
+    const std::string name(key.str());
+    const SourceLocation where = location_of(node.source());
+    auto it = std::find_if(free.begin(), free.end(), [&](const FreeParameter& f) { return f.name == name; });
+    if (it == free.end()) {
+      if (find_calibratable(name))
+        throw InputError(where, fmt::format("[calibrate.bounds]: '{}' is not free (free = [{}]); add it to "
+                                            "free or drop its bounds",
+                                            name, fmt::join(free_names, ", ")));
+      throw InputError(where, fmt::format("[calibrate.bounds]: unknown parameter '{}'{}; calibratable: {}",
+                                          name, did_you_mean(name, calibratable_names()),
+                                          fmt::join(calibratable_names(), ", ")));
+    }
+    const toml::array* arr = node.as_array();
+    if (!arr || arr->size() != 2)
+      throw InputError(where,
+                       fmt::format("[calibrate.bounds]: {} must be [lower, upper], e.g. [\"1000 Pa*s\", "
+                                   "\"1e5 Pa*s\"]",
+                                   name));
+    const ParamSpec* spec = uct::uct_schema().find(name);
+    ParamSpec bound = *spec;
+    bound.range = Range{};  // checked below, as a pair
+    const ParseContext ctx{.dimension = 3, .label = "[calibrate.bounds]"};
+    const double lo = std::get<double>(parse_value(*arr->get(0), bound, ctx));
+    const double hi = std::get<double>(parse_value(*arr->get(1), bound, ctx));
+    if (!(lo < hi))
+      throw InputError(where,
+                       fmt::format("[calibrate.bounds]: {} = [{:g}, {:g}] is {}: the lower bound must be "
+                                   "below the upper one",
+                                   name, lo, hi, lo == hi ? "empty" : "reversed"));
+    if (!spec->range.contains(lo) || !spec->range.contains(hi))
+      throw InputError(where,
+                       fmt::format("[calibrate.bounds]: {} = [{:g}, {:g}] leaves the allowed range {} of "
+                                   "[uct] {}",
+                                   name, lo, hi, spec->range.str(), name));
+    if (it->log_scale && lo <= 0)
+      throw InputError(where,
+                       fmt::format("[calibrate.bounds]: {} is searched on a log scale; its lower bound "
+                                   "must be > 0",
+                                   name));
+    it->lower = lo;
+    it->upper = hi;
+  }
+}
+
+}  // namespace
+
+CalibrationSpec read_calibration_spec(const trials::StudyInput& input) {
+  toml::table table = input.lab;
+  toml::table bounds;
+  if (const toml::node* b = table.get("bounds")) {
+    if (!b->is_table())
+      throw InputError(location_of(b->source()), "[calibrate]: bounds must be a table ([calibrate.bounds])");
+    bounds = *b->as_table();
+    table.erase("bounds");
+  }
+  const ParamValues v =
+      parse_table(table, calibrate_schema(), ParseContext{.dimension = 3, .label = "[calibrate]"});
+  CalibrationSpec s;
+  if (v.has("target_strength")) s.target_qu = v.real("target_strength");
+  if (v.has("target_failure_strain")) {
+    if (!s.target_qu)
+      throw InputError(
+          v.where("target_failure_strain"),
+          "[calibrate]: target_failure_strain needs target_strength (eps_f is the strain at q_u)");
+    s.target_strain = v.real("target_failure_strain");
+  }
+  if (v.has("target_curve")) {
+    if (s.target_qu)
+      throw InputError(
+          v.where("target_curve"),
+          "[calibrate]: give either target_strength (and target_failure_strain) or target_curve, "
+          "not both");
+    s.target_curve_file = input.resolve(v.string("target_curve")).string();
+    s.target_curve = uct::read_measured_curve(s.target_curve_file, "[calibrate] target_curve", true);
+    if (s.target_curve.size() < 3)
+      throw InputError(fmt::format("{}: a target curve needs at least 3 points ([calibrate] target_curve)",
+                                   s.target_curve_file));
+  }
+  if (!s.target_qu && s.target_curve.empty())
+    throw InputError(
+        v.table_location(),
+        "[calibrate]: no target: give target_strength (e.g. \"60 kPa\", or --target-strength) or "
+        "target_curve (a CSV of strain, stress)");
+  for (const std::string& name : v.list("free")) {
+    if (std::any_of(s.free.begin(), s.free.end(), [&](const FreeParameter& f) { return f.name == name; }))
+      throw InputError(v.where("free"), fmt::format("[calibrate]: '{}' is listed twice in free", name));
+    s.free.push_back(make_free(*find_calibratable(name)));
+  }
+  if (s.free.empty()) throw InputError(v.where("free"), "[calibrate]: free must name at least one parameter");
+  read_bounds(bounds, s.free);
+  if (v.boolean("fix_yield_stress")) {
+    if (std::any_of(s.free.begin(), s.free.end(),
+                    [](const FreeParameter& f) { return f.name == "yield_stress"; }))
+      throw InputError(v.where("free"),
+                       "[calibrate]: yield_stress is free, and fix_yield_stress = true fixes it at "
+                       "the target; set fix_yield_stress = false to fit it");
+    double peak = 0;
+    for (const auto& [e, stress] : s.target_curve) peak = std::max(peak, stress);
+    s.fixed_yield_stress = s.target_qu ? *s.target_qu : peak;
+  }
+  s.tolerance = v.real("tolerance");
+  s.strain_tolerance = v.real("strain_tolerance");
+  s.curve_tolerance = v.real("curve_tolerance");
+  s.strain_weight = v.real("failure_strain_weight");
+  s.max_trials = static_cast<int>(v.integer("max_trials"));
+  s.optimizer = v.string("optimizer");
+  if (s.optimizer == "auto") s.optimizer = s.free.size() >= 2 ? "bobyqa" : "cobyla";
+  if (s.optimizer == "bobyqa" && s.free.size() < 2) s.optimizer = "cobyla";  // BOBYQA needs n >= 2
+  return s;
+}
+
+}  // namespace mpsoil::calibration

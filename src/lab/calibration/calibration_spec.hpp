@@ -1,0 +1,49 @@
+#pragma once
+// What a calibration fits and to what: the [calibrate] table of a
+// calibration file (a UCT file with this one more table), or the flags of
+// `mpsoil calibrate`, which set the same keys.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lab/trials/study_input.hpp"
+#include "lab/uct/measured_curve.hpp"
+#include "params/param_spec.hpp"
+
+namespace mpsoil::calibration {
+
+struct FreeParameter {
+  std::string name;             // a [uct] key
+  double lower = 0, upper = 0;  // [SI]
+  bool log_scale = true;
+  std::string unit;
+  double unit_scale = 1.0;
+  std::string setting_path() const { return "uct." + name; }
+  // Search coordinate: log(value) or value.
+  double to_search(double v) const;
+  double from_search(double u) const;
+};
+
+struct CalibrationSpec {
+  std::optional<double> target_qu;      // [Pa]
+  std::optional<double> target_strain;  // eps_f [-]
+  uct::Curve target_curve;              // (strain, stress [Pa]); empty: none
+  std::string target_curve_file;
+  std::vector<FreeParameter> free;
+  std::optional<double> fixed_yield_stress;  // tau_y set for every trial (the paper's method)
+  double tolerance = 0.01, strain_tolerance = 0.05, curve_tolerance = 0.02, strain_weight = 1.0;
+  int max_trials = 12;
+  std::string optimizer;  // for several free parameters or a curve target
+  // Whether this is the one-parameter strength problem (a root, not a fit).
+  bool root_problem() const {
+    return free.size() == 1 && target_qu && !target_strain && target_curve.empty();
+  }
+};
+
+const params::Schema& calibrate_schema();
+
+// Reads and checks [calibrate] of `input` (InputError with file:line and
+// key), including the bounds and the target curve.
+CalibrationSpec read_calibration_spec(const trials::StudyInput& input);
+
+}  // namespace mpsoil::calibration

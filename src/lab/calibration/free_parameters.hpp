@@ -1,0 +1,22 @@
+#pragma once
+// The soil parameters a calibration may fit: each a [uct] key, with the
+// default search interval and scale declared once here. The interval's
+// units come from the key's declaration in the [uct] schema.
+#include <string>
+#include <vector>
+
+namespace mpsoil::calibration {
+
+struct Calibratable {
+  std::string name;     // the [uct] key, e.g. "plastic_viscosity"
+  double lower, upper;  // default bounds [SI]
+  bool log_scale;       // search in log(value): the parameter spans decades
+  std::string unit;     // for tables and plots
+  double unit_scale;    // SI value x unit_scale = shown value
+};
+
+const std::vector<Calibratable>& calibratable_parameters();
+const Calibratable* find_calibratable(const std::string& name);
+std::vector<std::string> calibratable_names();
+
+}  // namespace mpsoil::calibration

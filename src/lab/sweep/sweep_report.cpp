@@ -1,0 +1,68 @@
+#include "lab/sweep/sweep_report.hpp"
+
+#include <fmt/format.h>
+
+#include "lab/trials/trial_plot.hpp"
+#include "output/atomic_file.hpp"
+
+namespace mpsoil::sweep {
+
+namespace {
+
+std::string csv_cell(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string number(const std::optional<double>& v, double scale, const char* fmt_spec) {
+  return v ? fmt::format(fmt::runtime(fmt_spec), *v * scale) : "";
+}
+
+}  // namespace
+
+void write_sweep_report(const std::filesystem::path& dir, const SweepSpec& spec,
+                        const std::vector<trials::TrialResult>& results, int dimension) {
+  std::string csv = "point";
+  for (const SweepAxis& a : spec.axes) csv += "," + csv_cell(a.key);
+  csv += ",status,qu [kPa],strain_at_qu [%],E50 [MPa],trial_dir\n";
+  std::string md = fmt::format("# {}\n\n| point |", spec.title);
+  for (const SweepAxis& a : spec.axes) md += fmt::format(" {} |", a.key);
+  md += " status | q_u [kPa] | eps_f [%] | E50 [MPa] | wall [s] |\n|---|";
+  for (std::size_t k = 0; k < spec.axes.size(); ++k) md += "---|";
+  md += "---|---|---|---|---|\n";
+  std::vector<std::string> labels;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const trials::TrialResult& r = results[i];
+    const std::string qu = number(r.qu, 1e-3, "{:.2f}"), ef = number(r.strain_at_qu, 100.0, "{:.2f}"),
+                      e50 = number(r.e50, 1e-6, "{:.3g}");
+    csv += std::to_string(i + 1);
+    md += fmt::format("| {} |", i + 1);
+    std::string label;
+    for (std::size_t k = 0; k < spec.axes.size(); ++k) {
+      const std::string& value = spec.points[i][k].value;
+      csv += "," + csv_cell(value);
+      md += fmt::format(" {} |", value);
+      label += fmt::format("{}{} = {}", k ? ", " : "", spec.axes[k].key, value);
+    }
+    labels.push_back(label);
+    csv += fmt::format(",{},{},{},{},{}\n", r.status, qu, ef, e50, r.out_dir);
+    md += fmt::format(" {} | {} | {} | {} | {:.1f} |\n", r.status, qu.empty() ? "-" : qu,
+                      ef.empty() ? "-" : ef, e50.empty() ? "-" : e50, r.wall_seconds);
+  }
+  md += "\n![stress-strain curves of every point](curves.svg)\n";
+  write_file_atomic(dir / "results.csv", csv);
+  write_file_atomic(dir / "results.md", md);
+
+  static const char* measured_colors[] = {"#2ca02c", "#17becf", "#bcbd22"};
+  trials::CurvePlot plot{.title = spec.title, .dimension = dimension, .labels = labels};
+  for (std::size_t m = 0; m < spec.measured.size(); ++m)
+    plot.references.push_back(PlotSeries{.label = spec.measured[m].label,
+                                         .points = spec.measured[m].curve,
+                                         .color = measured_colors[m % std::size(measured_colors)],
+                                         .markers = true});
+  write_file_atomic(dir / "curves.svg", trials::trial_curves_svg(plot, results, dir));
+}
+
+}  // namespace mpsoil::sweep

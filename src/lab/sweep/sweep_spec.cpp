@@ -1,0 +1,221 @@
+#include "lab/sweep/sweep_spec.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "params/closest.hpp"
+#include "params/toml_parse.hpp"
+
+namespace mpsoil::sweep {
+
+using namespace params;
+
+const Schema& sweep_schema() {
+  static const Schema s{
+      .name = "sweep",
+      .doc =
+          "A parameter study (`mpsoil sweep`): the UCT of this file is run once per point. "
+          "`[sweep.vary]` gives the values per key: a [uct] key (`density`, `particle_spacing`, "
+          "`yield_parameter`, ...) or a scenario path (`\"solver.scheme\"`), each a list "
+          "(`[\"1600 kg/m^3\", \"793 kg/m^3\"]`) or a range (`{ from = \"3 mm\", to = \"1 mm\", count = 3, "
+          "scale = \"linear\" }`, [uct] keys only). `[[sweep.measured]]` (`label`, `file`) adds measured "
+          "curves (strain, stress CSV) to the overlay plot.",
+      .params = {
+          choice("mode", "grid", {"grid", "zip"},
+                 "grid: every combination of the values; zip: the i-th value of every key together (equal "
+                 "lengths)"),
+          [] {
+            auto p = text("title", std::nullopt, "title of the results table and plot");
+            p.default_note = "the file name";
+            return p;
+          }(),
+      }};
+  return s;
+}
+
+namespace {
+
+std::string value_text(const toml::node& n, const std::string& key) {
+  if (const auto* s = n.as_string()) return s->get();
+  if (const auto* i = n.as_integer()) return std::to_string(i->get());
+  if (const auto* f = n.as_floating_point()) return trials::exact_text(f->get());
+  if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
+  throw InputError(location_of(n.source()),
+                   fmt::format("[sweep.vary] {}: each value must be a number, a string or a boolean", key));
+}
+
+std::vector<std::string> range_values(const toml::table& range, const std::string& key,
+                                      const ParamSpec* spec) {
+  const SourceLocation where = location_of(range.source());
+  if (!spec || spec->kind != Kind::Real)
+    throw InputError(where,
+                     fmt::format("[sweep.vary] {}: a range (from, to, count) needs a real [uct] key; give a "
+                                 "list of values instead",
+                                 key));
+  for (const auto& [k, v] : range)
+    if (k.str() != "from" && k.str() != "to" && k.str() != "count" && k.str() != "scale")
+      throw InputError(
+          location_of(v.source()),
+          fmt::format("[sweep.vary] {}: unknown range key '{}'{}; a range has from, to, count, scale", key,
+                      k.str(), did_you_mean(k.str(), {"from", "to", "count", "scale"})));
+  const toml::node* from = range.get("from");
+  const toml::node* to = range.get("to");
+  const toml::node* count = range.get("count");
+  if (!from || !to || !count)
+    throw InputError(where, fmt::format("[sweep.vary] {}: a range needs from, to and count", key));
+  const ParseContext ctx{.dimension = 3, .label = fmt::format("[sweep.vary] {}", key)};
+  const double a = std::get<double>(parse_value(*from, *spec, ctx));
+  const double b = std::get<double>(parse_value(*to, *spec, ctx));
+  const auto n = count->value<long long>();
+  if (!n || *n < 2 || *n > 1000)
+    throw InputError(location_of(count->source()),
+                     fmt::format("[sweep.vary] {}: count must be a whole number from 2 to 1000", key));
+  std::string scale = "linear";
+  if (const toml::node* sc = range.get("scale")) {
+    const auto s = sc->value<std::string>();
+    if (!s || (*s != "linear" && *s != "log"))
+      throw InputError(location_of(sc->source()),
+                       fmt::format("[sweep.vary] {}: scale must be \"linear\" or \"log\"", key));
+    scale = *s;
+  }
+  if (scale == "log" && (a <= 0 || b <= 0))
+    throw InputError(where, fmt::format("[sweep.vary] {}: a log range needs from and to > 0", key));
+  if (a == b)
+    throw InputError(where, fmt::format("[sweep.vary] {}: from and to are equal (an empty range)", key));
+  std::vector<std::string> values;
+  for (long long i = 0; i < *n; ++i) {
+    const double t = static_cast<double>(i) / static_cast<double>(*n - 1);
+    const double v =
+        scale == "log" ? std::exp(std::log(a) + t * (std::log(b) - std::log(a))) : a + t * (b - a);
+    values.push_back(trials::exact_text(i == *n - 1 ? b : v));
+  }
+  return values;
+}
+
+SweepAxis read_axis(const std::string& key, const toml::node& node) {
+  SweepAxis axis{.key = key};
+  const ParamSpec* spec = nullptr;
+  if (key.find('.') == std::string::npos) {
+    spec = uct::uct_schema().find(key);
+    if (!spec)
+      throw InputError(
+          location_of(node.source()),
+          fmt::format("[sweep.vary]: unknown [uct] key '{}'{}; vary a [uct] key, or another section's "
+                      "value by its path (e.g. \"solver.scheme\")",
+                      key, did_you_mean(key, uct::uct_schema().keys())));
+    axis.path = "uct." + key;
+  } else {
+    axis.path = key;
+  }
+  if (const toml::array* arr = node.as_array()) {
+    if (arr->empty())
+      throw InputError(location_of(node.source()),
+                       fmt::format("[sweep.vary] {}: the list of values is empty", key));
+    for (const toml::node& v : *arr) axis.values.push_back(value_text(v, key));
+  } else if (const toml::table* range = node.as_table()) {
+    axis.values = range_values(*range, key, spec);
+  } else {
+    throw InputError(
+        location_of(node.source()),
+        fmt::format("[sweep.vary] {}: give a list of values or a range {{ from, to, count }}", key));
+  }
+  return axis;
+}
+
+}  // namespace
+
+SweepSpec read_sweep_spec(const trials::StudyInput& input) {
+  toml::table table = input.lab;
+  toml::table vary;
+  toml::array measured;
+  if (const toml::node* v = table.get("vary")) {
+    if (!v->is_table())
+      throw InputError(location_of(v->source()), "[sweep]: vary must be a table ([sweep.vary])");
+    vary = *v->as_table();
+    table.erase("vary");
+  }
+  if (const toml::node* m = table.get("measured")) {
+    if (!m->is_array_of_tables())
+      throw InputError(location_of(m->source()),
+                       "[sweep]: measured must be an array of tables ([[sweep.measured]])");
+    measured = *m->as_array();
+    table.erase("measured");
+  }
+  const ParamValues v = parse_table(table, sweep_schema(), ParseContext{.dimension = 3, .label = "[sweep]"});
+  SweepSpec s;
+  s.grid = v.string("mode") == "grid";
+  s.title = v.has("title") ? v.string("title") : (input.file ? input.file->stem().string() : "sweep");
+  if (vary.empty())
+    throw InputError(input.lab.empty() ? SourceLocation{input.source_name} : location_of(input.lab.source()),
+                     "[sweep]: nothing to vary: add [sweep.vary] with at least one key, e.g. density = "
+                     "[\"1600 kg/m^3\", \"793 kg/m^3\"]");
+  // File order (a TOML table iterates by name).
+  std::vector<std::pair<const toml::node*, std::string>> entries;
+  for (const auto& [k, node] : vary) entries.emplace_back(&node, std::string(k.str()));
+  std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
+    return a.first->source().begin.line < b.first->source().begin.line;
+  });
+  for (const auto& [node, key] : entries) s.axes.push_back(read_axis(key, *node));
+
+  for (const toml::node& m : measured) {
+    const toml::table& t = *m.as_table();
+    MeasuredCurve c;
+    for (const auto& [k, node] : t)
+      if (k.str() != "label" && k.str() != "file")
+        throw InputError(location_of(node.source()),
+                         fmt::format("[[sweep.measured]]: unknown key '{}'{}; allowed: label, file", k.str(),
+                                     did_you_mean(k.str(), {"label", "file"})));
+    const auto label = t["label"].value<std::string>();
+    const auto file = t["file"].value<std::string>();
+    if (!label || !file)
+      throw InputError(location_of(t.source()),
+                       "[[sweep.measured]]: needs label = \"...\" and file = \"....csv\"");
+    c.label = *label;
+    c.file = input.resolve(*file).string();
+    c.curve = uct::read_measured_curve(c.file, "[[sweep.measured]] " + c.label, false);
+    s.measured.push_back(std::move(c));
+  }
+
+  if (s.grid) {
+    s.points = {{}};
+    for (const SweepAxis& a : s.axes) {
+      std::vector<std::vector<trials::Setting>> next;
+      for (const auto& p : s.points)
+        for (const std::string& value : a.values) {
+          auto q = p;
+          q.push_back({a.path, value});
+          next.push_back(std::move(q));
+        }
+      s.points = std::move(next);
+    }
+  } else {
+    const std::size_t n = s.axes.front().values.size();
+    for (const SweepAxis& a : s.axes)
+      if (a.values.size() != n)
+        throw InputError(v.where("mode"),
+                         fmt::format("[sweep]: mode = \"zip\" needs lists of equal length; {} has {} "
+                                     "values, {} has {}",
+                                     s.axes.front().key, n, a.key, a.values.size()));
+    for (std::size_t i = 0; i < n; ++i) {
+      std::vector<trials::Setting> p;
+      for (const SweepAxis& a : s.axes) p.push_back({a.path, a.values[i]});
+      s.points.push_back(std::move(p));
+    }
+  }
+  for (std::size_t i = 0; i < s.points.size(); ++i) {
+    try {
+      (void)input.load_test(s.points[i]);
+    } catch (const InputError& e) {
+      std::vector<std::string> desc;
+      for (const auto& st : s.points[i]) desc.push_back(st.path + " = " + st.value);
+      throw InputError(fmt::format("[sweep] point {} ({}) is not a valid UCT: {}", i + 1,
+                                   fmt::join(desc, ", "), e.what()));
+    }
+  }
+  return s;
+}
+
+}  // namespace mpsoil::sweep

@@ -1,0 +1,41 @@
+#pragma once
+// A parameter study (`mpsoil sweep`): the [sweep] table of a UCT file says
+// which values to vary over lists or ranges; every combination (grid) or
+// the lists side by side (zip) is one trial of the file's UCT.
+#include <string>
+#include <vector>
+
+#include "lab/trials/study_input.hpp"
+#include "lab/uct/measured_curve.hpp"
+#include "params/param_spec.hpp"
+
+namespace mpsoil::sweep {
+
+struct SweepAxis {
+  std::string key;                  // as written: "density", "solver.scheme"
+  std::string path;                 // for --set: "uct.density", "solver.scheme"
+  std::vector<std::string> values;  // value texts, in order
+};
+
+struct MeasuredCurve {
+  std::string label;
+  std::string file;
+  uct::Curve curve;
+};
+
+struct SweepSpec {
+  std::string title;
+  bool grid = true;
+  std::vector<SweepAxis> axes;  // in file order
+  std::vector<MeasuredCurve> measured;
+  // The trials, each one value per axis (same order as axes).
+  std::vector<std::vector<trials::Setting>> points;
+};
+
+const params::Schema& sweep_schema();
+
+// Reads and checks [sweep] (file:line errors), and checks that every point
+// makes a valid UCT before anything runs.
+SweepSpec read_sweep_spec(const trials::StudyInput& input);
+
+}  // namespace mpsoil::sweep

@@ -1,0 +1,90 @@
+#include "lab/trials/trial.hpp"
+
+#include <fstream>
+#include <sstream>
+
+namespace mpsoil::trials {
+
+std::string TrialRequest::key() const {
+  std::string k;
+  for (const Setting& s : settings) {
+    if (!k.empty()) k += ';';
+    k += s.path + '=' + s.value;
+  }
+  return k;
+}
+
+namespace {
+
+nlohmann::json optional_number(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+std::optional<double> read_optional(const nlohmann::json& j, const char* key) {
+  if (!j.contains(key) || j.at(key).is_null()) return std::nullopt;
+  return j.at(key).get<double>();
+}
+
+}  // namespace
+
+nlohmann::json to_json(const TrialResult& r) {
+  nlohmann::json settings = nlohmann::json::array();
+  for (const Setting& s : r.request.settings) settings.push_back({s.path, s.value});
+  return {{"trial", r.index},
+          {"settings", settings},
+          {"status", r.status},
+          {"qu_Pa", optional_number(r.qu)},
+          {"strain_at_qu", optional_number(r.strain_at_qu)},
+          {"E50_Pa", optional_number(r.e50)},
+          {"wall_time_s", r.wall_seconds},
+          {"threads", r.threads},
+          {"exit_code", r.exit_code},
+          {"message", r.message},
+          {"out_dir", r.out_dir}};
+}
+
+TrialResult trial_from_json(const nlohmann::json& j) {
+  TrialResult r;
+  r.index = j.at("trial").get<int>();
+  for (const auto& s : j.at("settings"))
+    r.request.settings.push_back(Setting{s.at(0).get<std::string>(), s.at(1).get<std::string>()});
+  r.status = j.at("status").get<std::string>();
+  r.qu = read_optional(j, "qu_Pa");
+  r.strain_at_qu = read_optional(j, "strain_at_qu");
+  r.e50 = read_optional(j, "E50_Pa");
+  r.wall_seconds = j.at("wall_time_s").get<double>();
+  r.threads = j.value("threads", 0);
+  r.exit_code = j.value("exit_code", 0);
+  r.message = j.value("message", "");
+  r.out_dir = j.value("out_dir", "");
+  return r;
+}
+
+uct::Curve read_trial_curve(const std::filesystem::path& trial_dir) {
+  std::ifstream in(trial_dir / "uct.csv");
+  uct::Curve curve;
+  std::string line;
+  if (!in || !std::getline(in, line)) return curve;
+  // Find the columns by name: the CSV may gain columns.
+  int strain_col = -1, stress_col = -1, col = 0;
+  std::stringstream header(line);
+  for (std::string name; std::getline(header, name, ','); ++col) {
+    if (name.rfind("strain [", 0) == 0) strain_col = col;
+    if (name.rfind("stress [", 0) == 0) stress_col = col;
+  }
+  if (strain_col < 0 || stress_col < 0) return curve;
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    double strain = 0, stress = 0;
+    int found = 0;
+    col = 0;
+    for (std::string cell; std::getline(row, cell, ','); ++col) {
+      if (col == strain_col) strain = std::stod(cell), ++found;
+      if (col == stress_col) stress = std::stod(cell), ++found;
+    }
+    if (found == 2) curve.emplace_back(strain, stress);
+  }
+  return curve;
+}
+
+}  // namespace mpsoil::trials

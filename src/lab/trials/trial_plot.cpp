@@ -1,0 +1,28 @@
+#include "lab/trials/trial_plot.hpp"
+
+namespace mpsoil::trials {
+
+std::string trial_curves_svg(const CurvePlot& plot, const std::vector<TrialResult>& trials,
+                             const std::filesystem::path& study_dir) {
+  static const char* palette[] = {"#1f77b4", "#ff7f0e", "#d62728", "#9467bd", "#8c564b",
+                                  "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+  std::vector<PlotSeries> series;
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    PlotSeries s{.label = i < plot.labels.size() ? plot.labels[i] : trials[i].out_dir,
+                 .points = read_trial_curve(study_dir / trials[i].out_dir),
+                 .color = palette[i % std::size(palette)]};
+    if (static_cast<int>(i) == plot.highlight) s.color = "#000000";
+    if (trials[i].status == "collapsed" || trials[i].status == "failed") s.dashed = true;
+    series.push_back(std::move(s));
+  }
+  for (const PlotSeries& r : plot.references) series.push_back(r);
+  const PlotSpec spec{
+      .title = plot.title,
+      .x_label = "axial strain [%]",
+      .y_label = plot.dimension == 3 ? "axial stress [kPa]" : "axial stress [kPa] (plane strain)",
+      .x_scale = 100.0,
+      .y_scale = 1e-3};
+  return svg_line_plot(spec, series, plot.markers);
+}
+
+}  // namespace mpsoil::trials
