@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 
 #include "app/commands.hpp"
@@ -71,8 +72,14 @@ struct CalibrateFlags {
             fmt::format("--bounds '{}': expected NAME=LOWER:UPPER, e.g. "
                         "plastic_viscosity=\"5000 Pa*s:50000 Pa*s\"",
                         b));
+      // A bare number stays a number (SI); a value with a unit becomes a TOML string.
+      const auto value = [&](const std::string& v) {
+        char* end = nullptr;
+        std::strtod(v.c_str(), &end);
+        return !v.empty() && end && *end == '\0' ? v : quoted(v);
+      };
       overrides.push_back(fmt::format("calibrate.bounds.{}=[{}, {}]", b.substr(0, eq),
-                                      quoted(b.substr(eq + 1, colon - eq - 1)), quoted(b.substr(colon + 1))));
+                                      value(b.substr(eq + 1, colon - eq - 1)), value(b.substr(colon + 1))));
     }
   }
 };

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace mpsoil::calibration {
 
@@ -51,7 +52,10 @@ RootSearchResult find_root(
   RootSample a = res.samples[0], b = res.samples[1];
   if (converged()) return done(RootStatus::Converged, "");
 
-  // A bound without a sign (a failed trial) moves halfway inward until it has one.
+  // A bound without a sign (a failed trial): bisect between it and the
+  // other bound until a point has the other bound's opposite sign (a
+  // bracket) — points with the good bound's sign replace it, failed points
+  // replace the failed bound.
   while (sign_of(a) == 0 || sign_of(b) == 0) {
     if (sign_of(a) == 0 && sign_of(b) == 0)
       return done(RootStatus::Unreachable,
@@ -59,12 +63,14 @@ RootSearchResult find_root(
     if (remaining() <= 0)
       return done(RootStatus::OutOfTrials, "out of trials while moving a failed bound inward");
     RootSample& bad = sign_of(a) == 0 ? a : b;
-    const RootSample& good = sign_of(a) == 0 ? b : a;
-    const double u = 0.5 * (bad.u + good.u);
-    const std::vector<RootSample> s = evaluate({u});
+    RootSample& good = sign_of(a) == 0 ? b : a;
+    const std::vector<RootSample> s = evaluate({0.5 * (bad.u + good.u)});
     record(s);
     if (converged()) return done(RootStatus::Converged, "");
-    bad = s[0];
+    if (sign_of(s[0]) == sign_of(good))
+      good = s[0];
+    else
+      bad = s[0];
   }
   if (sign_of(a) == sign_of(b)) {
     if (a.kind == Kind::BelowTarget && b.kind == Kind::BelowTarget)
@@ -73,64 +79,81 @@ RootSearchResult find_root(
                                                         : "q_u is below the target at both bounds");
   }
 
-  // Bracket: lo below the target, hi above (either may be the larger u).
-  RootSample lo = sign_of(a) < 0 ? a : b, hi = sign_of(a) < 0 ? b : a;
-  double f_lo_scale = 1.0, f_hi_scale = 1.0;          // Illinois: halve the value of an end kept twice
-  int last_kept = 0;                                  // -1: lo kept last time, +1: hi kept
-  std::vector<double> widths{std::abs(hi.u - lo.u)};  // the bracket's width before each step
-  RootSample previous = lo;  // the last end replaced, for inverse quadratic interpolation
-  bool have_previous = false;
+  // Bracket found. While an end is a collapse (a sign without a size),
+  // bisect: no interpolation can use it.
+  const auto step = [&](double u) -> std::optional<RootSample> {
+    const std::vector<RootSample> s = evaluate({u});
+    record(s);
+    if (sign_of(s[0]) == 0) return std::nullopt;
+    return s[0];
+  };
+  const auto failed_inside = [&](double u) {
+    return done(RootStatus::Stalled,
+                fmt::format("a trial inside the bracket failed (search coordinate {:g}), so the "
+                            "search cannot tell which side of the target it is on",
+                            u));
+  };
+  while (a.kind != Kind::Value || b.kind != Kind::Value) {
+    if (remaining() <= 0) return done(RootStatus::OutOfTrials, "the trial budget (max_trials) ran out");
+    const double u = 0.5 * (a.u + b.u);
+    const auto x = step(u);
+    if (converged()) return done(RootStatus::Converged, "");
+    if (!x) return failed_inside(u);
+    (sign_of(*x) == sign_of(a) ? a : b) = *x;
+  }
+
+  // Brent-Dekker (zeroin): inverse quadratic interpolation or secant when
+  // they make good progress, bisection otherwise; b is the best point, c
+  // the contrapoint (f(b), f(c) of opposite signs), a the previous b.
+  double ua = a.u, fa = a.f, ub = b.u, fb = b.f;
+  double uc = ua, fc = fa, d = ub - ua, e = d;
+  const double u_tol = 1e-9 * (std::abs(opt.upper - opt.lower) + 1e-300);
   while (remaining() > 0) {
-    const double width = std::abs(hi.u - lo.u);
-    if (width <= 1e-12 * (1.0 + std::abs(lo.u)))
+    if ((fb > 0) == (fc > 0)) {
+      uc = ua;
+      fc = fa;
+      d = e = ub - ua;
+    }
+    if (std::abs(fc) < std::abs(fb)) {
+      ua = ub, ub = uc, uc = ua;
+      fa = fb, fb = fc, fc = fa;
+    }
+    const double xm = 0.5 * (uc - ub);
+    if (std::abs(xm) <= u_tol)
       return done(RootStatus::Stalled,
                   "the bracket shrank to a point without q_u reaching the target: q_u "
                   "jumps across it there");
-    double u;
-    const bool sized = lo.kind == Kind::Value && hi.kind == Kind::Value;
-    const std::size_t n = widths.size();
-    const bool slow = n >= 3 && width > 0.5 * widths[n - 3];  // two steps did not halve the bracket
-    if (!sized || slow) {
-      u = 0.5 * (lo.u + hi.u);
-    } else {
-      const double fl = lo.f * f_lo_scale, fh = hi.f * f_hi_scale;
-      u = lo.u - fl * (hi.u - lo.u) / (fh - fl);  // secant (regula falsi)
-      if (have_previous && previous.kind == Kind::Value && previous.f != lo.f && previous.f != hi.f &&
-          f_lo_scale == 1.0 && f_hi_scale == 1.0) {
-        // Inverse quadratic interpolation through the ends and the last point.
-        const double x0 = lo.u, x1 = hi.u, x2 = previous.u, y0 = lo.f, y1 = hi.f, y2 = previous.f;
-        const double iqi = x0 * y1 * y2 / ((y0 - y1) * (y0 - y2)) + x1 * y0 * y2 / ((y1 - y0) * (y1 - y2)) +
-                           x2 * y0 * y1 / ((y2 - y0) * (y2 - y1));
-        if (std::isfinite(iqi) && (iqi - lo.u) * (iqi - hi.u) < 0) u = iqi;
+    if (std::abs(e) >= u_tol && std::abs(fa) > std::abs(fb)) {
+      double p, q;
+      const double sb = fb / fa;
+      if (ua == uc) {  // secant
+        p = 2 * xm * sb;
+        q = 1 - sb;
+      } else {  // inverse quadratic interpolation
+        const double qa = fa / fc, r = fb / fc;
+        p = sb * (2 * xm * qa * (qa - r) - (ub - ua) * (r - 1));
+        q = (qa - 1) * (r - 1) * (sb - 1);
       }
-      // Keep clear of the ends: a step onto an end learns nothing.
-      const double lo_u = std::min(lo.u, hi.u), hi_u = std::max(lo.u, hi.u);
-      u = std::clamp(u, lo_u + 0.01 * width, hi_u - 0.01 * width);
-    }
-    const std::vector<RootSample> s = evaluate({u});
-    record(s);
-    if (converged()) return done(RootStatus::Converged, "");
-    const RootSample& x = s[0];
-    if (sign_of(x) == 0)
-      return done(RootStatus::Stalled,
-                  fmt::format("a trial inside the bracket failed (search coordinate {:g}), so "
-                              "the search cannot tell which side of the target it is on",
-                              x.u));
-    if (sign_of(x) < 0) {
-      previous = lo;
-      lo = x;
-      f_lo_scale = 1.0;
-      if (last_kept == 1) f_hi_scale *= 0.5;
-      last_kept = 1;
+      if (p > 0) q = -q;
+      p = std::abs(p);
+      if (2 * p < std::min(3 * xm * q - std::abs(u_tol * q), std::abs(e * q))) {
+        e = d;
+        d = p / q;
+      } else {
+        d = xm;
+        e = d;
+      }
     } else {
-      previous = hi;
-      hi = x;
-      f_hi_scale = 1.0;
-      if (last_kept == -1) f_lo_scale *= 0.5;
-      last_kept = -1;
+      d = xm;
+      e = d;
     }
-    have_previous = true;
-    widths.push_back(std::abs(hi.u - lo.u));
+    ua = ub;
+    fa = fb;
+    ub += std::abs(d) > u_tol ? d : (xm > 0 ? u_tol : -u_tol);
+    const auto x = step(ub);
+    if (converged()) return done(RootStatus::Converged, "");
+    if (!x) return failed_inside(ub);
+    fb = x->f;
   }
   return done(RootStatus::OutOfTrials, "the trial budget (max_trials) ran out before q_u reached the target");
 }

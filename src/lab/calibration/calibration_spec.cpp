@@ -133,12 +133,12 @@ void read_bounds(const toml::table& bounds, std::vector<FreeParameter>& free) {
 }  // namespace
 
 CalibrationSpec read_calibration_spec(const trials::StudyInput& input) {
-  toml::table table = input.lab;
+  toml::table table = input.lab_table();
   toml::table bounds;
-  if (const toml::node* b = table.get("bounds")) {
+  if (toml::node* b = table.get("bounds")) {
     if (!b->is_table())
       throw InputError(location_of(b->source()), "[calibrate]: bounds must be a table ([calibrate.bounds])");
-    bounds = *b->as_table();
+    bounds = std::move(*b->as_table());
     table.erase("bounds");
   }
   const ParamValues v =

@@ -128,7 +128,7 @@ SweepAxis read_axis(const std::string& key, const toml::node& node) {
 }  // namespace
 
 SweepSpec read_sweep_spec(const trials::StudyInput& input) {
-  toml::table table = input.lab;
+  toml::table table = input.lab_table();
   toml::table vary;
   toml::array measured;
   if (const toml::node* v = table.get("vary")) {
@@ -137,11 +137,11 @@ SweepSpec read_sweep_spec(const trials::StudyInput& input) {
     vary = *v->as_table();
     table.erase("vary");
   }
-  if (const toml::node* m = table.get("measured")) {
+  if (toml::node* m = table.get("measured")) {
     if (!m->is_array_of_tables())
       throw InputError(location_of(m->source()),
                        "[sweep]: measured must be an array of tables ([[sweep.measured]])");
-    measured = *m->as_array();
+    measured = std::move(*m->as_array());
     table.erase("measured");
   }
   const ParamValues v = parse_table(table, sweep_schema(), ParseContext{.dimension = 3, .label = "[sweep]"});
@@ -149,7 +149,7 @@ SweepSpec read_sweep_spec(const trials::StudyInput& input) {
   s.grid = v.string("mode") == "grid";
   s.title = v.has("title") ? v.string("title") : (input.file ? input.file->stem().string() : "sweep");
   if (vary.empty())
-    throw InputError(input.lab.empty() ? SourceLocation{input.source_name} : location_of(input.lab.source()),
+    throw InputError(table.empty() ? SourceLocation{input.source_name} : location_of(table.source()),
                      "[sweep]: nothing to vary: add [sweep.vary] with at least one key, e.g. density = "
                      "[\"1600 kg/m^3\", \"793 kg/m^3\"]");
   // File order (a TOML table iterates by name).

@@ -37,6 +37,17 @@ nlohmann::json StudyInput::journal_header() const {
   return {{"study", lab_name}, {"input", text}, {"overrides", overrides}};
 }
 
+toml::table StudyInput::lab_table() const {
+  toml::table root = parse_scenario_toml(text, source_name);
+  apply_overrides(root, lab_overrides);
+  toml::node* n = root.get(lab_name);
+  if (!n) return {};
+  if (!n->is_table())
+    throw InputError(params::location_of(n->source()),
+                     fmt::format("'{}' must be a table ([{}])", lab_name, lab_name));
+  return std::move(*n->as_table());
+}
+
 StudyInput read_study_input(const std::optional<fs::path>& file, const std::vector<std::string>& overrides,
                             const std::string& lab_name) {
   StudyInput in;
@@ -57,18 +68,9 @@ StudyInput read_study_input(const std::optional<fs::path>& file, const std::vect
     in.source_name = "uct_paper_3mm";
   }
   const std::string prefix = lab_name + ".";
-  std::vector<std::string> lab_overrides;
   for (const std::string& o : overrides)
-    (o.rfind(prefix, 0) == 0 ? lab_overrides : in.test_overrides).push_back(o);
-
-  toml::table root = parse_scenario_toml(in.text, in.source_name);
-  apply_overrides(root, lab_overrides);
-  if (const toml::node* n = root.get(lab_name)) {
-    if (!n->is_table())
-      throw InputError(params::location_of(n->source()),
-                       fmt::format("'{}' must be a table ([{}])", lab_name, lab_name));
-    in.lab = *n->as_table();
-  }
+    (o.rfind(prefix, 0) == 0 ? in.lab_overrides : in.test_overrides).push_back(o);
+  (void)in.lab_table();
   // The base test must be valid on its own, before anything is varied.
   (void)in.load_test({});
   return in;

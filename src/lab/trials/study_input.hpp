@@ -22,8 +22,13 @@ struct StudyInput {
   std::string source_name;
   std::vector<std::string> overrides;       // every --set, as given
   std::vector<std::string> test_overrides;  // the --set values for the test (not for the lab table)
-  toml::table lab;                          // the lab table, --set applied (empty if absent)
+  std::vector<std::string> lab_overrides;   // the --set values for the lab table
   std::string lab_name;                     // "calibrate" or "sweep"
+
+  // The lab table with its --set values (empty if absent), parsed afresh:
+  // toml++ keeps a node's file:line only when it is moved, not copied, so
+  // each reader gets its own table to take apart.
+  toml::table lab_table() const;
 
   // A path of the file, relative to the file's folder.
   std::filesystem::path resolve(const std::filesystem::path& p) const;
