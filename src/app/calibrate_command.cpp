@@ -1,30 +1,34 @@
 // `mpsoil calibrate`: back-calculates soil parameters from a target
-// strength, strength and failure strain, or a measured curve (issue 5).
+// strength, strength and failure strain, or a measured curve (issue 5);
+// with [calibrate.for_each], once per value (the paper's Table 3).
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 
 #include "app/commands.hpp"
 #include "app/study_setup.hpp"
 #include "lab/calibration/calibrate.hpp"
 #include "lab/calibration/calibration_report.hpp"
 #include "lab/calibration/calibration_spec.hpp"
+#include "output/atomic_file.hpp"
 
 namespace mpsoil::app {
 
 namespace cal = mpsoil::calibration;
+namespace fs = std::filesystem;
 
 namespace {
 
-// The free parameters' values in the base test (the start of an NLopt search).
+// The free parameters' values in a test (the start of an NLopt search).
 std::vector<double> base_values(const cal::CalibrationSpec& spec, const uct::UctCase& c) {
   std::vector<double> v;
   const MaterialSpec* soil = nullptr;
   for (const MaterialSpec& m : c.scenario.materials)
     if (m.name == c.spec.material) soil = &m;
   for (const cal::FreeParameter& p : spec.free) {
-    double x = std::sqrt(p.lower * p.upper);  // the middle (log scale) when the soil has no such value
-    if (!p.log_scale) x = 0.5 * (p.lower + p.upper);
+    // The middle of the bounds when the soil has no such value.
+    double x = p.log_scale ? std::sqrt(p.lower * p.upper) : 0.5 * (p.lower + p.upper);
     if (soil && p.name == "density")
       x = soil->density;
     else if (soil && soil->model_params.has(p.name))
@@ -41,10 +45,30 @@ void check_bounds_make_valid_tests(const trials::StudyInput& input, const cal::C
     try {
       (void)input.load_test(cal::trial_settings(spec, x));
     } catch (const InputError& e) {
-      throw InputError(fmt::format("[calibrate]: the {} bounds do not make a valid UCT: {}",
-                                   upper ? "upper" : "lower", e.what()));
+      throw InputError(
+          fmt::format("[calibrate]: the {} bounds{} do not make a valid UCT: {}", upper ? "upper" : "lower",
+                      spec.extra_settings.empty()
+                          ? std::string()
+                          : " with " + spec.extra_settings[0].path + " = " + spec.extra_settings[0].value,
+                      e.what()));
     }
   }
+}
+
+std::string fitted_text(const cal::CalibrationSpec& spec, const cal::CalibrationOutcome& out) {
+  std::string fitted;
+  for (std::size_t k = 0; k < spec.free.size(); ++k)
+    fitted += fmt::format("{}{} = {}", k ? ", " : "", spec.free[k].name,
+                          cal::format_parameter(spec.free[k], out.values[out.best][k]));
+  return fitted;
+}
+
+// A folder name for one for_each value: "particle_spacing_0.002".
+std::string value_folder(const sweep::SweepAxis& axis, const std::string& value) {
+  std::string name = axis.key + "_" + value;
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-' && c != '_') c = '_';
+  return name;
 }
 
 }  // namespace
@@ -55,73 +79,135 @@ int calibrate_command(const StudyOptions& opt) {
     const trials::MpiWorld& world = trials::MpiWorld::get();
     const trials::StudyInput input =
         trials::read_study_input(opt.input.path, opt.input.overrides, "calibrate");
-    const cal::CalibrationSpec spec = cal::read_calibration_spec(input);
-    check_bounds_make_valid_tests(input, spec);
-    const uct::UctCase base =
-        input.load_test(cal::trial_settings(spec, base_values(spec, input.load_test({}))));
+    const cal::CalibrationSpec common = cal::read_calibration_spec(input);
+    // One calibration per for_each value (or just one), all checked first.
+    std::vector<cal::CalibrationSpec> specs;
+    if (common.for_each)
+      for (const std::string& value : common.for_each->values) {
+        cal::CalibrationSpec s = common;
+        s.extra_settings = {{common.for_each->path, value}};
+        specs.push_back(std::move(s));
+      }
+    else
+      specs.push_back(common);
+    for (const cal::CalibrationSpec& s : specs) check_bounds_make_valid_tests(input, s);
+
     Study study = open_study(opt, input, world);
     if (!world.leader()) {
       study.executor->serve();
       return kExitSuccess;
     }
-    const bool quiet = opt.quiet;
-    if (!quiet) {
-      fmt::print("mpsoil calibrate: {} free ({}), {} -> {}\n", spec.free.size(), spec.free[0].name,
-                 spec.target_qu ? fmt::format("target q_u = {:.2f} kPa", *spec.target_qu / 1e3)
-                                : fmt::format("target curve {}", spec.target_curve_file),
-                 study.dir.string());
-      if (world.size() > 1) fmt::print("  {} MPI ranks\n", world.size());
+    if (!opt.quiet) {
+      fmt::print(
+          "mpsoil calibrate: {} free ({}), {}{}{} -> {}\n", common.free.size(), common.free[0].name,
+          common.target_qu ? fmt::format("target q_u = {:.2f} kPa", *common.target_qu / 1e3)
+                           : fmt::format("target curve {}", common.target_curve_file),
+          common.for_each ? fmt::format(", for each of {} values of {}", specs.size(), common.for_each->key)
+                          : std::string(),
+          world.size() > 1 ? fmt::format(", {} MPI ranks", world.size()) : std::string(), study.dir.string());
     }
+    const cal::CalibrationSpec* current = nullptr;
     study.executor->on_result = [&](const trials::TrialResult& r, bool reused) {
-      if (quiet) return;
+      if (opt.quiet) return;
       std::string values;
-      for (const trials::Setting& s : r.request.settings)
-        for (const cal::FreeParameter& p : spec.free)
+      for (const trials::Setting& s : r.request.settings) {
+        for (const trials::Setting& e : current->extra_settings)
+          if (s.path == e.path) values += fmt::format(" [{} = {}]", e.path, e.value);
+        for (const cal::FreeParameter& p : current->free)
           if (s.path == p.setting_path())
             values += fmt::format(" {} = {}", p.name, cal::format_parameter(p, std::stod(s.value)));
+      }
       const std::string qu =
           r.qu ? fmt::format("q_u = {:.2f} kPa at {:.2f} %", *r.qu / 1e3, 100 * *r.strain_at_qu)
                : std::string("no strength");
-      const std::string err = spec.target_qu && r.has_strength()
-                                  ? fmt::format(" ({:+.2f} %)", 100 * (*r.qu / *spec.target_qu - 1))
+      const std::string err = current->target_qu && r.has_strength()
+                                  ? fmt::format(" ({:+.2f} %)", 100 * (*r.qu / *current->target_qu - 1))
                                   : std::string();
       fmt::print("trial {}{}:{} -> {}{}, {}, {:.1f} s\n", r.index, reused ? " (from the journal)" : "",
                  values, qu, err, r.status, r.wall_seconds);
       std::fflush(stdout);
     };
-    const cal::CalibrationOutcome out =
-        cal::calibrate(spec, base_values(spec, base), *study.executor, study.dir);
+
+    bool all_converged = true;
+    nlohmann::json summary = nlohmann::json::array();
+    std::string summary_md;
+    for (const cal::CalibrationSpec& spec : specs) {
+      current = &spec;
+      const uct::UctCase base =
+          input.load_test(cal::trial_settings(spec, base_values(spec, input.load_test({}))));
+      const int run_before = study.executor->trials_run(), reused_before = study.executor->trials_reused();
+      const auto t_spec = std::chrono::steady_clock::now();
+      const cal::CalibrationOutcome out =
+          cal::calibrate(spec, base_values(spec, base), *study.executor, study.dir);
+      const fs::path report_dir =
+          spec.for_each ? study.dir / value_folder(*spec.for_each, spec.extra_settings[0].value) : study.dir;
+      fs::create_directories(report_dir);
+      cal::write_calibration_report(
+          report_dir, study.dir, spec, out,
+          cal::ReportContext{
+              .input_name = input.file ? input.file->string() : std::string("the built-in paper UCT"),
+              .dimension = base.spec.dimension,
+              .particle_spacing = base.spec.spacing,
+              .scheme = base.scenario.scheme == Scheme::Consistent ? "consistent" : "classic",
+              .trials_run = study.executor->trials_run() - run_before,
+              .trials_reused = study.executor->trials_reused() - reused_before,
+              .wall_seconds =
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t_spec).count()});
+      all_converged = all_converged && out.converged;
+      const std::string where =
+          spec.extra_settings.empty()
+              ? std::string()
+              : fmt::format(" [{} = {}]", spec.extra_settings[0].path, spec.extra_settings[0].value);
+      if (out.best < 0) {
+        fmt::print(stderr, "calibration{} ended without any trial: {}\n", where, out.message);
+        continue;
+      }
+      const trials::TrialResult& b = out.trials[out.best];
+      const std::string qu = b.qu ? fmt::format("q_u = {:.2f} kPa", *b.qu / 1e3) : std::string("no strength");
+      if (out.converged)
+        fmt::print("calibrated{}: {} ({}, trial {}; {} trials) -> {}\n", where, fitted_text(spec, out), qu,
+                   b.index, out.trials.size(), (report_dir / "calibration.md").string());
+      else
+        fmt::print(stderr, "not calibrated{}: {}\nclosest trial {}: {} ({}); report: {}\n", where,
+                   out.message, b.index, fitted_text(spec, out), qu,
+                   (report_dir / "calibration.md").string());
+      if (spec.for_each) {
+        nlohmann::json row{{"value", spec.extra_settings[0].value},
+                           {"converged", out.converged},
+                           {"trials", out.trials.size()},
+                           {"report", fs::relative(report_dir, study.dir).string()}};
+        for (std::size_t k = 0; k < spec.free.size(); ++k)
+          row["fitted"][spec.free[k].name] = out.values[out.best][k];
+        row["qu_Pa"] = b.qu ? nlohmann::json(*b.qu) : nlohmann::json(nullptr);
+        row["strain_at_qu"] = b.strain_at_qu ? nlohmann::json(*b.strain_at_qu) : nlohmann::json(nullptr);
+        summary.push_back(row);
+        summary_md += fmt::format("| {} | {} | {} | {} | {} | [report]({}/calibration.md) |\n",
+                                  spec.extra_settings[0].value, fitted_text(spec, out),
+                                  b.qu ? fmt::format("{:.2f}", *b.qu / 1e3) : "-",
+                                  b.strain_at_qu ? fmt::format("{:.2f}", 100 * *b.strain_at_qu) : "-",
+                                  out.converged ? "yes" : "no", fs::relative(report_dir, study.dir).string());
+      }
+    }
     study.executor->stop_workers();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    cal::write_calibration_report(
-        study.dir, spec, out,
-        cal::ReportContext{
-            .input_name = input.file ? input.file->string() : std::string("the built-in paper UCT"),
-            .dimension = base.spec.dimension,
-            .particle_spacing = base.spec.spacing,
-            .scheme = base.scenario.scheme == Scheme::Consistent ? "consistent" : "classic",
-            .trials_run = study.executor->trials_run(),
-            .trials_reused = study.executor->trials_reused(),
-            .wall_seconds = wall});
-    if (out.best < 0) {
-      fmt::print(stderr, "calibration ended without any trial: {}\n", out.message);
-      return kExitNotConverged;
+    if (common.for_each) {
+      const nlohmann::json j{{"for_each", common.for_each->key},
+                             {"calibrations", summary},
+                             {"trials_run", study.executor->trials_run()},
+                             {"trials_reused", study.executor->trials_reused()},
+                             {"wall_time_s", wall}};
+      write_file_atomic(study.dir / "summary.json", j.dump(2) + "\n");
+      write_file_atomic(
+          study.dir / "summary.md",
+          fmt::format("# Calibration for each {}\n\n| {} | fitted | q_u [kPa] | eps_f [%] | converged | "
+                      "|\n|---|---|---|---|---|---|\n{}\n{} trials run, {} from the journal, {:.1f} s\n",
+                      common.for_each->key, common.for_each->key, summary_md, study.executor->trials_run(),
+                      study.executor->trials_reused(), wall));
     }
-    std::string fitted;
-    for (std::size_t k = 0; k < spec.free.size(); ++k)
-      fitted += fmt::format("{}{} = {}", k ? ", " : "", spec.free[k].name,
-                            cal::format_parameter(spec.free[k], out.values[out.best][k]));
-    const trials::TrialResult& b = out.trials[out.best];
-    const std::string qu = b.qu ? fmt::format("q_u = {:.2f} kPa", *b.qu / 1e3) : std::string("no strength");
-    if (out.converged) {
-      fmt::print("calibrated: {} ({}, trial {}; {} trials run, {} reused, {:.1f} s) -> {}\n", fitted, qu,
-                 b.index, study.executor->trials_run(), study.executor->trials_reused(), wall,
-                 (study.dir / "calibration.md").string());
-      return kExitSuccess;
-    }
-    fmt::print(stderr, "not calibrated: {}\nclosest trial {}: {} ({}); report: {}\n", out.message, b.index,
-               fitted, qu, (study.dir / "calibration.md").string());
-    return kExitNotConverged;
+    if (!opt.quiet)
+      fmt::print("{} trials run, {} reused from the journal, {:.1f} s\n", study.executor->trials_run(),
+                 study.executor->trials_reused(), wall);
+    return all_converged ? kExitSuccess : kExitNotConverged;
   });
 }
 

@@ -11,6 +11,8 @@
 #include "app/commands.hpp"
 #include "app/load_input.hpp"
 #include "app/run_setup.hpp"
+#include "lab/calibration/calibration_spec.hpp"
+#include "lab/sweep/sweep_spec.hpp"
 #include "mps/lattice.hpp"
 #include "setup/particle_setup.hpp"
 
@@ -29,10 +31,33 @@ void print_values(const std::string& title, const params::ParamValues& v, int in
   }
 }
 
+// A calibration or study file: check its [calibrate] / [sweep] table too,
+// with every point it will run, and say what it would do.
+void check_lab_tables(const ScenarioInput& input) {
+  if (!input.path || !is_uct_file(*input.path)) return;
+  for (const char* lab : uct::kLabTables) {
+    const trials::StudyInput study = trials::read_study_input(input.path, input.overrides, lab);
+    if (study.lab_table().empty()) continue;
+    if (std::string(lab) == "calibrate") {
+      const calibration::CalibrationSpec c = calibration::read_calibration_spec(study);
+      std::string free;
+      for (const auto& f : c.free) free += fmt::format(" {} in [{:g}, {:g}]", f.name, f.lower, f.upper);
+      fmt::print("[calibrate] is valid: target {}; free:{}; {} calibration(s), at most {} trials each\n",
+                 c.target_qu ? fmt::format("q_u = {:g} kPa", *c.target_qu / 1e3) : c.target_curve_file, free,
+                 c.for_each ? c.for_each->values.size() : 1, c.max_trials);
+    } else {
+      const sweep::SweepSpec sw = sweep::read_sweep_spec(study);
+      fmt::print("[sweep] is valid: {} points ({} keys, {}), each a valid UCT\n", sw.points.size(), sw.axes.size(),
+                 sw.grid ? "grid" : "zip");
+    }
+  }
+}
+
 }  // namespace
 
 int check_command(const ScenarioInput& input) {
   const Scenario sc = load_input(input);
+  check_lab_tables(input);
   const std::string src = input.path ? input.path->string() : std::string("built-in default case");
   fmt::print("scenario {} is valid ({}-D, {} materials, {} bodies)\n\n", src, sc.dimension, sc.materials.size(),
              sc.bodies.size());

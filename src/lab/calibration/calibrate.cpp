@@ -14,7 +14,7 @@ namespace mpsoil::calibration {
 using trials::TrialResult;
 
 std::vector<trials::Setting> trial_settings(const CalibrationSpec& spec, const std::vector<double>& x) {
-  std::vector<trials::Setting> s;
+  std::vector<trials::Setting> s = spec.extra_settings;
   if (spec.fixed_yield_stress)
     s.push_back({"uct.yield_stress", trials::exact_text(*spec.fixed_yield_stress)});
   for (std::size_t i = 0; i < spec.free.size(); ++i)

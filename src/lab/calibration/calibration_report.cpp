@@ -33,8 +33,9 @@ std::string optional_pct(const std::optional<double>& v) { return v ? fmt::forma
 
 }  // namespace
 
-void write_calibration_report(const std::filesystem::path& dir, const CalibrationSpec& spec,
-                              const CalibrationOutcome& out, const ReportContext& ctx) {
+void write_calibration_report(const std::filesystem::path& dir, const std::filesystem::path& study_dir,
+                              const CalibrationSpec& spec, const CalibrationOutcome& out,
+                              const ReportContext& ctx) {
   // JSON
   nlohmann::json j;
   j["input"] = ctx.input_name;
@@ -47,6 +48,7 @@ void write_calibration_report(const std::filesystem::path& dir, const Calibratio
       {"curve", spec.target_curve_file},
       {"tolerance", spec.tolerance}};
   if (spec.fixed_yield_stress) j["fixed"]["yield_stress_Pa"] = *spec.fixed_yield_stress;
+  for (const trials::Setting& e : spec.extra_settings) j["for"][e.path] = e.value;
   for (const FreeParameter& p : spec.free)
     j["free"].push_back({{"name", p.name}, {"lower", p.lower}, {"upper", p.upper}});
   if (out.best >= 0) {
@@ -68,6 +70,7 @@ void write_calibration_report(const std::filesystem::path& dir, const Calibratio
   // Markdown
   std::string md = fmt::format("# Calibration: {}\n\n", ctx.input_name);
   md += fmt::format("- target: {}\n", target_text(spec));
+  for (const trials::Setting& e : spec.extra_settings) md += fmt::format("- for: {} = {}\n", e.path, e.value);
   md += fmt::format("- UCT: {}-D, l0 = {:g} mm, scheme {}\n", ctx.dimension, ctx.particle_spacing * 1e3,
                     ctx.scheme);
   if (spec.fixed_yield_stress)
@@ -127,7 +130,7 @@ void write_calibration_report(const std::filesystem::path& dir, const Calibratio
                                          .color = "#2ca02c",
                                          .dashed = true});
   }
-  write_file_atomic(dir / "trials.svg", trials::trial_curves_svg(plot, out.trials, dir));
+  write_file_atomic(dir / "trials.svg", trials::trial_curves_svg(plot, out.trials, study_dir));
 }
 
 }  // namespace mpsoil::calibration

@@ -21,7 +21,9 @@ struct ReportContext {
 // Parameter value in its display unit: "18850 Pa*s", "1e-04".
 std::string format_parameter(const FreeParameter& p, double value);
 
-void write_calibration_report(const std::filesystem::path& study_dir, const CalibrationSpec& spec,
-                              const CalibrationOutcome& outcome, const ReportContext& context);
+// `report_dir`: where the report goes; `study_dir`: where the trial folders are.
+void write_calibration_report(const std::filesystem::path& report_dir, const std::filesystem::path& study_dir,
+                              const CalibrationSpec& spec, const CalibrationOutcome& outcome,
+                              const ReportContext& context);
 
 }  // namespace mpsoil::calibration

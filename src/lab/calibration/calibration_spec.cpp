@@ -26,7 +26,9 @@ const Schema& calibrate_schema() {
           "free parameters varied until it matches the target. A calibration file is a UCT file with this "
           "table; `[calibrate.bounds]` gives `name = [lower, upper]` per free parameter (defaults: "
           "plastic_viscosity 1e3 ... 1e5 Pa*s, yield_parameter 1e-6 ... 1e-2, yield_stress 10 ... 300 kPa, "
-          "density 500 ... 2500 kg/m^3). One free parameter and a strength target: a bracketing, "
+          "density 500 ... 2500 kg/m^3); `[calibrate.for_each]` gives one key with a list or range of values "
+          "(as in [sweep.vary]) and runs one calibration per value (e.g. per particle size). One free "
+          "parameter and a strength target: a bracketing, "
           "safeguarded root finder on log q_u; otherwise NLopt minimises the objective of `optimizer`.",
       .params = {
           [] {
@@ -141,6 +143,17 @@ CalibrationSpec read_calibration_spec(const trials::StudyInput& input) {
     bounds = std::move(*b->as_table());
     table.erase("bounds");
   }
+  std::optional<sweep::SweepAxis> for_each;
+  if (toml::node* fe = table.get("for_each")) {
+    const toml::table* t = fe->as_table();
+    if (!t || t->size() != 1)
+      throw InputError(location_of(fe->source()),
+                       "[calibrate.for_each] must hold exactly one key with its values, e.g. particle_spacing = "
+                       "[\"3 mm\", \"2 mm\"]");
+    for_each = sweep::read_sweep_axis(std::string(t->begin()->first.str()), t->begin()->second,
+                                      "[calibrate.for_each]");
+    table.erase("for_each");
+  }
   const ParamValues v =
       parse_table(table, calibrate_schema(), ParseContext{.dimension = 3, .label = "[calibrate]"});
   CalibrationSpec s;
@@ -192,6 +205,11 @@ CalibrationSpec read_calibration_spec(const trials::StudyInput& input) {
   s.strain_weight = v.real("failure_strain_weight");
   s.max_trials = static_cast<int>(v.integer("max_trials"));
   s.optimizer = v.string("optimizer");
+  s.for_each = std::move(for_each);
+  if (s.for_each)
+    for (const FreeParameter& p : s.free)
+      if (s.for_each->path == p.setting_path())
+        throw InputError(v.where("free"), fmt::format("[calibrate]: {} is free and in for_each", p.name));
   if (s.optimizer == "auto") s.optimizer = s.free.size() >= 2 ? "bobyqa" : "cobyla";
   if (s.optimizer == "bobyqa" && s.free.size() < 2) s.optimizer = "cobyla";  // BOBYQA needs n >= 2
   return s;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "lab/sweep/sweep_spec.hpp"
 #include "lab/trials/study_input.hpp"
 #include "lab/uct/measured_curve.hpp"
 #include "params/param_spec.hpp"
@@ -34,6 +35,12 @@ struct CalibrationSpec {
   double tolerance = 0.01, strain_tolerance = 0.05, curve_tolerance = 0.02, strain_weight = 1.0;
   int max_trials = 12;
   std::string optimizer;  // for several free parameters or a curve target
+  // [calibrate.for_each]: one calibration per value of this key (e.g. per
+  // particle size, the paper's Table 3); none: one calibration.
+  std::optional<sweep::SweepAxis> for_each;
+  // Settings every trial of this calibration carries besides the free
+  // parameters (the for_each value).
+  std::vector<trials::Setting> extra_settings;
   // Whether this is the one-parameter strength problem (a root, not a fit).
   bool root_problem() const {
     return free.size() == 1 && target_qu && !target_strain && target_curve.empty();

@@ -38,53 +38,50 @@ const Schema& sweep_schema() {
 
 namespace {
 
-std::string value_text(const toml::node& n, const std::string& key) {
+std::string value_text(const toml::node& n, const std::string& label) {
   if (const auto* s = n.as_string()) return s->get();
   if (const auto* i = n.as_integer()) return std::to_string(i->get());
   if (const auto* f = n.as_floating_point()) return trials::exact_text(f->get());
   if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
   throw InputError(location_of(n.source()),
-                   fmt::format("[sweep.vary] {}: each value must be a number, a string or a boolean", key));
+                   fmt::format("{}: each value must be a number, a string or a boolean", label));
 }
 
-std::vector<std::string> range_values(const toml::table& range, const std::string& key,
+std::vector<std::string> range_values(const toml::table& range, const std::string& label,
                                       const ParamSpec* spec) {
   const SourceLocation where = location_of(range.source());
   if (!spec || spec->kind != Kind::Real)
-    throw InputError(where,
-                     fmt::format("[sweep.vary] {}: a range (from, to, count) needs a real [uct] key; give a "
-                                 "list of values instead",
-                                 key));
+    throw InputError(where, fmt::format("{}: a range (from, to, count) needs a real [uct] key; give a "
+                                        "list of values instead",
+                                        label));
   for (const auto& [k, v] : range)
     if (k.str() != "from" && k.str() != "to" && k.str() != "count" && k.str() != "scale")
-      throw InputError(
-          location_of(v.source()),
-          fmt::format("[sweep.vary] {}: unknown range key '{}'{}; a range has from, to, count, scale", key,
-                      k.str(), did_you_mean(k.str(), {"from", "to", "count", "scale"})));
+      throw InputError(location_of(v.source()),
+                       fmt::format("{}: unknown range key '{}'{}; a range has from, to, count, scale", label,
+                                   k.str(), did_you_mean(k.str(), {"from", "to", "count", "scale"})));
   const toml::node* from = range.get("from");
   const toml::node* to = range.get("to");
   const toml::node* count = range.get("count");
   if (!from || !to || !count)
-    throw InputError(where, fmt::format("[sweep.vary] {}: a range needs from, to and count", key));
-  const ParseContext ctx{.dimension = 3, .label = fmt::format("[sweep.vary] {}", key)};
+    throw InputError(where, fmt::format("{}: a range needs from, to and count", label));
+  const ParseContext ctx{.dimension = 3, .label = label};
   const double a = std::get<double>(parse_value(*from, *spec, ctx));
   const double b = std::get<double>(parse_value(*to, *spec, ctx));
   const auto n = count->value<long long>();
   if (!n || *n < 2 || *n > 1000)
     throw InputError(location_of(count->source()),
-                     fmt::format("[sweep.vary] {}: count must be a whole number from 2 to 1000", key));
+                     fmt::format("{}: count must be a whole number from 2 to 1000", label));
   std::string scale = "linear";
   if (const toml::node* sc = range.get("scale")) {
     const auto s = sc->value<std::string>();
     if (!s || (*s != "linear" && *s != "log"))
       throw InputError(location_of(sc->source()),
-                       fmt::format("[sweep.vary] {}: scale must be \"linear\" or \"log\"", key));
+                       fmt::format("{}: scale must be \"linear\" or \"log\"", label));
     scale = *s;
   }
   if (scale == "log" && (a <= 0 || b <= 0))
-    throw InputError(where, fmt::format("[sweep.vary] {}: a log range needs from and to > 0", key));
-  if (a == b)
-    throw InputError(where, fmt::format("[sweep.vary] {}: from and to are equal (an empty range)", key));
+    throw InputError(where, fmt::format("{}: a log range needs from and to > 0", label));
+  if (a == b) throw InputError(where, fmt::format("{}: from and to are equal (an empty range)", label));
   std::vector<std::string> values;
   for (long long i = 0; i < *n; ++i) {
     const double t = static_cast<double>(i) / static_cast<double>(*n - 1);
@@ -95,37 +92,35 @@ std::vector<std::string> range_values(const toml::table& range, const std::strin
   return values;
 }
 
-SweepAxis read_axis(const std::string& key, const toml::node& node) {
+}  // namespace
+
+SweepAxis read_sweep_axis(const std::string& key, const toml::node& node, const std::string& table) {
   SweepAxis axis{.key = key};
+  const std::string label = table + " " + key;
   const ParamSpec* spec = nullptr;
   if (key.find('.') == std::string::npos) {
     spec = uct::uct_schema().find(key);
     if (!spec)
-      throw InputError(
-          location_of(node.source()),
-          fmt::format("[sweep.vary]: unknown [uct] key '{}'{}; vary a [uct] key, or another section's "
-                      "value by its path (e.g. \"solver.scheme\")",
-                      key, did_you_mean(key, uct::uct_schema().keys())));
+      throw InputError(location_of(node.source()),
+                       fmt::format("{}: unknown [uct] key '{}'{}; vary a [uct] key, or another section's "
+                                   "value by its path (e.g. \"solver.scheme\")",
+                                   table, key, did_you_mean(key, uct::uct_schema().keys())));
     axis.path = "uct." + key;
   } else {
     axis.path = key;
   }
   if (const toml::array* arr = node.as_array()) {
     if (arr->empty())
-      throw InputError(location_of(node.source()),
-                       fmt::format("[sweep.vary] {}: the list of values is empty", key));
-    for (const toml::node& v : *arr) axis.values.push_back(value_text(v, key));
+      throw InputError(location_of(node.source()), fmt::format("{}: the list of values is empty", label));
+    for (const toml::node& v : *arr) axis.values.push_back(value_text(v, label));
   } else if (const toml::table* range = node.as_table()) {
-    axis.values = range_values(*range, key, spec);
+    axis.values = range_values(*range, label, spec);
   } else {
-    throw InputError(
-        location_of(node.source()),
-        fmt::format("[sweep.vary] {}: give a list of values or a range {{ from, to, count }}", key));
+    throw InputError(location_of(node.source()),
+                     fmt::format("{}: give a list of values or a range {{ from, to, count }}", label));
   }
   return axis;
 }
-
-}  // namespace
 
 SweepSpec read_sweep_spec(const trials::StudyInput& input) {
   toml::table table = input.lab_table();
@@ -158,7 +153,7 @@ SweepSpec read_sweep_spec(const trials::StudyInput& input) {
   std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
     return a.first->source().begin.line < b.first->source().begin.line;
   });
-  for (const auto& [node, key] : entries) s.axes.push_back(read_axis(key, *node));
+  for (const auto& [node, key] : entries) s.axes.push_back(read_sweep_axis(key, *node, "[sweep.vary]"));
 
   for (const toml::node& m : measured) {
     const toml::table& t = *m.as_table();

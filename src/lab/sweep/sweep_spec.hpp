@@ -2,6 +2,8 @@
 // A parameter study (`mpsoil sweep`): the [sweep] table of a UCT file says
 // which values to vary over lists or ranges; every combination (grid) or
 // the lists side by side (zip) is one trial of the file's UCT.
+#include <toml++/toml.h>
+
 #include <string>
 #include <vector>
 
@@ -33,6 +35,10 @@ struct SweepSpec {
 };
 
 const params::Schema& sweep_schema();
+
+// One `key = [values]` or `key = { from, to, count, scale }` entry of a
+// vary table (also used by [calibrate.for_each]); `table` names it in messages.
+SweepAxis read_sweep_axis(const std::string& key, const toml::node& node, const std::string& table);
 
 // Reads and checks [sweep] (file:line errors), and checks that every point
 // makes a valid UCT before anything runs.
