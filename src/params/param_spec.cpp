@@ -86,6 +86,11 @@ ParamSpec time_table(std::string key, units::Dimension dim, std::string doc) {
   return s;
 }
 
+ParamSpec with_default_note(ParamSpec spec, std::string note) {
+  spec.default_note = std::move(note);
+  return spec;
+}
+
 Range at_least(double v) { return Range{.min = v}; }
 Range greater_than(double v) { return Range{.min = v, .min_inclusive = false}; }
 Range between(double lo, double hi) { return Range{.min = lo, .max = hi}; }

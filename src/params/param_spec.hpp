@@ -76,6 +76,10 @@ ParamSpec choice_list(std::string key, std::vector<std::string> def, std::vector
 // each v of dimension `dim`; never defaulted (absent means "no table").
 ParamSpec time_table(std::string key, units::Dimension dim, std::string doc);
 
+// A parameter without a default whose absence means something: `note` says
+// what (e.g. "the material's", "none"); docs and `mpsoil check` show it.
+ParamSpec with_default_note(ParamSpec spec, std::string note);
+
 Range at_least(double v);
 Range greater_than(double v);
 Range between(double lo, double hi);

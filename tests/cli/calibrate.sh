@@ -8,6 +8,8 @@
 # a curve; bad input is refused (exit 2) before any simulation.
 set -euo pipefail
 bin=$1
+# shellcheck source=../tools/kill_after_trials.sh
+source "$2/tests/tools/kill_after_trials.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cd "$tmp"
@@ -31,13 +33,7 @@ grep -q "Converged" a/calibration.md || fail "calibration.md does not say conver
 
 # 2. Killed with SIGKILL after two trials, then resumed.
 "$bin" calibrate "${common[@]}" --target-strength "60 kPa" --out b --runs-at-once 1 &
-pid=$!
-for _ in $(seq 1 600); do
-  [[ -f b/journal.jsonl && $(wc -l <b/journal.jsonl) -ge 3 ]] && break
-  sleep 0.05
-done
-kill -9 "$pid" 2>/dev/null || fail "the calibration finished before it could be killed"
-wait "$pid" 2>/dev/null || true
+kill_after_trials b/journal.jsonl 2 $!
 sleep 0.5
 if pgrep -f "$tmp/b/trials" >/dev/null; then fail "a trial process outlived the killed calibration"; fi
 done_before=$(($(wc -l <b/journal.jsonl) - 1))

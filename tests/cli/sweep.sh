@@ -5,6 +5,8 @@
 # spread over the ranks and results.csv is byte-identical to the serial one.
 set -euo pipefail
 bin=$1
+# shellcheck source=../tools/kill_after_trials.sh
+source "$2/tests/tools/kill_after_trials.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cd "$tmp"
@@ -29,13 +31,7 @@ if grep -q ",failed," serial/results.csv; then fail "a point failed: $(cat seria
 
 # Killed after two points, resumed.
 "$bin" sweep study.toml --out killed --threads-per-run 1 --runs-at-once 1 --quiet &
-pid=$!
-for _ in $(seq 1 600); do
-  [[ -f killed/journal.jsonl && $(wc -l <killed/journal.jsonl) -ge 3 ]] && break
-  sleep 0.05
-done
-kill -9 "$pid" 2>/dev/null || fail "the sweep finished before it could be killed"
-wait "$pid" 2>/dev/null || true
+kill_after_trials killed/journal.jsonl 2 $!
 "$bin" sweep study.toml --out killed --threads-per-run 1 --resume >resume.log || fail "resume: exit $?"
 cmp serial/results.csv killed/results.csv || fail "the resumed sweep's results differ from the serial ones"
 python3 -c "

@@ -31,26 +31,18 @@ const Schema& calibrate_schema() {
           "parameter and a strength target: a bracketing, "
           "safeguarded root finder on log q_u; otherwise NLopt minimises the objective of `optimizer`.",
       .params = {
-          [] {
-            auto p = real("target_strength", u::kPressure, std::nullopt, greater_than(0.0),
-                          "target unconfined compressive strength q_u");
-            p.default_note = "none (give this or target_curve)";
-            return p;
-          }(),
-          [] {
-            auto p = real("target_failure_strain", u::kDimensionless, std::nullopt,
-                          Range{.min = 0.0, .max = 0.9, .min_inclusive = false},
-                          "target strain at q_u, eps_f (with target_strength)");
-            p.default_note = "none";
-            return p;
-          }(),
-          [] {
-            auto p = text("target_curve", std::nullopt,
-                          "CSV of a measured stress-strain curve to fit (strain [-], stress [Pa], strictly "
-                          "increasing strain), relative to the file; objective: RMS gap / peak stress");
-            p.default_note = "none";
-            return p;
-          }(),
+          with_default_note(real("target_strength", u::kPressure, std::nullopt, greater_than(0.0),
+                                 "target unconfined compressive strength q_u"),
+                            "none (give this or target_curve)"),
+          with_default_note(real("target_failure_strain", u::kDimensionless, std::nullopt,
+                                 Range{.min = 0.0, .max = 0.9, .min_inclusive = false},
+                                 "target strain at q_u, eps_f (with target_strength)"),
+                            "none"),
+          with_default_note(
+              text("target_curve", std::nullopt,
+                   "CSV of a measured stress-strain curve to fit (strain [-], stress [Pa], strictly "
+                   "increasing strain), relative to the file; objective: RMS gap / peak stress"),
+              "none"),
           choice_list("free", {"plastic_viscosity"}, calibratable_names(),
                       "the parameters to fit; every other keeps its [uct] or material value"),
           boolean("fix_yield_stress", true,
@@ -147,9 +139,10 @@ CalibrationSpec read_calibration_spec(const trials::StudyInput& input) {
   if (toml::node* fe = table.get("for_each")) {
     const toml::table* t = fe->as_table();
     if (!t || t->size() != 1)
-      throw InputError(location_of(fe->source()),
-                       "[calibrate.for_each] must hold exactly one key with its values, e.g. particle_spacing = "
-                       "[\"3 mm\", \"2 mm\"]");
+      throw InputError(
+          location_of(fe->source()),
+          "[calibrate.for_each] must hold exactly one key with its values, e.g. particle_spacing = "
+          "[\"3 mm\", \"2 mm\"]");
     for_each = sweep::read_sweep_axis(std::string(t->begin()->first.str()), t->begin()->second,
                                       "[calibrate.for_each]");
     table.erase("for_each");

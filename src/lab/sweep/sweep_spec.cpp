@@ -27,11 +27,8 @@ const Schema& sweep_schema() {
           choice("mode", "grid", {"grid", "zip"},
                  "grid: every combination of the values; zip: the i-th value of every key together (equal "
                  "lengths)"),
-          [] {
-            auto p = text("title", std::nullopt, "title of the results table and plot");
-            p.default_note = "the file name";
-            return p;
-          }(),
+          with_default_note(text("title", std::nullopt, "title of the results table and plot"),
+                            "the file name"),
       }};
   return s;
 }

@@ -42,31 +42,19 @@ const Schema& uct_schema() {
                "the soil: a built-in preset (ground = paper Table 1) or the name of a [materials.<name>] "
                "table "
                "in this file"),
-          [] {
-            auto p = real("density", u::kDensity, std::nullopt, greater_than(0.0),
-                          "soil density (overrides the material's)");
-            p.default_note = "the material's";
-            return p;
-          }(),
-          [] {
-            auto p = real("yield_stress", u::kPressure, std::nullopt, greater_than(0.0),
-                          "Bingham soil: yield value tau_y (overrides the material's)");
-            p.default_note = "the material's";
-            return p;
-          }(),
-          [] {
-            auto p = real("plastic_viscosity", u::kViscosity, std::nullopt, greater_than(0.0),
-                          "Bingham soil: plastic viscosity eta_p (overrides the material's)");
-            p.default_note = "the material's";
-            return p;
-          }(),
-          [] {
-            auto p = real("yield_parameter", u::kDimensionless, std::nullopt,
-                          Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
-                          "Bingham soil: yield parameter C_y (overrides the material's)");
-            p.default_note = "the material's";
-            return p;
-          }(),
+          with_default_note(real("density", u::kDensity, std::nullopt, greater_than(0.0),
+                                 "soil density (overrides the material's)"),
+                            "the material's"),
+          with_default_note(real("yield_stress", u::kPressure, std::nullopt, greater_than(0.0),
+                                 "Bingham soil: yield value tau_y (overrides the material's)"),
+                            "the material's"),
+          with_default_note(real("plastic_viscosity", u::kViscosity, std::nullopt, greater_than(0.0),
+                                 "Bingham soil: plastic viscosity eta_p (overrides the material's)"),
+                            "the material's"),
+          with_default_note(real("yield_parameter", u::kDimensionless, std::nullopt,
+                                 Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
+                                 "Bingham soil: yield parameter C_y (overrides the material's)"),
+                            "the material's"),
           real("strain_rate", u::kRate, 1.0 / 6000.0, greater_than(0.0),
                "axial strain rate of the top plate, of the initial height (JIS: 1 %/min)"),
           real("duration", u::kTime, 1200.0, greater_than(0.0),
@@ -79,14 +67,11 @@ const Schema& uct_schema() {
               "stop", "none", {"none", "jis"},
               "none: run the whole duration; jis: stop as JIS A 1216 allows (2 % strain past the peak, the "
               "load down to 2/3 of the peak, or 15 % strain)"),
-          [] {
-            auto p =
-                text("measured", std::nullopt,
-                     "CSV of a measured curve (columns: strain [-], stress [Pa]; header line allowed) drawn "
-                     "over the simulated one in the plot; relative to the file");
-            p.default_note = "none";
-            return p;
-          }(),
+          with_default_note(
+              text("measured", std::nullopt,
+                   "CSV of a measured curve (columns: strain [-], stress [Pa]; header line allowed) drawn "
+                   "over the simulated one in the plot; relative to the file"),
+              "none"),
           real("collapse_spread", u::kDimensionless, 2.0, greater_than(1.0),
                "the specimen has collapsed when soil spreads beyond this many radii from the axis, or sags "
                "away "
