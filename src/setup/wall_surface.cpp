@@ -5,6 +5,7 @@
 #include <limits>
 #include <memory>
 
+#include "geometry/mesh_shape.hpp"
 #include "geometry/shapes.hpp"
 #include "setup/particle_setup.hpp"
 
@@ -57,6 +58,11 @@ std::vector<WallSurfacePoint> wall_surface_points(const Scenario& sc, const Part
           hi[a] += far;
         }
       solids[bi] = std::make_unique<Box>(lo, hi, dim);
+    } else if (b.shape == ShapeKind::Mesh) {
+      // Depth is exact up to the deepest layer (and the difference step past it).
+      const double reach = (b.wall_layers + b.dummy_layers + 1) * sc.spacing;
+      solids[bi] = std::make_unique<MeshShape>(b.mesh->mesh, Lattice{.dimension = 3, .spacing = sc.spacing},
+                                               b.mesh->allow_open, reach);
     } else {
       solids[bi] = make_shape(b, dim);
     }

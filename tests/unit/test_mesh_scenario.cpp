@@ -1,11 +1,15 @@
 // CAD import, scenario side: mesh bodies in scenario files (paths relative to
 // the scenario, unit and transform, errors with file/line/key), mixed with
 // primitive bodies, and the shipped examples/uct_from_stl against the
-// primitive examples/uct_specimen_3d at the same l0.
+// primitive examples/uct_specimen_3d at the same l0 (particles, wall patches
+// and the wall surface the no-slip mirror uses).
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <string>
 
@@ -13,6 +17,7 @@
 #include "measure/wall_patches.hpp"
 #include "scenario/loader.hpp"
 #include "setup/particle_setup.hpp"
+#include "setup/wall_surface.hpp"
 #include "solver/wall_distance.hpp"
 
 using namespace mpsoil;
@@ -155,4 +160,35 @@ TEST(MeshScenario, WallDistanceOfAMeshPlateIsThatOfTheBoxPlate) {
     const Vec3 p{xy(rng), xy(rng), z(rng)};
     EXPECT_NEAR(dm(2, p, offset), dp(2, p, offset), 1e-12) << p[0] << " " << p[1] << " " << p[2];
   }
+}
+
+TEST(MeshScenario, MeshWallSurfaceIsThatOfThePrimitiveWall) {
+  // The no-slip mirror needs each wall particle's depth and normal: the mesh
+  // plates (STL boxes) give those of the primitive box plates, particle by
+  // particle (matched by position: both sit on the one lattice).
+  const Scenario mesh = load_scenario_file(kSource / "examples/uct_from_stl/uct_from_stl.toml");
+  const Scenario prim = load_scenario_file(kSource / "examples/uct_specimen_3d.toml");
+  const ParticleSetup a = build_particles(mesh), b = build_particles(prim);
+  const auto sa = wall_surface_points(mesh, a.particles), sb = wall_surface_points(prim, b.particles);
+  const auto key = [&](const ParticleSet& ps, std::size_t i) {
+    std::array<long, 3> k{};
+    for (std::size_t d = 0; d < 3; ++d) k[d] = std::lround(ps.position(i)[d] / mesh.spacing * 2.0);
+    return k;
+  };
+  std::map<std::array<long, 3>, WallSurfacePoint> primitive;
+  for (std::size_t i = 0; i < b.particles.size(); ++i)
+    if (b.particles.role[i] != ParticleRole::Fluid) primitive[key(b.particles, i)] = sb[b.particles.id[i]];
+  std::size_t walls = 0;
+  for (std::size_t i = 0; i < a.particles.size(); ++i) {
+    if (a.particles.role[i] == ParticleRole::Fluid) continue;
+    ++walls;
+    const auto it = primitive.find(key(a.particles, i));
+    ASSERT_NE(it, primitive.end()) << "mesh wall particle " << i << " has no primitive twin";
+    const WallSurfacePoint& p = sa[a.particles.id[i]];
+    const WallSurfacePoint& q = it->second;
+    ASSERT_NEAR(p.depth, q.depth, 1e-9) << "particle " << i;
+    for (std::size_t k = 0; k < 3; ++k) ASSERT_NEAR(p.normal[k], q.normal[k], 1e-6) << "particle " << i;
+  }
+  EXPECT_EQ(walls, primitive.size());
+  EXPECT_GT(walls, 1000u);
 }

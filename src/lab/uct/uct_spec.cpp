@@ -9,12 +9,16 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <sstream>
+#include <utility>
 
+#include "geometry/mesh_import.hpp"
 #include "params/toml_parse.hpp"
 #include "scenario/loader.hpp"
 #include "scenario/overrides.hpp"
 #include "scenario/schema.hpp"
+#include "units/units.hpp"
 
 namespace mpsoil::uct {
 
@@ -29,7 +33,12 @@ const Schema& uct_schema() {
           "bottom one fixed, the top one moving down at a constant axial strain rate. Every default is the "
           "paper's test; the specimen and plates are generated, so a UCT file has no [simulation], "
           "[[bodies]] "
-          "or [domain] of its own.",
+          "or [domain] of its own. In 3-D each of the three bodies may come from a CAD mesh instead of a "
+          "cylinder (specimen_mesh, bottom_plate_mesh, top_plate_mesh), placed as the generated body would "
+          "be: the axis is z through the origin, the specimen stands on z = 0, the bottom plate lies below "
+          "it and the top plate on it at z = height. The stress and strain still use diameter and height "
+          "(A0 from the particle count, H0 = height), so a mesh whose bounding box disagrees with them "
+          "by more than one particle spacing is refused.",
       .params = {
           integer("dimension", 3, between(2, 3), "3: the cylinder; 2: its plane-strain axial section"),
           real("diameter", u::kLength, 0.05, greater_than(0.0), "specimen diameter D (JIS: 35 or 50 mm)"),
@@ -87,6 +96,39 @@ const Schema& uct_schema() {
             p.default_note = "none";
             return p;
           }(),
+          [] {
+            auto p =
+                text("specimen_mesh", std::nullopt,
+                     "3-D only: STL file of the specimen, used instead of the generated cylinder; relative "
+                     "to the file. Its bounding box must be diameter x diameter x height within one "
+                     "particle spacing, centred on the z axis, standing on z = 0");
+            p.default_note = "none (a cylinder of diameter and height)";
+            return p;
+          }(),
+          [] {
+            auto p =
+                text("bottom_plate_mesh", std::nullopt,
+                     "3-D only: STL file of the bottom (fixed) plate, used instead of the generated "
+                     "cylinder; relative to the file. Its top face at z = 0 and its thickness "
+                     "plate_thickness, each within one particle spacing, wide enough to cover the "
+                     "specimen; plate_diameter is then not used for it. It is moved along z to put that face "
+                     "exactly at z = 0, where the generated plate's is; it keeps the generated slip, "
+                     "wall_layers and dummy_layers");
+            p.default_note = "none (a cylinder of plate_diameter and plate_thickness)";
+            return p;
+          }(),
+          [] {
+            auto p =
+                text("top_plate_mesh", std::nullopt,
+                     "3-D only: STL file of the top (moving) plate, as bottom_plate_mesh but with its "
+                     "bottom face at z = height, moved to the height rounded to the particle spacing as the "
+                     "generated plate is; it keeps the generated velocity");
+            p.default_note = "none (a cylinder of plate_diameter and plate_thickness)";
+            return p;
+          }(),
+          text("mesh_unit", std::string("mm"),
+               "length unit of the coordinates in the mesh files, as the key unit of a mesh body (STL files "
+               "carry no unit), e.g. \"mm\", \"m\", \"in\""),
           real("collapse_spread", u::kDimensionless, 2.0, greater_than(1.0),
                "the specimen has collapsed when soil spreads beyond this many radii from the axis, or sags "
                "away "
@@ -146,6 +188,30 @@ UctSpec read_spec(const ParamValues& v, const std::string& source_name) {
       s.measured = std::filesystem::path(source_name).parent_path() / s.measured;
   }
   const auto where = [&](const char* key) { return v.where(key); };
+  const auto mesh_path = [&](const char* key) -> std::filesystem::path {
+    if (!v.has(key)) return {};
+    if (s.dimension != 3)
+      throw InputError(where(key), fmt::format("[uct]: {} needs dimension = 3: a mesh is a 3-D body, and "
+                                               "dimension = 2 is the generated plane-strain section",
+                                               key));
+    std::filesystem::path p = v.string(key);
+    if (p.is_relative() && !source_name.empty()) p = std::filesystem::path(source_name).parent_path() / p;
+    return p;
+  };
+  s.specimen_mesh = mesh_path("specimen_mesh");
+  s.bottom_plate_mesh = mesh_path("bottom_plate_mesh");
+  s.top_plate_mesh = mesh_path("top_plate_mesh");
+  {
+    const std::string& unit = v.string("mesh_unit");
+    try {
+      s.mesh_unit = u::parse_as("1 " + unit, u::kLength);
+    } catch (const u::UnitError& e) {
+      throw InputError(
+          where("mesh_unit"),
+          fmt::format("[uct]: mesh_unit = \"{}\" is not a length unit ({}); e.g. \"mm\", \"m\", \"in\"", unit,
+                      e.what()));
+    }
+  }
   if (s.diameter < 5 * s.spacing || s.height < 5 * s.spacing)
     throw InputError(where(s.diameter < 5 * s.spacing ? "diameter" : "height"),
                      fmt::format("[uct]: the specimen ({:g} x {:g} mm) must be at least 5 particles across; "
@@ -175,8 +241,97 @@ UctSpec read_spec(const ParamValues& v, const std::string& source_name) {
   return s;
 }
 
+// Bounding boxes [m] of the bodies given as meshes (unset: the cylinder),
+// the plates' after their shift along the axis.
+struct MeshBoxes {
+  std::optional<std::pair<Vec3, Vec3>> specimen, bottom, top;
+  double bottom_shift = 0.0, top_shift = 0.0;  // [m] along z
+};
+
+// Reads and checks the meshes of [uct] before the scenario is made, so that
+// every problem names its [uct] key, and refuses one that does not stand
+// where the generated body would: the measurement takes A0 and H0 from
+// diameter and height, so a mesh of another size (a mm/m mix-up, a wrong
+// file) would give a plausible but wrong strength. Tolerance: one particle
+// spacing, as the lattice resolves nothing finer. The plates are then
+// shifted along the axis so that the faces the soil touches lie where the
+// generated plates' do, on lattice cell faces (z = 0 and the rounded
+// height): the wall surface the solver uses is then where the particles put
+// it (a 10 mm plate face at l0 = 3 mm would otherwise stand 1 mm off the
+// specimen's last layer). The loader reads the meshes again when it makes
+// the bodies.
+MeshBoxes check_meshes(const UctSpec& s, const ParamValues& v) {
+  MeshBoxes boxes;
+  const double l0 = s.spacing, d = v.real("diameter"), h = v.real("height"), t = v.real("plate_thickness");
+  const double r = 0.5 * d;
+  const auto mm = [](double x) { return x * 1e3; };
+  const std::string unit_hint = fmt::format("check mesh_unit (now \"{}\")", v.string("mesh_unit"));
+  const auto import = [&](const char* key, const std::filesystem::path& file) -> std::pair<Vec3, Vec3> {
+    MeshTransform transform;
+    transform.unit = s.mesh_unit;
+    try {
+      const ImportedMesh m = import_mesh(file, transform, false);
+      return {m.lo, m.hi};
+    } catch (const InputError& e) {
+      throw InputError(v.where(key), fmt::format("[uct]: {} = '{}': {}", key, v.string(key), e.what()));
+    }
+  };
+  const auto refuse = [&](const char* key, const std::string& what, bool within_spacing = true) {
+    const std::string tolerance =
+        within_spacing ? fmt::format(" (they must agree within one particle spacing, {:g} mm)", mm(l0)) : "";
+    throw InputError(v.where(key),
+                     fmt::format("[uct]: {} '{}': {}{}; {}", key, v.string(key), what, tolerance, unit_hint));
+  };
+  if (!s.specimen_mesh.empty()) {
+    const char* key = "specimen_mesh";
+    const auto [lo, hi] = import(key, s.specimen_mesh);
+    const Vec3 size = hi - lo;
+    if (std::abs(size[0] - d) > l0 || std::abs(size[1] - d) > l0)
+      refuse(key, fmt::format("its bounding box is {:g} x {:g} mm across, but diameter = {:g} mm",
+                              mm(size[0]), mm(size[1]), mm(d)));
+    if (std::abs(size[2] - h) > l0)
+      refuse(key, fmt::format("its bounding box is {:g} mm high, but height = {:g} mm", mm(size[2]), mm(h)));
+    const double cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]);
+    if (std::abs(cx) > l0 || std::abs(cy) > l0)
+      refuse(key,
+             fmt::format("its bounding box is centred at x = {:g} mm, y = {:g} mm, but the specimen's axis "
+                         "is x = y = 0",
+                         mm(cx), mm(cy)));
+    if (std::abs(lo[2]) > l0)
+      refuse(key, fmt::format("its base is at z = {:g} mm, but the specimen stands on z = 0", mm(lo[2])));
+    boxes.specimen = {lo, hi};
+  }
+  for (const bool top : {false, true}) {
+    const char* key = top ? "top_plate_mesh" : "bottom_plate_mesh";
+    const std::filesystem::path& file = top ? s.top_plate_mesh : s.bottom_plate_mesh;
+    if (file.empty()) continue;
+    const auto [lo, hi] = import(key, file);
+    const double thickness = hi[2] - lo[2];
+    if (std::abs(thickness - t) > l0)
+      refuse(key, fmt::format("its bounding box is {:g} mm thick, but plate_thickness = {:g} mm",
+                              mm(thickness), mm(t)));
+    if (top && std::abs(lo[2] - h) > l0)
+      refuse(key, fmt::format("its bottom face is at z = {:g} mm, but the top plate rests on the specimen at "
+                              "z = height = {:g} mm",
+                              mm(lo[2]), mm(h)));
+    if (!top && std::abs(hi[2]) > l0)
+      refuse(key, fmt::format("its top face is at z = {:g} mm, but the specimen stands on z = 0", mm(hi[2])));
+    const double tol = 1e-3 * l0;  // float coordinates of a plate exactly as wide as the specimen
+    if (lo[0] > -r + tol || hi[0] < r - tol || lo[1] > -r + tol || hi[1] < r - tol)
+      refuse(key,
+             fmt::format("its bounding box [{:g}, {:g}] x [{:g}, {:g}] mm does not cover the specimen "
+                         "(diameter = {:g} mm, on the z axis)",
+                         mm(lo[0]), mm(hi[0]), mm(lo[1]), mm(hi[1]), mm(d)),
+             false);
+    const double shift = top ? s.height - lo[2] : -hi[2];
+    (top ? boxes.top_shift : boxes.bottom_shift) = shift;
+    (top ? boxes.top : boxes.bottom) = std::pair<Vec3, Vec3>{lo + Vec3{0, 0, shift}, hi + Vec3{0, 0, shift}};
+  }
+  return boxes;
+}
+
 // Adds the generated sections to the document.
-void generate(toml::table& root, const UctSpec& s, const ParamValues& uct_values) {
+void generate(toml::table& root, const UctSpec& s, const ParamValues& uct_values, const MeshBoxes& meshes) {
   const int dim = s.dimension;
   const double r = 0.5 * s.diameter, rp = 0.5 * s.plate_diameter, t = s.plate_thickness, h = s.height;
   toml::table sim;
@@ -235,10 +390,26 @@ void generate(toml::table& root, const UctSpec& s, const ParamValues& uct_values
     b.insert("height", len);
     return b;
   };
+  // A body from a mesh: its file as given (the loader resolves it against
+  // the UCT file's folder, as check_meshes did).
+  auto body = [&](const char* name, const char* role, const char* material, double radius, double z0,
+                  double len, const char* mesh_key, double shift) {
+    if (!uct_values.has(mesh_key)) return cylinder(name, role, material, radius, z0, len);
+    toml::table b;
+    b.insert("name", name);
+    b.insert("role", role);
+    b.insert("material", material);
+    b.insert("shape", "mesh");
+    b.insert("file", uct_values.string(mesh_key));
+    b.insert("unit", uct_values.string("mesh_unit"));
+    if (shift != 0.0) b.insert("translation", vec(3, 0, 0, shift));
+    return b;
+  };
   toml::array bodies;
-  bodies.push_back(cylinder("specimen", "fluid", soil.c_str(), r, 0.0, h));
-  toml::table bottom = cylinder("bottom_plate", "fixed_wall", "plate", rp, -t, t);
-  toml::table top = cylinder("top_plate", "moving_wall", "plate", rp, h, t);
+  bodies.push_back(body("specimen", "fluid", soil.c_str(), r, 0.0, h, "specimen_mesh", 0.0));
+  toml::table bottom =
+      body("bottom_plate", "fixed_wall", "plate", rp, -t, t, "bottom_plate_mesh", meshes.bottom_shift);
+  toml::table top = body("top_plate", "moving_wall", "plate", rp, h, t, "top_plate_mesh", meshes.top_shift);
   const double v = -s.strain_rate * h;
   top.insert("velocity", dim == 3 ? vec(3, 0, 0, v) : vec(2, 0, v, 0));
   for (toml::table* p : {&bottom, &top}) {
@@ -252,10 +423,19 @@ void generate(toml::table& root, const UctSpec& s, const ParamValues& uct_values
 
   // A collapsing specimen spreads: give it room (and the collapse test a
   // chance to see it before a particle leaves the domain).
+  // Mesh bodies widen it where they reach beyond the cylinders.
+  double plate_reach = rp, z_lo = -t, z_hi = h + t;
+  for (const auto* box : {&meshes.specimen, &meshes.bottom, &meshes.top})
+    if (*box) {
+      const auto& [lo, hi] = **box;
+      plate_reach = std::max({plate_reach, -lo[0], hi[0], -lo[1], hi[1]});
+      z_lo = std::min(z_lo, lo[2]);
+      z_hi = std::max(z_hi, hi[2]);
+    }
   toml::table domain;
-  const double lateral = std::max(rp, s.collapse_spread * r) + 4 * s.spacing + r;
-  domain.insert("min", vec(dim, -lateral, dim == 3 ? -lateral : -t - 4 * s.spacing, -t - 4 * s.spacing));
-  domain.insert("max", vec(dim, lateral, dim == 3 ? lateral : h + t + 4 * s.spacing, h + t + 4 * s.spacing));
+  const double lateral = std::max(plate_reach, s.collapse_spread * r) + 4 * s.spacing + r;
+  domain.insert("min", vec(dim, -lateral, dim == 3 ? -lateral : z_lo - 4 * s.spacing, z_lo - 4 * s.spacing));
+  domain.insert("max", vec(dim, lateral, dim == 3 ? lateral : z_hi + 4 * s.spacing, z_hi + 4 * s.spacing));
   root.insert("domain", std::move(domain));
 
   // Defaults that suit a quasi-static test unless the file sets them: the
@@ -292,7 +472,7 @@ UctCase load_uct_text(std::string_view text, const std::string& source_name,
   UctCase c;
   const ParamValues values = parse_uct_table(root);
   c.spec = read_spec(values, source_name);
-  generate(root, c.spec, values);
+  generate(root, c.spec, values, check_meshes(c.spec, values));
   root.erase("uct");
   c.scenario = load_scenario_table(root, text, source_name);
   c.scenario.sections.insert(c.scenario.sections.begin(), {"uct", values});

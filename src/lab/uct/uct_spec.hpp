@@ -31,13 +31,18 @@ struct UctSpec {
   StopRule stop = StopRule::None;
   std::filesystem::path measured;  // optional CSV (strain, stress) to overlay
   double collapse_spread = 2.0;    // lateral extent / radius beyond which the specimen has collapsed
+  // CAD meshes instead of the generated cylinders (3-D only; empty: the
+  // cylinder), resolved against the UCT file's folder, with their unit
+  // (metres per file unit).
+  std::filesystem::path specimen_mesh, bottom_plate_mesh, top_plate_mesh;
+  double mesh_unit = 1e-3;
 };
 
 const params::Schema& uct_schema();
 
 struct UctCase {
   UctSpec spec;
-  Scenario scenario;  // generated: bodies "specimen", "bottom_plate", "top_plate"
+  Scenario scenario;  // generated: bodies "specimen", "bottom_plate", "top_plate" (cylinders or meshes)
 };
 
 // Loads a UCT file (or the built-in default when `path` is empty): its [uct]
