@@ -296,8 +296,21 @@ void Simulation::step_classic(double dt) {
 void Simulation::step_consistent(double dt) {
   ParticleSet& ps = state_.particles;
   auto t0 = Clock::now();
-  const StokesResult res = stokes_.solve(ps, nl_, props_, consts_, sc_.gravity, dt, sc_.consistent, fixed_components(),
-                                        *wall_distance_, state_.body_displacement);
+  StokesResult res = stokes_.solve(ps, nl_, props_, consts_, sc_.gravity, dt, sc_.consistent, fixed_components(),
+                                  *wall_distance_, state_.body_displacement);
+  if (state_.step == 0 && shear_dependent_) {
+    // The first step has no previous shear rate to lag: every Bingham
+    // particle would start rigid, and a soil that should flow would carry
+    // its rigid-state stress for one step (a false peak at the first strain
+    // increment). One more solve with the rates of the first gives the step
+    // the state of its own flow. Later steps lag by one step, as tested.
+    update_properties(sc_, ps, ps.shear_rate, props_);
+    ps.vx = u0x_;
+    ps.vy = u0y_;
+    ps.vz = u0z_;
+    res = stokes_.solve(ps, nl_, props_, consts_, sc_.gravity, dt, sc_.consistent, fixed_components(),
+                        *wall_distance_, state_.body_displacement);
+  }
   report_.t_viscosity = seconds_since(t0);
   report_.implicit_viscosity = true;
   report_.viscosity = res.velocity;
