@@ -4,16 +4,23 @@
 # examples/calibrate_paper.toml. Writes one record per scheme into
 # build/release/studies/ for scripts/gen-verification.sh. About 15 minutes
 # on 2 cores for 3 and 2 mm; 1 mm takes hours.
-#   scripts/calibration-studies.sh [--sizes "3 2 1"]
+#   scripts/calibration-studies.sh [--sizes "3 2 1"] [--schemes "consistent classic"]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sizes="3 2"
-if [[ "${1:-}" == "--sizes" ]]; then sizes=$2; fi
+schemes="consistent classic"
+while (($#)); do
+  case $1 in
+    --sizes) sizes=$2; shift 2 ;;
+    --schemes) schemes=$2; shift 2 ;;
+    *) echo "usage: $0 [--sizes \"3 2 1\"] [--schemes \"consistent classic\"]" >&2; exit 2 ;;
+  esac
+done
 [[ -x build/release/bin/mpsoil ]] || { echo "build first: cmake --preset release && cmake --build build/release" >&2; exit 2; }
 work=build/release/studies/calibration
 mkdir -p "$work"
 list=$(printf '"%s mm",' $sizes)
-for scheme in consistent classic; do
+for scheme in $schemes; do
   echo "== calibration, $scheme scheme, l0 = $sizes mm" >&2
   build/release/bin/mpsoil calibrate examples/calibrate_paper.toml --out "$work/$scheme" --force \
     --set "calibrate.for_each.particle_spacing=[${list%,}]" --set solver.scheme=$scheme >&2 || true

@@ -31,9 +31,9 @@ print('converged in %d trials: eta_p = %.1f Pa*s, q_u = %.2f kPa' % (j['trials_r
 test -s a/calibration.md && test -s a/trials.svg || fail "report missing"
 grep -q "Converged" a/calibration.md || fail "calibration.md does not say converged"
 
-# 2. Killed with SIGKILL after two trials, then resumed.
+# 2. Killed with SIGKILL after the first trial (the second is running), then resumed.
 "$bin" calibrate "${common[@]}" --target-strength "60 kPa" --out b --runs-at-once 1 &
-kill_after_trials b/journal.jsonl 2 $!
+kill_after_trials b/journal.jsonl 1 $!
 sleep 0.5
 if pgrep -f "$tmp/b/trials" >/dev/null; then fail "a trial process outlived the killed calibration"; fi
 done_before=$(($(wc -l <b/journal.jsonl) - 1))
@@ -51,8 +51,9 @@ grep -q "from the journal" resume.log || fail "the resumed run did not say which
 "$bin" calibrate "${common[@]}" --target-strength "61 kPa" --out b --resume 2>changed.err && fail "resume with a changed input"
 grep -q "input changed" changed.err || fail "no 'input changed' message: $(cat changed.err)"
 
-# 3. C_y free: the upper bound 1e-2 collapses (exit code 3 of the trial).
-"$bin" calibrate "${common[@]}" --target-strength "50 kPa" --free yield_parameter \
+# 3. C_y free, starting from a soil that collapses (C_y = 5e-3; the trial
+#    exits with code 3), with an upper bound 1e-2 that collapses too.
+"$bin" calibrate "${common[@]}" --set uct.yield_parameter=5e-3 --target-strength "50 kPa" --free yield_parameter \
   --bounds "yield_parameter=1e-5:1e-2" --set calibrate.fix_yield_stress=false --out c || fail "calibration c: exit $?"
 py "
 j = json.load(open('c/calibration.json'))
@@ -67,8 +68,8 @@ set +e
 rc=$?
 set -e
 [[ $rc -eq 4 ]] || fail "unreachable target: exit $rc, expected 4"
-grep -q "below the target at both bounds" d.err && grep -q "closest trial" d.err || fail "message: $(cat d.err)"
-[[ $(($(wc -l <d/journal.jsonl) - 1)) -eq 2 ]] || fail "an unreachable target should cost the two bound trials"
+grep -q "below the target at the bound" d.err && grep -q "closest trial" d.err || fail "message: $(cat d.err)"
+[[ $(($(wc -l <d/journal.jsonl) - 1)) -eq 2 ]] || fail "an unreachable target should cost two trials (the start, then the bound)"
 
 # 5. Two parameters (NLopt) fitted to a curve made by the model itself.
 "$bin" uct --set uct.dimension=2 --set uct.plastic_viscosity=22000 --set uct.yield_parameter=2e-4 --out t --quiet \

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 
 #include "core/error.hpp"
@@ -25,10 +26,12 @@ using Kind = RootSample::Kind;
 // A response q(x) [Pa] of a parameter x searched on a log scale; nullopt: collapsed.
 using Response = std::function<std::optional<double>(double)>;
 
-RootSearchResult search(const Response& q, double target, double lo, double hi, int budget = 8) {
+RootSearchResult search(const Response& q, double target, double lo, double hi, int budget = 8,
+                        std::optional<double> start = std::nullopt, double exponent = 0.0) {
+  RootSearchOptions o{.lower = std::log(lo), .upper = std::log(hi), .tolerance = 0.01, .max_evaluations = budget};
+  if (start) o.start = std::log(*start), o.exponent = exponent;
   return find_root(
-      RootSearchOptions{
-          .lower = std::log(lo), .upper = std::log(hi), .tolerance = 0.01, .max_evaluations = budget},
+      o,
       [&](const std::vector<double>& us) {
         std::vector<RootSample> out;
         for (double u : us) {
@@ -115,6 +118,37 @@ TEST(BracketingRoot, JumpAcrossTheTargetStopsWithinTheBudget) {
   EXPECT_NE(r.status, RootStatus::Converged);
   EXPECT_LE(r.samples.size(), 60u);
   EXPECT_FALSE(r.message.empty());
+}
+
+TEST(BracketingRoot, SteppingFromTheSoilsValue) {
+  // The paper's case: q_u ~ eta_p, start at Table 1's 17000 Pa*s: the law's
+  // first step lands on the target.
+  const auto linear = search([](double eta) { return 3.17 * eta; }, 60e3, 1e3, 1e5, 8, 17000.0, 1.0);
+  ASSERT_EQ(linear.status, RootStatus::Converged) << linear.message;
+  EXPECT_EQ(linear.samples.size(), 2u);
+  // Saturating and kinked responses, any target: bracket, then Brent.
+  const auto smooth = [](double eta) { return 150e3 * std::tanh(3.5 * eta / 150e3); };
+  const auto kinked = [](double eta) { return eta < 3e4 ? 3.5 * eta : 105e3 + 0.5 * (eta - 3e4); };
+  for (double target : {5e3, 30e3, 60e3, 100e3, 120e3, 140e3}) {
+    const auto r = search(smooth, target, 1e3, 1e5, 8, 17000.0, 1.0);
+    ASSERT_EQ(r.status, RootStatus::Converged) << "target " << target << ": " << r.message;
+    EXPECT_LE(r.samples.size(), 6u) << "target " << target;
+    const auto k = search(kinked, target, 1e3, 1e5, 10, 17000.0, 1.0);
+    ASSERT_EQ(k.status, RootStatus::Converged) << "kinked, target " << target << ": " << k.message;
+  }
+  // C_y (q_u ~ 1/C_y) with a collapse above 3e-3, started inside the collapse.
+  const Response cy = [](double c) -> std::optional<double> {
+    if (c > 3e-3) return std::nullopt;
+    return 7.5 / c;
+  };
+  const auto collapsed_start = search(cy, 50e3, 1e-5, 1e-2, 8, 5e-3, -1.0);
+  ASSERT_EQ(collapsed_start.status, RootStatus::Converged) << collapsed_start.message;
+  EXPECT_EQ(collapsed_start.samples[0].kind, Kind::BelowTarget);
+  // Out of reach: the steps run to the strongest bound and stop there.
+  const auto too_strong = search([](double eta) { return 3.5 * eta; }, 1e6, 1e3, 1e5, 8, 17000.0, 1.0);
+  EXPECT_EQ(too_strong.status, RootStatus::Unreachable);
+  EXPECT_LE(too_strong.samples.size(), 3u);
+  EXPECT_NEAR(std::exp(too_strong.samples[too_strong.best].u), 1e5, 1e-6);
 }
 
 TEST(CurveObjective, GapIsRelativeToThePeakAndCountsMissingStrainAsZero) {

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -48,9 +49,59 @@ RootSearchResult find_root(
   const auto converged = [&] { return res.best >= 0 && within(res.samples[res.best], opt.tolerance); };
   const auto remaining = [&] { return opt.max_evaluations - static_cast<int>(res.samples.size()); };
 
-  record(evaluate({opt.lower, opt.upper}));
-  RootSample a = res.samples[0], b = res.samples[1];
-  if (converged()) return done(RootStatus::Converged, "");
+  RootSample a, b;
+  bool bracketed_from_start = false;
+  if (opt.start && opt.exponent != 0.0) {
+    // Step along the expected response until two points bracket the root.
+    const double lo_u = std::min(opt.lower, opt.upper), hi_u = std::max(opt.lower, opt.upper);
+    const double stronger = opt.exponent > 0 ? hi_u : lo_u;  // the bound of the larger q_u
+    const double weaker = opt.exponent > 0 ? lo_u : hi_u;
+    RootSample prev;
+    bool have_prev = false;
+    double u = std::clamp(*opt.start, lo_u, hi_u);
+    while (remaining() > 0) {
+      const RootSample x = evaluate({u})[0];
+      record({x});
+      if (converged()) return done(RootStatus::Converged, "");
+      if (sign_of(x) == 0) break;  // a failed trial: fall back on the bounds
+      if (have_prev && sign_of(prev) != sign_of(x)) {
+        a = prev;
+        b = x;
+        bracketed_from_start = true;
+        break;
+      }
+      // The next point: a secant through the last two values when it has
+      // the expected direction, else the declared law; a collapse moves
+      // halfway to the stronger bound. Never past a bound.
+      double next;
+      if (x.kind == Kind::BelowTarget) {
+        next = 0.5 * (x.u + stronger);
+      } else {
+        double slope = opt.exponent;
+        if (have_prev && prev.kind == Kind::Value && prev.u != x.u) {
+          const double s = (x.f - prev.f) / (x.u - prev.u);
+          if (s * opt.exponent > 0) slope = s;
+        }
+        next = std::clamp(x.u - x.f / slope, lo_u, hi_u);
+      }
+      const bool at_bound = std::abs(x.u - (sign_of(x) < 0 ? stronger : weaker)) <= 1e-12 * (1 + std::abs(x.u));
+      if (at_bound)
+        return done(RootStatus::Unreachable, sign_of(x) < 0 ? "q_u is below the target at the bound of the strongest soil"
+                                                            : "q_u is above the target at the bound of the weakest soil");
+      prev = x;
+      have_prev = true;
+      u = next;
+    }
+    if (!bracketed_from_start && remaining() <= 0)
+      return done(RootStatus::OutOfTrials, "the trial budget (max_trials) ran out before q_u reached the target");
+  }
+  if (!bracketed_from_start) {
+    const std::size_t first = res.samples.size();
+    record(evaluate({opt.lower, opt.upper}));
+    a = res.samples[first];
+    b = res.samples[first + 1];
+    if (converged()) return done(RootStatus::Converged, "");
+  }
 
   // A bound without a sign (a failed trial): bisect between it and the
   // other bound until a point has the other bound's opposite sign (a

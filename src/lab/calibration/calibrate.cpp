@@ -87,12 +87,22 @@ CalibrationOutcome calibrate(const CalibrationSpec& spec, const std::vector<doub
 
   if (spec.root_problem()) {
     const FreeParameter& p = spec.free[0];
-    out.method = "bracketing root finder (secant / inverse quadratic, Illinois, bisection) on log q_u";
+    // Start from the soil's own value when the response has a law to step along.
+    const bool stepped = p.log_scale && p.response_exponent != 0.0;
+    out.method = stepped ? fmt::format("root finder on log q_u: steps along q_u ~ {}^{:g} from the soil's value, "
+                                       "then Brent-Dekker inside the bracket",
+                                       p.name, p.response_exponent)
+                         : "root finder on log q_u: both bounds, then Brent-Dekker inside the bracket";
+    RootSearchOptions ro{.lower = p.to_search(p.lower),
+                         .upper = p.to_search(p.upper),
+                         .tolerance = spec.tolerance,
+                         .max_evaluations = spec.max_trials};
+    if (stepped) {
+      ro.start = p.to_search(std::clamp(start[0], p.lower, p.upper));
+      ro.exponent = p.response_exponent;
+    }
     const RootSearchResult res =
-        find_root(RootSearchOptions{.lower = p.to_search(p.lower),
-                                    .upper = p.to_search(p.upper),
-                                    .tolerance = spec.tolerance,
-                                    .max_evaluations = spec.max_trials},
+        find_root(ro,
                   [&](const std::vector<double>& us) {
                     std::vector<std::vector<double>> xs;
                     for (double u : us) xs.push_back({p.from_search(u)});

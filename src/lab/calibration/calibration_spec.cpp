@@ -73,7 +73,8 @@ FreeParameter make_free(const Calibratable& c) {
                        .upper = c.upper,
                        .log_scale = c.log_scale,
                        .unit = c.unit,
-                       .unit_scale = c.unit_scale};
+                       .unit_scale = c.unit_scale,
+                       .response_exponent = c.response_exponent};
 }
 
 void read_bounds(const toml::table& bounds, std::vector<FreeParameter>& free) {

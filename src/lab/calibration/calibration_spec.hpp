@@ -19,6 +19,7 @@ struct FreeParameter {
   bool log_scale = true;
   std::string unit;
   double unit_scale = 1.0;
+  double response_exponent = 0.0;  // q_u ~ value^k (free_parameters.cpp)
   std::string setting_path() const { return "uct." + name; }
   // Search coordinate: log(value) or value.
   double to_search(double v) const;

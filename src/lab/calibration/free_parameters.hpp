@@ -13,6 +13,9 @@ struct Calibratable {
   bool log_scale;       // search in log(value): the parameter spans decades
   std::string unit;     // for tables and plots
   double unit_scale;    // SI value x unit_scale = shown value
+  // How q_u of the rigid-state soil scales with the parameter, q_u ~ x^k
+  // (0: no law to use). It only guides the first steps of a search.
+  double response_exponent;
 };
 
 const std::vector<Calibratable>& calibratable_parameters();
