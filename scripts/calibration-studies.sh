@@ -4,15 +4,17 @@
 # examples/calibrate_paper.toml. Writes one record per scheme into
 # build/release/studies/ for scripts/gen-verification.sh. About 15 minutes
 # on 2 cores for 3 and 2 mm; 1 mm takes hours.
-#   scripts/calibration-studies.sh [--sizes "3 2 1"] [--schemes "consistent classic"]
+#   scripts/calibration-studies.sh [--sizes "3 2 1"] [--schemes "consistent classic"] [--records-only]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sizes="3 2"
 schemes="consistent classic"
+records_only=0
 while (($#)); do
   case $1 in
     --sizes) sizes=$2; shift 2 ;;
     --schemes) schemes=$2; shift 2 ;;
+    --records-only) records_only=1; shift ;;
     *) echo "usage: $0 [--sizes \"3 2 1\"] [--schemes \"consistent classic\"]" >&2; exit 2 ;;
   esac
 done
@@ -21,6 +23,7 @@ work=build/release/studies/calibration
 mkdir -p "$work"
 list=$(printf '"%s mm",' $sizes)
 for scheme in $schemes; do
+  ((records_only)) && break
   echo "== calibration, $scheme scheme, l0 = $sizes mm" >&2
   build/release/bin/mpsoil calibrate examples/calibrate_paper.toml --out "$work/$scheme" --force \
     --set "calibrate.for_each.particle_spacing=[${list%,}]" --set solver.scheme=$scheme >&2 || true
@@ -56,7 +59,11 @@ for scheme in ["consistent", "classic"]:
            "passed": all(t["converged"] and t["trials"] <= 8 for t in table),
            "notes": "Produced by scripts/calibration-studies.sh (mpsoil calibrate examples/calibrate_paper.toml), "
                     "not part of the test suite. The paper re-fitted 17000 -> 10000 -> 5500 Pa*s (-41 %, -68 %) "
-                    "from 3 to 1 to 0.5 mm.",
+                    "from 3 to 1 to 0.5 mm; here eta_p changes by the 'error' figure between the sizes run. "
+                    "Sizes below 2 mm are in the table only when run (scripts/calibration-studies.sh --sizes \"3 2 1\"; a 1 mm trial has 8x the particles of a 2 mm one). "
+                    "The two schemes fit different eta_p because they predict different stresses for the "
+                    "same soil: the consistent scheme is the one verified against the exact homogeneous "
+                    "compression stresses (uct_homogeneous_* above).",
            "table": table}
     with open(f"{out}/calibration_refit_{scheme}.json", "w") as f:
         json.dump(rec, f, indent=2)

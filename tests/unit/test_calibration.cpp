@@ -6,8 +6,8 @@
 
 #include <cmath>
 #include <filesystem>
-#include <optional>
 #include <fstream>
+#include <optional>
 
 #include "core/error.hpp"
 #include "lab/calibration/bracketing_root.hpp"
@@ -28,23 +28,22 @@ using Response = std::function<std::optional<double>(double)>;
 
 RootSearchResult search(const Response& q, double target, double lo, double hi, int budget = 8,
                         std::optional<double> start = std::nullopt, double exponent = 0.0) {
-  RootSearchOptions o{.lower = std::log(lo), .upper = std::log(hi), .tolerance = 0.01, .max_evaluations = budget};
+  RootSearchOptions o{
+      .lower = std::log(lo), .upper = std::log(hi), .tolerance = 0.01, .max_evaluations = budget};
   if (start) o.start = std::log(*start), o.exponent = exponent;
-  return find_root(
-      o,
-      [&](const std::vector<double>& us) {
-        std::vector<RootSample> out;
-        for (double u : us) {
-          const std::optional<double> v = q(std::exp(u));
-          if (!v)
-            out.push_back({.u = u, .kind = Kind::BelowTarget});
-          else if (std::isnan(*v))
-            out.push_back({.u = u, .kind = Kind::Unknown});
-          else
-            out.push_back({.u = u, .kind = Kind::Value, .f = std::log(*v / target)});
-        }
-        return out;
-      });
+  return find_root(o, [&](const std::vector<double>& us) {
+    std::vector<RootSample> out;
+    for (double u : us) {
+      const std::optional<double> v = q(std::exp(u));
+      if (!v)
+        out.push_back({.u = u, .kind = Kind::BelowTarget});
+      else if (std::isnan(*v))
+        out.push_back({.u = u, .kind = Kind::Unknown});
+      else
+        out.push_back({.u = u, .kind = Kind::Value, .f = std::log(*v / target)});
+    }
+    return out;
+  });
 }
 
 double best_q(const RootSearchResult& r, double target) { return target * std::exp(r.samples[r.best].f); }

@@ -84,16 +84,19 @@ RootSearchResult find_root(
         }
         next = std::clamp(x.u - x.f / slope, lo_u, hi_u);
       }
-      const bool at_bound = std::abs(x.u - (sign_of(x) < 0 ? stronger : weaker)) <= 1e-12 * (1 + std::abs(x.u));
+      const bool at_bound =
+          std::abs(x.u - (sign_of(x) < 0 ? stronger : weaker)) <= 1e-12 * (1 + std::abs(x.u));
       if (at_bound)
-        return done(RootStatus::Unreachable, sign_of(x) < 0 ? "q_u is below the target at the bound of the strongest soil"
-                                                            : "q_u is above the target at the bound of the weakest soil");
+        return done(RootStatus::Unreachable,
+                    sign_of(x) < 0 ? "q_u is below the target at the bound of the strongest soil"
+                                   : "q_u is above the target at the bound of the weakest soil");
       prev = x;
       have_prev = true;
       u = next;
     }
     if (!bracketed_from_start && remaining() <= 0)
-      return done(RootStatus::OutOfTrials, "the trial budget (max_trials) ran out before q_u reached the target");
+      return done(RootStatus::OutOfTrials,
+                  "the trial budget (max_trials) ran out before q_u reached the target");
   }
   if (!bracketed_from_start) {
     const std::size_t first = res.samples.size();

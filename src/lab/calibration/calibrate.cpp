@@ -89,9 +89,10 @@ CalibrationOutcome calibrate(const CalibrationSpec& spec, const std::vector<doub
     const FreeParameter& p = spec.free[0];
     // Start from the soil's own value when the response has a law to step along.
     const bool stepped = p.log_scale && p.response_exponent != 0.0;
-    out.method = stepped ? fmt::format("root finder on log q_u: steps along q_u ~ {}^{:g} from the soil's value, "
-                                       "then Brent-Dekker inside the bracket",
-                                       p.name, p.response_exponent)
+    out.method = stepped ? fmt::format(
+                               "root finder on log q_u: steps along q_u ~ {}^{:g} from the soil's value, "
+                               "then Brent-Dekker inside the bracket",
+                               p.name, p.response_exponent)
                          : "root finder on log q_u: both bounds, then Brent-Dekker inside the bracket";
     RootSearchOptions ro{.lower = p.to_search(p.lower),
                          .upper = p.to_search(p.upper),
@@ -101,27 +102,25 @@ CalibrationOutcome calibrate(const CalibrationSpec& spec, const std::vector<doub
       ro.start = p.to_search(std::clamp(start[0], p.lower, p.upper));
       ro.exponent = p.response_exponent;
     }
-    const RootSearchResult res =
-        find_root(ro,
-                  [&](const std::vector<double>& us) {
-                    std::vector<std::vector<double>> xs;
-                    for (double u : us) xs.push_back({p.from_search(u)});
-                    const std::vector<TrialResult> rs = run_batch(xs);
-                    std::vector<RootSample> samples;
-                    for (std::size_t i = 0; i < rs.size(); ++i) {
-                      RootSample s{.u = us[i]};
-                      if (rs[i].has_strength() && *rs[i].qu > 0) {
-                        s.kind = RootSample::Kind::Value;
-                        s.f = std::log(*rs[i].qu / *spec.target_qu);
-                      } else {
-                        s.kind = rs[i].collapsed() || (rs[i].has_strength() && *rs[i].qu <= 0)
-                                     ? RootSample::Kind::BelowTarget
-                                     : RootSample::Kind::Unknown;
-                      }
-                      samples.push_back(s);
-                    }
-                    return samples;
-                  });
+    const RootSearchResult res = find_root(ro, [&](const std::vector<double>& us) {
+      std::vector<std::vector<double>> xs;
+      for (double u : us) xs.push_back({p.from_search(u)});
+      const std::vector<TrialResult> rs = run_batch(xs);
+      std::vector<RootSample> samples;
+      for (std::size_t i = 0; i < rs.size(); ++i) {
+        RootSample s{.u = us[i]};
+        if (rs[i].has_strength() && *rs[i].qu > 0) {
+          s.kind = RootSample::Kind::Value;
+          s.f = std::log(*rs[i].qu / *spec.target_qu);
+        } else {
+          s.kind = rs[i].collapsed() || (rs[i].has_strength() && *rs[i].qu <= 0)
+                       ? RootSample::Kind::BelowTarget
+                       : RootSample::Kind::Unknown;
+        }
+        samples.push_back(s);
+      }
+      return samples;
+    });
     out.converged = res.status == RootStatus::Converged;
     out.message = res.message;
   } else {

@@ -28,8 +28,11 @@ const Schema& calibrate_schema() {
           "plastic_viscosity 1e3 ... 1e5 Pa*s, yield_parameter 1e-6 ... 1e-2, yield_stress 10 ... 300 kPa, "
           "density 500 ... 2500 kg/m^3); `[calibrate.for_each]` gives one key with a list or range of values "
           "(as in [sweep.vary]) and runs one calibration per value (e.g. per particle size). One free "
-          "parameter and a strength target: a bracketing, "
-          "safeguarded root finder on log q_u; otherwise NLopt minimises the objective of `optimizer`.",
+          "parameter and a strength target: a root finder on log q_u that starts from the soil's value, "
+          "steps "
+          "along q_u ~ eta_p (~ 1/C_y, ~ tau_y) until it brackets the target, then runs Brent-Dekker; "
+          "otherwise "
+          "NLopt minimises the objective of `optimizer`.",
       .params = {
           with_default_note(real("target_strength", u::kPressure, std::nullopt, greater_than(0.0),
                                  "target unconfined compressive strength q_u"),
