@@ -49,4 +49,14 @@ mpirun "${as_root[@]}" --oversubscribe -n 2 "$bin" sweep study.toml --out mpi --
   fail "mpirun sweep: $(tail -5 mpi.log)"
 grep -q "2 MPI ranks" mpi.log || fail "the sweep did not run on 2 ranks: $(head -3 mpi.log)"
 cmp serial/results.csv mpi/results.csv || fail "MPI results differ from the serial ones"
-echo "sweep tests passed (serial, resumed and 2-rank MPI results identical)"
+# A calibration on two ranks: the same answer as a serial one.
+cal=(calibrate --set uct.dimension=2 --target-strength "60 kPa" --threads-per-run 1 --quiet)
+"$bin" "${cal[@]}" --out cal_serial >/dev/null || fail "serial calibration"
+mpirun "${as_root[@]}" --oversubscribe -n 2 "$bin" "${cal[@]}" --out cal_mpi >cal_mpi.log 2>&1 ||
+  fail "mpirun calibration: $(tail -5 cal_mpi.log)"
+python3 -c "
+import json
+a = json.load(open('cal_serial/calibration.json')); b = json.load(open('cal_mpi/calibration.json'))
+assert a['converged'] and a['fitted'] == b['fitted'], (a['fitted'], b['fitted'])
+"
+echo "sweep tests passed (serial, resumed and 2-rank MPI results identical; 2-rank calibration identical)"
