@@ -208,6 +208,9 @@ int run_cli(int argc, char** argv) {
   } catch (const InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitBadInput;
+  } catch (const NumericalFault& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitNumericalFault;
   } catch (const RuntimeFailure& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitRuntimeFailure;

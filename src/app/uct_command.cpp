@@ -63,7 +63,7 @@ int uct_command(const RunOptions& opt) {
       return kExitCollapsed;
     case uct::UctStatus::Failed:
       fmt::print(stderr, "error: {}\n", o.message);
-      return kExitRuntimeFailure;
+      return kExitNumericalFault;
     default:
       return kExitSuccess;
   }

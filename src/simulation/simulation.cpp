@@ -6,9 +6,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <unordered_set>
 
 #include "measure/wall_patches.hpp"
 #include "mps/operators.hpp"
+#include "output/vtu_writer.hpp"
 #include "simulation/body_motion.hpp"
 
 namespace mpsoil {
@@ -201,10 +203,12 @@ void Simulation::check_state() const {
   };
   if (!bad_value.empty())
     throw NumericalFault(fmt::format("step {}, t = {:.6g} s: non-finite position, velocity or pressure on {} particle(s), ids {}",
-                                     state_.step, state_.time, bad_value.size(), ids(bad_value)));
+                                     state_.step, state_.time, bad_value.size(), ids(bad_value)),
+                         bad_value);
   if (!outside.empty())
     throw NumericalFault(fmt::format("step {}, t = {:.6g} s: {} particle(s) left the domain, ids {}", state_.step,
-                                     state_.time, outside.size(), ids(outside)));
+                                     state_.time, outside.size(), ids(outside)),
+                         outside);
 }
 
 const StepReport& Simulation::step() {
@@ -342,6 +346,17 @@ std::vector<BodyForce> Simulation::body_forces() const {
                              viscosity_.no_slip_surface());
 }
 
+void Simulation::write_fault_particles(const std::vector<std::uint32_t>& ids) const {
+  if (opt_.out_dir.empty() || ids.empty()) return;
+  // Only the particles involved, beside the frames: found at once in ParaView.
+  ParticleSet involved = state_.particles;
+  const std::unordered_set<std::uint32_t> wanted(ids.begin(), ids.end());
+  std::vector<unsigned char> remove(involved.size());
+  for (std::size_t i = 0; i < involved.size(); ++i) remove[i] = wanted.count(involved.id[i]) ? 0 : 1;
+  involved.erase_flagged(remove);
+  write_vtu(opt_.out_dir / "fault_particles.vtu", involved, state_.time);
+}
+
 void Simulation::write_frame() {
   if (!frames_) return;
   const ParticleSet& ps = state_.particles;
@@ -433,8 +448,9 @@ RunStatus Simulation::run() {
       if (stopped || state_.time >= state_.next_frame_time - eps || state_.time >= sc_.end_time - eps) write_frame();
       progress.update(state_.time, state_.step, report_);
     }
-  } catch (const NumericalFault&) {
+  } catch (const NumericalFault& e) {
     write_frame();  // the state at the fault, for a look in ParaView
+    write_fault_particles(e.particle_ids);
     progress.finish(state_.time, state_.step, "failed");
     throw;
   }

@@ -33,11 +33,6 @@ enum class RunStatus { Completed, Stopped, Failed };
 // A fault that stops a run: a linear solve that failed, NaN, a particle
 // outside the domain, a step below dt_min. The message names the step, the
 // time, the cause and the particle ids involved.
-class NumericalFault : public RuntimeFailure {
- public:
-  using RuntimeFailure::RuntimeFailure;
-};
-
 class Simulation;
 
 struct SimulationOptions {
@@ -85,6 +80,8 @@ class Simulation {
   void wrap_periodic();
   void check_state() const;
   void write_frame();
+  // fault_particles.vtu in the output folder: the particles of a fault.
+  void write_fault_particles(const std::vector<std::uint32_t>& ids) const;
   void open_log();
   void log_row(double wall_seconds);
 

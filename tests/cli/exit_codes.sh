@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The CLI's documented exit codes and messages: 0 success, 2 bad usage or
-# input (with file, line and key), 1 runtime failure; no overwrite without
+# input (with file, line and key), 1 runtime failure, 5 numerical fault (with
+# fault_particles.vtu); no overwrite without
 # --force.
 set -uo pipefail
 bin=$1; src=$2
@@ -60,5 +61,34 @@ grep -q ">measured<" "$tmp/uct_overlay/stress_strain.svg" || { echo "the measure
 printf 'strain,stress\n0.01,abc\n' > "$tmp/measured.csv"
 expect 2 "measured.csv:2" -- "$bin" uct "$tmp/overlay.toml" --out "$tmp/uct_overlay2" --quiet
 expect 0 "specimen" -- "$bin" check "$src/examples/uct_paper_3mm.toml"
+
+# A numerical fault (particles leaving the domain) is exit 5: the message
+# names step, time, cause and ids; the particles involved are written to
+# fault_particles.vtu; the frames and the log up to the fault are kept.
+cat > "$tmp/fall.toml" <<'TOML'
+[simulation]
+dimension = 2
+particle_spacing = "10 mm"
+end_time = "1 s"
+gravity = [0.0, 0.0]
+[time_step]
+dt_max = "1 ms"
+[materials.water]
+preset = "water"
+[[bodies]]
+name = "column"
+role = "fluid"
+material = "water"
+shape = "box"
+min = [0.0, 0.0]
+max = [0.1, 0.1]
+velocity = [0.0, -2.0]
+[domain]
+min = [-0.05, -0.02]
+max = [0.15, 0.15]
+TOML
+expect 5 "step [0-9]+, t = .* left the domain, ids 0, 1" -- "$bin" run "$tmp/fall.toml" --out "$tmp/fall" --quiet
+grep -q 'NumberOfPoints="10"' "$tmp/fall/fault_particles.vtu" || fail "fault_particles.vtu should hold the 10 particles that left"
+[[ -s $tmp/fall/particles.pvd && -s $tmp/fall/log.csv ]] || fail "the output up to the fault was not kept"
 
 echo "exit codes as documented"
