@@ -29,7 +29,7 @@ for scheme in $schemes; do
     --set "calibrate.for_each.particle_spacing=[${list%,}]" --set solver.scheme=$scheme >&2 || true
 done
 /usr/bin/python3 - "$work" build/release/studies <<'PY'
-import json, os, sys
+import glob, json, os, sys
 work, out = sys.argv[1], sys.argv[2]
 paper = {0.003: 17000, 0.001: 10000, 0.0005: 5500}  # the paper's Table 3 (its own code)
 for scheme in ["consistent", "classic"]:
@@ -38,8 +38,16 @@ for scheme in ["consistent", "classic"]:
         continue
     s = json.load(open(path))
     table = []
-    for c in s["calibrations"]:
-        rep = json.load(open(f"{work}/{scheme}/{c['report']}/calibration.json"))
+    # The for_each calibrations, then single ones run beside them into
+    # <scheme>_<size> folders (e.g. a 1 mm calibration run on its own:
+    # mpsoil calibrate examples/calibrate_paper_3mm.toml --set uct.particle_spacing=1mm
+    #   --out build/release/studies/calibration/consistent_1mm).
+    reports = [f"{work}/{scheme}/{c['report']}/calibration.json" for c in s["calibrations"]]
+    reports += sorted(glob.glob(f"{work}/{scheme}_*/calibration.json"))
+    for report in reports:
+        rep = json.load(open(report))
+        c = {"fitted": rep["fitted"], "qu_Pa": rep["best"]["qu_Pa"], "strain_at_qu": rep["best"]["strain_at_qu"],
+             "converged": rep["converged"]}
         l0 = rep["particle_spacing_m"]
         table.append({"l0 [mm]": l0 * 1e3, "fitted eta_p [Pa*s]": round(c["fitted"]["plastic_viscosity"]),
                       "q_u [kPa]": c["qu_Pa"] / 1e3 if c["qu_Pa"] else float("nan"),
@@ -47,6 +55,7 @@ for scheme in ["consistent", "classic"]:
                       "trials": rep["trials_run"] + rep["trials_reused"], "converged": c["converged"],
                       "paper eta_p [Pa*s]": paper.get(round(l0, 6), "-"),
                       "wall time [s]": round(rep["wall_time_s"], 1)})
+    table.sort(key=lambda t: -t["l0 [mm]"])
     etas = [t["fitted eta_p [Pa*s]"] for t in table]
     spread = (max(etas) / min(etas) - 1) * 100 if etas else float("nan")
     rec = {"case": f"calibration_refit_{scheme}",
