@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "linear/kernels.hpp"
+
 namespace mpsoil {
 
 namespace {
@@ -43,12 +45,15 @@ void parallel_for(std::size_t n, F&& f) {
   for (std::ptrdiff_t i = 0; i < sn; ++i) f(static_cast<std::size_t>(i));
 }
 
+// In chunks fixed by the length, not by the thread count (linear/kernels.hpp):
+// OpenMP's reduction(+) would make the CG, and so q_u, depend on the thread
+// count in the last digits.
 double masked_dot(std::span<const double> a, std::span<const double> b) {
-  double s = 0.0;
-  const auto n = static_cast<std::ptrdiff_t>(a.size());
-#pragma omp parallel for schedule(static) reduction(+ : s) if (n > 6144)
-  for (std::ptrdiff_t i = 0; i < n; ++i) s += a[static_cast<std::size_t>(i)] * b[static_cast<std::size_t>(i)];
-  return s;
+  return linear::chunked_sum(a.size(), [&](std::size_t begin, std::size_t end) {
+    double s = 0.0;
+    for (std::size_t i = begin; i < end; ++i) s += a[i] * b[i];
+    return s;
+  });
 }
 
 }  // namespace

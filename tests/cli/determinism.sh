@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Issue 7 item 3 (determinism): the same input and thread count give
 # bitwise-identical results — uct.csv, the summary without its wall time,
-# and every frame — for 1 and for 2 threads. Across thread counts the
-# results may differ in the last bits (OpenMP reductions add partial sums in
-# another order); the size of that difference is printed, not asserted.
+# and every frame — for 1 and for 2 threads; and 1 and 2 threads give the
+# same uct.csv, in 2-D and in a 3-D case large enough for the parallel
+# reductions: every sum of the solvers is taken in chunks fixed by the
+# vector length, not by the thread count (src/linear/kernels.hpp).
 set -euo pipefail
 bin=$1
 tmp=$(mktemp -d)
@@ -22,8 +23,9 @@ for t in 1 2; do
     cmp "$f" "t${t}_b/frames/$(basename "$f")" || fail "$t threads: frame $(basename "$f") differs"
   done
 done
-python3 -c "
-import json
-a = json.load(open('t1_a/summary.json'))['qu_Pa']; b = json.load(open('t2_a/summary.json'))['qu_Pa']
-print('identical runs are bitwise identical; 1 vs 2 threads: q_u %.17g vs %.17g (relative %.2e)' % (a, b, abs(a - b) / a))
-"
+cmp t1_a/uct.csv t2_a/uct.csv || fail "2-D: 1 and 2 threads give different results"
+for t in 1 2; do
+  "$bin" uct --set uct.particle_spacing=4mm --set uct.duration="120 s" --out "3d_t$t" --threads "$t" --quiet >/dev/null
+done
+cmp 3d_t1/uct.csv 3d_t2/uct.csv || fail "3-D: 1 and 2 threads give different results"
+echo "identical runs are bitwise identical; 1 and 2 threads give identical results (2-D and 3-D)"
