@@ -117,15 +117,10 @@ int calibrate_command(const StudyOptions& opt) {
           if (s.path == p.setting_path())
             values += fmt::format(" {} = {}", p.name, cal::format_parameter(p, std::stod(s.value)));
       }
-      const std::string qu =
-          r.qu ? fmt::format("q_u = {:.2f} kPa at {:.2f} %", *r.qu / 1e3, 100 * *r.strain_at_qu)
-               : std::string("no strength");
       const std::string err = current->target_qu && r.has_strength()
                                   ? fmt::format(" ({:+.2f} %)", 100 * (*r.qu / *current->target_qu - 1))
                                   : std::string();
-      fmt::print("trial {}{}:{} -> {}{}, {}, {:.1f} s\n", r.index, reused ? " (from the journal)" : "",
-                 values, qu, err, r.status, r.wall_seconds);
-      std::fflush(stdout);
+      print_trial_line(r, reused, values, err);
     };
 
     bool all_converged = true;
@@ -133,12 +128,12 @@ int calibrate_command(const StudyOptions& opt) {
     std::string summary_md;
     for (const cal::CalibrationSpec& spec : specs) {
       current = &spec;
-      const uct::UctCase base =
-          input.load_test(cal::trial_settings(spec, base_values(spec, input.load_test({}))));
+      // The start: the soil's own values (with this calibration's for_each value).
+      const std::vector<double> start = base_values(spec, input.load_test(spec.extra_settings));
+      const uct::UctCase base = input.load_test(cal::trial_settings(spec, start));
       const int run_before = study.executor->trials_run(), reused_before = study.executor->trials_reused();
       const auto t_spec = std::chrono::steady_clock::now();
-      const cal::CalibrationOutcome out =
-          cal::calibrate(spec, base_values(spec, base), *study.executor, study.dir);
+      const cal::CalibrationOutcome out = cal::calibrate(spec, start, *study.executor, study.dir);
       const fs::path report_dir =
           spec.for_each ? study.dir / value_folder(*spec.for_each, spec.extra_settings[0].value) : study.dir;
       fs::create_directories(report_dir);

@@ -30,6 +30,16 @@ Study open_study(const StudyOptions& opt, const trials::StudyInput& input, const
   return s;
 }
 
+void print_trial_line(const trials::TrialResult& r, bool reused, const std::string& what,
+                      const std::string& after_qu) {
+  const std::string qu = r.qu
+                             ? fmt::format("q_u = {:.2f} kPa at {:.2f} %", *r.qu / 1e3, 100 * *r.strain_at_qu)
+                             : std::string("no strength");
+  fmt::print("trial {}{}:{} -> {}{}, {}, {:.1f} s\n", r.index, reused ? " (from the journal)" : "", what, qu,
+             after_qu, r.status, r.wall_seconds);
+  std::fflush(stdout);
+}
+
 int run_study(const std::function<int()>& body) {
   const trials::MpiWorld& world = trials::MpiWorld::get();
   if (world.size() == 1) return body();

@@ -21,6 +21,11 @@ struct Study {
 // Opens the study folder and its journal (rank 0) and makes the executor.
 Study open_study(const StudyOptions& options, const trials::StudyInput& input, const trials::MpiWorld& world);
 
+// The progress line of one finished trial: "trial 3 (from the journal):
+// <what> -> q_u = 60.08 kPa at 15.00 %<after_qu>, completed, 16.1 s".
+void print_trial_line(const trials::TrialResult& r, bool reused, const std::string& what,
+                      const std::string& after_qu = "");
+
 // Runs `body`; under MPI an exception on any rank ends every rank with the
 // code the CLI would give it (so no rank waits forever for a dead leader).
 int run_study(const std::function<int()>& body);

@@ -26,11 +26,7 @@ int sweep_command(const StudyOptions& opt) {
       study.executor->on_result = [&](const trials::TrialResult& r, bool reused) {
         std::string label;
         for (const trials::Setting& s : r.request.settings) label += fmt::format(" {}={}", s.path, s.value);
-        fmt::print("trial {}{}:{} -> {}, {}, {:.1f} s\n", r.index, reused ? " (from the journal)" : "", label,
-                   r.qu ? fmt::format("q_u = {:.2f} kPa at {:.2f} %", *r.qu / 1e3, 100 * *r.strain_at_qu)
-                        : std::string("no strength"),
-                   r.status, r.wall_seconds);
-        std::fflush(stdout);
+        print_trial_line(r, reused, label);
       };
     }
     std::vector<trials::TrialRequest> batch;

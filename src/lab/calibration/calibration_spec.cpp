@@ -70,15 +70,7 @@ const Schema& calibrate_schema() {
 
 namespace {
 
-FreeParameter make_free(const Calibratable& c) {
-  return FreeParameter{.name = c.name,
-                       .lower = c.lower,
-                       .upper = c.upper,
-                       .log_scale = c.log_scale,
-                       .unit = c.unit,
-                       .unit_scale = c.unit_scale,
-                       .response_exponent = c.response_exponent};
-}
+FreeParameter make_free(const Calibratable& c) { return FreeParameter{c}; }
 
 void read_bounds(const toml::table& bounds, std::vector<FreeParameter>& free) {
   std::vector<std::string> free_names;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "lab/calibration/free_parameters.hpp"
 #include "lab/sweep/sweep_spec.hpp"
 #include "lab/trials/study_input.hpp"
 #include "lab/uct/measured_curve.hpp"
@@ -13,13 +14,9 @@
 
 namespace mpsoil::calibration {
 
-struct FreeParameter {
-  std::string name;             // a [uct] key
-  double lower = 0, upper = 0;  // [SI]
-  bool log_scale = true;
-  std::string unit;
-  double unit_scale = 1.0;
-  double response_exponent = 0.0;  // q_u ~ value^k (free_parameters.cpp)
+// A calibratable parameter as this calibration uses it: its declaration
+// with the bounds of [calibrate.bounds] in place of the defaults.
+struct FreeParameter : Calibratable {
   std::string setting_path() const { return "uct." + name; }
   // Search coordinate: log(value) or value.
   double to_search(double v) const;

@@ -74,8 +74,6 @@ std::vector<TrialResult> TrialExecutor::run(const std::vector<TrialRequest>& bat
   const int ranks = world_.size();
   std::vector<std::vector<TrialJob>> share(static_cast<std::size_t>(ranks));
   for (std::size_t k = 0; k < to_run.size(); ++k) share[k % ranks].push_back(to_run[k]);
-  for (auto& s : share)
-    for (TrialJob& j : s) j.threads = 0;  // chosen by the rank that runs it
   for (int r = 1; r < ranks; ++r) {
     nlohmann::json msg = {{"jobs", nlohmann::json::array()}};
     for (const TrialJob& j : share[r]) msg["jobs"].push_back(job_to_json(j));
