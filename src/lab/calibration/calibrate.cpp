@@ -71,18 +71,30 @@ bool meets_target(const CalibrationSpec& spec, const TrialResult& r, const uct::
 CalibrationOutcome calibrate(const CalibrationSpec& spec, const std::vector<double>& start,
                              trials::TrialExecutor& executor, const std::filesystem::path& study_dir) {
   CalibrationOutcome out;
+  // Every trial is scored once, as it arrives (a curve target reads its
+  // uct.csv then); the closest so far is the outcome's best (the first that
+  // meets the target, when one does).
+  struct Score {
+    double objective;
+    bool met;
+  };
+  std::vector<Score> scores;
+  double best = std::numeric_limits<double>::infinity();
   const auto run_batch = [&](const std::vector<std::vector<double>>& xs) {
     std::vector<trials::TrialRequest> batch;
     for (const auto& x : xs) batch.push_back(trials::TrialRequest{trial_settings(spec, x)});
     std::vector<TrialResult> results = executor.run(batch);
     for (std::size_t i = 0; i < results.size(); ++i) {
+      const uct::Curve curve =
+          spec.target_curve.empty() ? uct::Curve{} : trials::read_trial_curve(study_dir / results[i].out_dir);
+      const Score sc{objective(spec, results[i], curve), meets_target(spec, results[i], curve)};
+      const double rank = sc.met ? -1.0 : sc.objective;
+      if (rank < best) best = rank, out.best = static_cast<int>(out.trials.size());
+      scores.push_back(sc);
       out.trials.push_back(results[i]);
       out.values.push_back(xs[i]);
     }
     return results;
-  };
-  const auto curve_of = [&](const TrialResult& r) {
-    return spec.target_curve.empty() ? uct::Curve{} : trials::read_trial_curve(study_dir / r.out_dir);
   };
 
   if (spec.root_problem()) {
@@ -141,10 +153,9 @@ CalibrationOutcome calibrate(const CalibrationSpec& spec, const std::vector<doub
             const double lo = p.to_search(p.lower), hi = p.to_search(p.upper);
             x[i] = std::clamp(p.from_search(lo + std::clamp(z[i], 0.0, 1.0) * (hi - lo)), p.lower, p.upper);
           }
-          const TrialResult r = run_batch({x})[0];
-          const uct::Curve c = curve_of(r);
-          stop = meets_target(spec, r, c);
-          return objective(spec, r, c);
+          run_batch({x});
+          stop = scores.back().met;
+          return scores.back().objective;
         });
     out.converged = res.stopped_by_objective;
     if (!out.converged)
@@ -154,13 +165,6 @@ CalibrationOutcome calibrate(const CalibrationSpec& spec, const std::vector<doub
                               "NLopt stopped ({}) without meeting the target: no point in the bounds "
                               "came closer",
                               res.nlopt_result);
-  }
-  // The closest trial by the objective (the converged one when converged).
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < out.trials.size(); ++i) {
-    const uct::Curve c = curve_of(out.trials[i]);
-    const double j = meets_target(spec, out.trials[i], c) ? -1.0 : objective(spec, out.trials[i], c);
-    if (j < best) best = j, out.best = static_cast<int>(i);
   }
   return out;
 }
