@@ -24,6 +24,19 @@ void add_scenario_options(CLI::App* cmd, ScenarioInput& in, bool required) {
       ->allow_extra_args(false);
 }
 
+void add_checkpoint_options(CLI::App* cmd, RunOptions& r) {
+  cmd->add_option("--resume", r.resume_dir,
+                  "continue the run in this output folder from its newest checkpoint (the input it was started "
+                  "with is stored there; a scenario named here must resolve to the same)");
+  cmd->add_option("--checkpoint-steps", r.checkpoint_steps, "also write a checkpoint every N steps (default: off)");
+  cmd->add_option("--checkpoint-minutes", r.checkpoint_minutes,
+                  "write a checkpoint every M minutes of wall time (default 10; 0: off). A run also writes one when "
+                  "stopped with Ctrl-C or SIGTERM")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--checkpoint-keep", r.checkpoint_keep, "checkpoints kept on disk (default 2)")
+      ->check(CLI::PositiveNumber);
+}
+
 void add_study_options(CLI::App* cmd, StudyOptions& s, const char* default_out) {
   cmd->add_option("--out,-o", s.out_dir, default_out);
   cmd->add_flag("--resume", s.resume,
@@ -92,8 +105,8 @@ int run_cli(int argc, char** argv) {
       "With no sub-command, runs the built-in default case: the paper's unconfined compression test (mpsoil "
       "uct).\n"
       "Exit codes: 0 success, 1 runtime failure, 2 bad usage or input, 3 UCT specimen collapsed, 4 "
-      "calibration "
-      "target not reached.",
+      "calibration target not reached, 5 numerical fault, 130/143 stopped by SIGINT/SIGTERM after a checkpoint "
+      "(continue with --resume).",
       build_info::version)};
   app.set_version_flag("--version",
                        fmt::format("mpsoil {} ({})", build_info::version, build_info::git_revision));
@@ -101,7 +114,8 @@ int run_cli(int argc, char** argv) {
 
   RunOptions run;
   auto* run_cmd = app.add_subcommand("run", "run a scenario and write its results to an output folder");
-  add_scenario_options(run_cmd, run.input, true);
+  add_scenario_options(run_cmd, run.input, false);
+  add_checkpoint_options(run_cmd, run);
   run_cmd->add_option("--out,-o", run.out_dir, "output folder (default: out/<scenario name>)");
   run_cmd->add_flag("--force", run.force, "write into an output folder that already holds results");
   run_cmd->add_flag("--quiet,-q", run.quiet, "no progress output");
@@ -113,6 +127,7 @@ int run_cli(int argc, char** argv) {
                                      "unconfined compression test (SPEC §5); no file: the paper's 3 mm Table "
                                      "1 test. Exit code 3: collapsed");
   add_scenario_options(uct_cmd, uct.input, false);
+  add_checkpoint_options(uct_cmd, uct);
   uct_cmd->add_option("--out,-o", uct.out_dir,
                       "output folder (default: out/<file name> or out/uct_paper_3mm)");
   uct_cmd->add_flag("--force", uct.force, "write into an output folder that already holds results");
@@ -175,6 +190,7 @@ int run_cli(int argc, char** argv) {
   app.add_flag("--quiet,-q", def.quiet, "no progress output");
   app.add_option("--threads", def.threads, "OpenMP threads (default: every core)")
       ->check(CLI::NonNegativeNumber);
+  add_checkpoint_options(&app, def);
 
   try {
     app.parse(argc, argv);
@@ -186,6 +202,8 @@ int run_cli(int argc, char** argv) {
   try {
     if (*run_cmd) {
       if (def.quiet) run.quiet = true;
+      if (!run.input.path && !run.resume_dir)
+        throw InputError("mpsoil run: name a scenario file (or --resume DIR to continue a run)");
       if (run.input.path && is_uct_file(*run.input.path)) return uct_command(run);
       return run_command(run);
     }

@@ -1,6 +1,7 @@
 #pragma once
 // Sub-commands of the mpsoil CLI. Each returns a process exit code and
 // throws InputError / RuntimeFailure, which the CLI maps to codes 2 / 1.
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -19,6 +20,11 @@ struct RunOptions {
   bool force = false;                            // allow writing into an existing output folder
   bool quiet = false;                            // no progress output
   int threads = 0;                               // 0: the scenario's setting
+  // Continue the run in this folder from its newest checkpoint.
+  std::optional<std::filesystem::path> resume_dir;
+  std::uint64_t checkpoint_steps = 0;  // also a checkpoint every N steps (0: not by steps)
+  double checkpoint_minutes = 10.0;    // a checkpoint every M minutes of wall time (0: not by time)
+  int checkpoint_keep = 2;             // checkpoints kept
 };
 
 // A study made of UCT trials: a calibration or a sweep.

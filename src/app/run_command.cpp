@@ -5,8 +5,12 @@
 
 #include "app/commands.hpp"
 #include "app/load_input.hpp"
+#include "app/resume.hpp"
 #include "app/run_setup.hpp"
 #include "output/run_info.hpp"
+#include "scenario/loader.hpp"
+#include "simulation/stop_request.hpp"
+#include "state/checkpoint_store.hpp"
 #include "simulation/simulation.hpp"
 
 namespace mpsoil::app {
@@ -14,26 +18,49 @@ namespace mpsoil::app {
 namespace fs = std::filesystem;
 
 int run_command(const RunOptions& opt) {
-  const Scenario sc = load_input(opt.input);
-  const fs::path out = opt.out_dir ? *opt.out_dir : fs::path("out") / sc.name;
-  prepare_output_dir(out, opt.force);
+  std::optional<ResumePoint> rp;
+  if (opt.resume_dir) {
+    rp = load_resume_point(opt);
+    if (rp->command == "uct") return uct_command(opt);
+  }
+  const ScenarioInput& input = rp ? rp->input : opt.input;
+  const Scenario sc = rp && rp->stored_text
+                          ? load_scenario_text(*rp->stored_text, input.path ? input.path->string() : "scenario",
+                                               input.overrides)
+                          : load_input(input);
+  const fs::path out = rp ? rp->dir : opt.out_dir ? *opt.out_dir : fs::path("out") / sc.name;
+  if (rp)
+    accept_resume(*rp, sc);
+  else
+    prepare_output_dir(out, opt.force);
   const int threads = opt.threads > 0 ? opt.threads : sc.threads;
   if (threads > 0) omp_set_num_threads(threads);
-
   if (!opt.quiet)
     for (const auto& b : sc.bodies)
       if (b.mesh)
         for (const auto& line : b.mesh->report()) fmt::print("mpsoil: body {}: {}\n", b.name, line);
-  Simulation sim(sc, SimulationOptions{.out_dir = out, .quiet = opt.quiet});
-  nlohmann::json info = make_run_info(sc.source_text, sc.source_path.string(), sc.resolved_json());
-  for (const auto& b : sim.setup().bodies)
-    info["particles"][b.name] = {{"fluid", b.fluid}, {"wall", b.wall}, {"dummy", b.dummy}};
-  info["particles_total"] = sim.state().particles.size();
-  write_run_json(out, info);
+  RunOptions policy_opt = opt;
+  policy_opt.input = input;
+  Simulation sim(sc, SimulationOptions{.out_dir = out,
+                                       .quiet = opt.quiet,
+                                       .checkpoints = checkpoint_policy(policy_opt, "run", sc),
+                                       .resume_from = rp ? &rp->checkpoint.state : nullptr});
+  if (!rp) {
+    nlohmann::json info = make_run_info(sc.source_text, sc.source_path.string(), sc.resolved_json());
+    for (const auto& b : sim.setup().bodies)
+      info["particles"][b.name] = {{"fluid", b.fluid}, {"wall", b.wall}, {"dummy", b.dummy}};
+    info["particles_total"] = sim.state().particles.size();
+    write_run_json(out, info);
+  }
   if (!opt.quiet)
-    fmt::print("mpsoil: {} ({}-D), {} particles ({} fluid) -> {}\n", sc.name, sc.dimension,
-               sim.state().particles.size(), sim.state().particles.count(ParticleRole::Fluid), out.string());
-  sim.run();
+    fmt::print("mpsoil: {} ({}-D), {} particles ({} fluid) -> {}{}\n", sc.name, sc.dimension,
+               sim.state().particles.size(), sim.state().particles.count(ParticleRole::Fluid), out.string(),
+               rp ? fmt::format(", resuming at step {}, t = {:g} s", rp->checkpoint.state.step, rp->checkpoint.state.time)
+                  : std::string());
+  const StopRequestGuard stop_on_signal;
+  if (sim.run() == RunStatus::Interrupted)
+    return report_interrupted("run", out, sim.interrupt_signal(), sim.last_checkpoint());
+  CheckpointStore(out / "checkpoints", 1).remove_all();  // finished: nothing is left to resume
   return kExitSuccess;
 }
 

@@ -28,7 +28,8 @@ namespace {
 bool is_run_output(const fs::path& p) {
   const std::string name = p.filename().string();
   const std::string ext = p.extension().string();
-  return name == "frames" || name == "run.json" || ext == ".pvd" || ext == ".csv" || name == "summary.json";
+  return name == "frames" || name == "checkpoints" || name == "run.json" || ext == ".pvd" || ext == ".csv" ||
+         name == "summary.json" || name == "stress_strain.svg" || name == "fault_particles.vtu";
 }
 }  // namespace
 

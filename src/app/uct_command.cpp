@@ -9,9 +9,11 @@
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "app/resume.hpp"
 #include "app/run_setup.hpp"
 #include "lab/uct/uct_run.hpp"
 #include "output/run_info.hpp"
+#include "simulation/stop_request.hpp"
 
 namespace mpsoil::app {
 
@@ -31,17 +33,42 @@ bool is_uct_file(const fs::path& path) {
 }
 
 int uct_command(const RunOptions& opt) {
-  const uct::UctCase c = uct::load_uct(opt.input.path, opt.input.overrides);
-  const std::string name = opt.input.path ? opt.input.path->stem().string() : kDefaultUctName;
-  const fs::path out = opt.out_dir ? *opt.out_dir : fs::path("out") / name;
-  prepare_output_dir(out, opt.force);
+  std::optional<ResumePoint> rp;
+  if (opt.resume_dir) {
+    rp = load_resume_point(opt);
+    if (rp->command != "uct")
+      throw InputError(fmt::format("--resume {}: that folder holds a `mpsoil {}` run, not a UCT; resume it with "
+                                   "mpsoil {} --resume",
+                                   rp->dir.string(), rp->command, rp->command));
+  }
+  const ScenarioInput& input = rp ? rp->input : opt.input;
+  const uct::UctCase c = rp && rp->stored_text
+                             ? uct::load_uct_text(*rp->stored_text,
+                                                  input.path ? input.path->string() : kDefaultUctName, input.overrides)
+                             : uct::load_uct(input.path, input.overrides);
+  const std::string name = input.path ? input.path->stem().string() : kDefaultUctName;
+  const fs::path out = rp ? rp->dir : opt.out_dir ? *opt.out_dir : fs::path("out") / name;
   const int threads = opt.threads > 0 ? opt.threads : c.scenario.threads;
   if (threads > 0) omp_set_num_threads(threads);
 
-  nlohmann::json info =
-      make_run_info(c.scenario.source_text, c.scenario.source_path.string(), c.scenario.resolved_json());
-  info["test"] = "uct";
-  write_run_json(out, info);
+  RunOptions policy_opt = opt;
+  policy_opt.input = input;
+  uct::UctRunOptions run_opt{.out_dir = out,
+                             .quiet = opt.quiet,
+                             .checkpoints = checkpoint_policy(policy_opt, "uct", c.scenario),
+                             .resume = rp ? &rp->checkpoint : nullptr};
+  if (rp) {
+    accept_resume(*rp, c.scenario);
+    if (!opt.quiet)
+      fmt::print("mpsoil uct: resuming {} at step {}, t = {:g} s\n", rp->file.string(), rp->checkpoint.state.step,
+                 rp->checkpoint.state.time);
+  } else {
+    prepare_output_dir(out, opt.force);
+    nlohmann::json info =
+        make_run_info(c.scenario.source_text, c.scenario.source_path.string(), c.scenario.resolved_json());
+    info["test"] = "uct";
+    write_run_json(out, info);
+  }
   if (!opt.quiet)
     fmt::print(
         "mpsoil uct: {}-D, D = {:g} mm, H = {:g} mm, l0 = {:g} mm, {} %/min, {:g} s, {} plates, scheme {} -> "
@@ -49,7 +76,10 @@ int uct_command(const RunOptions& opt) {
         c.spec.dimension, c.spec.diameter * 1e3, c.spec.height * 1e3, c.spec.spacing * 1e3,
         c.spec.strain_rate * 6000.0, c.spec.duration, c.spec.free_slip ? "free-slip" : "no-slip",
         c.scenario.scheme == Scheme::Consistent ? "consistent" : "classic", out.string());
-  const uct::UctOutcome o = uct::run_uct(c, uct::UctRunOptions{.out_dir = out, .quiet = opt.quiet});
+  const StopRequestGuard stop_on_signal;
+  const uct::UctOutcome o = uct::run_uct(c, run_opt);
+  if (o.status == uct::UctStatus::Interrupted)
+    return report_interrupted("uct", out, o.interrupt_signal, o.last_checkpoint);
   if (o.strength)
     fmt::print("q_u = {:.2f} kPa at strain {:.2f} %, E50 = {:.3g} MPa ({}; {} steps, {:.1f} s)\n",
                o.strength->qu / 1e3, 100 * o.strength->strain_at_qu, o.strength->e50 / 1e6,

@@ -59,6 +59,39 @@ CsvWriter::CsvWriter(std::filesystem::path path, std::vector<CsvColumn> columns,
   }
 }
 
+CsvWriter CsvWriter::continue_after(std::filesystem::path path, std::vector<CsvColumn> columns,
+                                   std::size_t keep_rows) {
+  CsvWriter w(std::move(path), std::move(columns), Mode::Append);
+  w.keep_first_rows(keep_rows);
+  return w;
+}
+
+void CsvWriter::keep_first_rows(std::size_t rows) {
+  // Count line ends after the header, reading forward in blocks.
+  const std::size_t header_end = header_line(columns_).size() + 1;
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0)
+    throw RuntimeFailure(fmt::format("cannot continue CSV file '{}': fstat failed: {}", path_.string(), errno_text(errno)));
+  const auto size = static_cast<std::size_t>(st.st_size);
+  std::size_t pos = header_end, seen = 0;
+  char chunk[65536];
+  while (seen < rows && pos < size) {
+    const std::size_t n = std::min(sizeof chunk, size - pos);
+    if (::pread(fd_, chunk, n, static_cast<off_t>(pos)) != static_cast<ssize_t>(n))
+      throw RuntimeFailure(fmt::format("cannot continue CSV file '{}': reading failed: {}", path_.string(), errno_text(errno)));
+    std::size_t k = 0;
+    for (; k < n && seen < rows; ++k)
+      if (chunk[k] == '\n') ++seen;
+    pos += k;
+  }
+  if (seen < rows)
+    throw RuntimeFailure(fmt::format("cannot continue CSV file '{}': it holds {} rows, the checkpoint was taken "
+                                     "after row {} (the file was replaced or damaged since)",
+                                     path_.string(), seen, rows));
+  if (pos != size && ::ftruncate(fd_, static_cast<off_t>(pos)) != 0)
+    throw RuntimeFailure(fmt::format("cannot continue CSV file '{}': truncating failed: {}", path_.string(), errno_text(errno)));
+}
+
 CsvWriter::~CsvWriter() {
   if (fd_ >= 0) ::close(fd_);
 }

@@ -45,6 +45,12 @@ class CsvWriter {
   // Throws std::invalid_argument for no columns or a bad name/unit,
   // RuntimeFailure if the file cannot be opened, read or written.
   CsvWriter(std::filesystem::path path, std::vector<CsvColumn> columns, Mode mode = Mode::Truncate);
+  // Continues an existing file after its first `keep_rows` rows, removing
+  // any later ones: a restart from a checkpoint taken when the file held
+  // that many rows. RuntimeFailure if the file holds fewer (it was damaged
+  // or replaced since) or its header differs.
+  static CsvWriter continue_after(std::filesystem::path path, std::vector<CsvColumn> columns,
+                                  std::size_t keep_rows);
   ~CsvWriter();
 
   CsvWriter(CsvWriter&& other) noexcept;
@@ -72,6 +78,7 @@ class CsvWriter {
  private:
   void open_truncate();
   void open_append();
+  void keep_first_rows(std::size_t rows);
   void write_all(const char* data, std::size_t bytes);
 
   std::filesystem::path path_;

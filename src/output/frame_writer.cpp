@@ -54,6 +54,27 @@ FrameWriter FrameWriter::resume(std::filesystem::path out_dir, double restart_ti
 
   PvdCollection pvd = PvdCollection::load(pvd_path);
   pvd.discard_from(restart_time);
+  return after_listed(std::move(out_dir), std::move(basename), std::move(pvd));
+}
+
+FrameWriter FrameWriter::continue_after(std::filesystem::path out_dir, std::size_t keep_frames, std::string basename) {
+  basename = checked_basename(std::move(basename));
+  const auto pvd_path = out_dir / fmt::format("{}.pvd", basename);
+  std::error_code ec;
+  if (keep_frames == 0 && !std::filesystem::exists(pvd_path, ec))
+    return FrameWriter(std::move(out_dir), std::move(basename));
+  PvdCollection pvd = PvdCollection::load(pvd_path);
+  if (pvd.size() < keep_frames)
+    throw RuntimeFailure(fmt::format("cannot continue {}: it lists {} frames, the checkpoint was taken after frame {} "
+                                     "(the file was replaced or damaged since)",
+                                     pvd_path.string(), pvd.size(), keep_frames));
+  std::vector<PvdCollection::Entry> kept(pvd.entries().begin(),
+                                         pvd.entries().begin() + static_cast<std::ptrdiff_t>(keep_frames));
+  pvd.set_entries(std::move(kept));
+  return after_listed(std::move(out_dir), std::move(basename), std::move(pvd));
+}
+
+FrameWriter FrameWriter::after_listed(std::filesystem::path out_dir, std::string basename, PvdCollection pvd) {
   // Continue after the highest frame number still listed, so a kept frame is
   // never overwritten even if the list has gaps (or foreign names, which
   // count only towards the total).

@@ -35,6 +35,13 @@ class FrameWriter {
   // series. Dropped frame files stay on disk until overwritten.
   static FrameWriter resume(std::filesystem::path out_dir, double restart_time, std::string basename = "particles");
 
+  // Continues the series of a checkpoint taken when the PVD listed
+  // `keep_frames` frames: later entries (written after the checkpoint by
+  // the run that stopped) are dropped and rewritten by the resumed run,
+  // under the same numbers. RuntimeFailure if the PVD lists fewer.
+  static FrameWriter continue_after(std::filesystem::path out_dir, std::size_t keep_frames,
+                                    std::string basename = "particles");
+
   // Writes one frame at physical time `time` [s] and lists it in the PVD.
   // `time` must be later than the previous frame's (std::invalid_argument).
   // On failure nothing is listed and the frame number is reused next time.
@@ -53,6 +60,8 @@ class FrameWriter {
 
  private:
   FrameWriter(std::filesystem::path out_dir, std::string basename, PvdCollection pvd);
+  // A writer over `pvd` that numbers new frames after the highest listed.
+  static FrameWriter after_listed(std::filesystem::path out_dir, std::string basename, PvdCollection pvd);
   void init_folders();
 
   std::filesystem::path out_dir_;

@@ -12,6 +12,8 @@
 #include "mps/operators.hpp"
 #include "output/vtu_writer.hpp"
 #include "simulation/body_motion.hpp"
+#include "simulation/stop_request.hpp"
+#include "state/checkpoint_store.hpp"
 
 namespace mpsoil {
 
@@ -30,16 +32,34 @@ LinearSolveSettings solve_settings(double tol, int maxit, const std::string& pre
 
 Simulation::Simulation(const Scenario& scenario, SimulationOptions options)
     : sc_(scenario), opt_(std::move(options)), setup_(build_particles(scenario)), state_(scenario.dimension) {
-  state_.particles = setup_.particles;
   consts_ = make_mps_constants(sc_);
   domain_.lo = sc_.domain.min;
   domain_.hi = sc_.domain.max;
   domain_.periodic = sc_.domain.periodic;
-  state_.body_displacement.assign(sc_.bodies.size(), Vec3{0, 0, 0});
-  // Wall particles carry their body's velocity from the start.
+  // What is derived from the set-up (wall patches and surfaces, by particle
+  // id) comes from the set-up particles, fresh or resumed alike.
+  wall_patches_ = wall_patches(sc_, setup_.particles);
+  if (sc_.viscosity.wall == NoSlipWall::Mirror)
+    viscosity_.set_no_slip_surface(wall_surface_points(sc_, setup_.particles));
+  if (opt_.resume_from) {
+    const SimulationState& from = *opt_.resume_from;
+    if (from.particles.dimension() != sc_.dimension || from.particles.size() != setup_.particles.size() ||
+        from.body_displacement.size() != sc_.bodies.size())
+      throw InputError(fmt::format("--resume: the checkpoint holds {} particles in {}-D and {} bodies, the scenario "
+                                   "makes {} in {}-D and {} bodies",
+                                   from.particles.size(), from.particles.dimension(), from.body_displacement.size(),
+                                   setup_.particles.size(), sc_.dimension, sc_.bodies.size()));
+    state_ = from;
+    resumed_ = true;
+  } else {
+    state_.particles = setup_.particles;
+    state_.body_displacement.assign(sc_.bodies.size(), Vec3{0, 0, 0});
+    // Wall particles carry their body's velocity from the start.
+    set_wall_velocities(sc_, state_.particles, 0.0);
+    state_.last_max_accel = norm(sc_.gravity);
+    state_.next_frame_time = 0.0;
+  }
   ParticleSet& ps = state_.particles;
-  set_wall_velocities(sc_, ps, 0.0);
-  wall_patches_ = wall_patches(sc_, ps);
   for (const auto& m : sc_.materials) shear_dependent_ = shear_dependent_ || m.instance->shear_dependent();
   free_slip_axis_.assign(sc_.bodies.size(), -1);
   consistent_forces_.assign(sc_.bodies.size(), BodyForce{});  // no force before the first step
@@ -67,12 +87,12 @@ Simulation::Simulation(const Scenario& scenario, SimulationOptions options)
       free_slip_axis_[b] = axis;
     }
   }
-  if (sc_.viscosity.wall == NoSlipWall::Mirror) viscosity_.set_no_slip_surface(wall_surface_points(sc_, ps));
+  // A resumed state is already wrapped and sorted by cell (each step ends
+  // so, and the sort is stable), so this gives the neighbours and number
+  // densities the interrupted run had.
   wrap_periodic();
   rebuild_neighbors(true);
   number_density(ps, nl_, consts_.r_nd, ps.number_density);
-  last_max_accel_ = norm(sc_.gravity);
-  state_.next_frame_time = 0.0;
 }
 
 void Simulation::rebuild_neighbors(bool sort) {
@@ -145,8 +165,8 @@ double Simulation::choose_dt() const {
   if (u_max > 0) dt = std::min(dt, ts.courant * consts_.spacing / u_max);
   // The acceleration limit guards the explicit parts of the classic step;
   // the consistent step is implicit in velocity and pressure.
-  if (last_max_accel_ > 0 && sc_.scheme == Scheme::Classic)
-    dt = std::min(dt, ts.courant * std::sqrt(consts_.spacing / last_max_accel_));
+  if (state_.last_max_accel > 0 && sc_.scheme == Scheme::Classic)
+    dt = std::min(dt, ts.courant * std::sqrt(consts_.spacing / state_.last_max_accel));
   if (sc_.scheme == Scheme::Classic && !use_implicit_viscosity(dt))
     dt = std::min(dt, explicit_viscosity_limit(consts_, props_.min_density, props_.max_viscosity));
   // Land exactly on frame times and on the end time by spreading the rest
@@ -235,7 +255,7 @@ const StepReport& Simulation::step() {
     a_max = std::max(a_max, dx * dx + dy * dy + dz * dz);
     u_max = std::max(u_max, ps.vx[i] * ps.vx[i] + ps.vy[i] * ps.vy[i] + ps.vz[i] * ps.vz[i]);
   }
-  last_max_accel_ = std::sqrt(a_max) / dt;
+  state_.last_max_accel = std::sqrt(a_max) / dt;
   report_.max_speed = std::sqrt(u_max);
   state_.time += dt;
   state_.dt = dt;
@@ -359,6 +379,9 @@ void Simulation::write_fault_particles(const std::vector<std::uint32_t>& ids) co
 
 void Simulation::write_frame() {
   if (!frames_) return;
+  // A fault inside a step leaves the clock where the last frame was taken:
+  // that frame is this state already.
+  if (frames_->frame_count() > 0 && frames_->last_time() >= state_.time) return;
   const ParticleSet& ps = state_.particles;
   std::vector<double> surface(ps.size(), 0.0);
   const auto& s = pressure_.surface();
@@ -401,7 +424,10 @@ void Simulation::open_log() {
   }
   for (const char* t : {"t_neighbors", "t_viscosity", "t_pressure_assembly", "t_pressure_solve", "t_other", "wall_time"})
     cols.push_back({t, "s"});
-  log_.emplace(opt_.out_dir / "log.csv", std::move(cols));
+  if (resumed_)
+    log_.emplace(CsvWriter::continue_after(opt_.out_dir / "log.csv", std::move(cols), state_.log_rows));
+  else
+    log_.emplace(opt_.out_dir / "log.csv", std::move(cols));
 }
 
 void Simulation::log_row(double wall_seconds) {
@@ -427,19 +453,57 @@ void Simulation::log_row(double wall_seconds) {
   for (double t : {r.t_neighbors, r.t_viscosity, r.t_pressure_assembly, r.t_pressure_solve, r.t_other, wall_seconds})
     row.push_back(t);
   log_->row(row);
+  ++state_.log_rows;
+}
+
+bool Simulation::checkpoint_due() const {
+  if (!opt_.checkpoints) return false;
+  const CheckpointPolicy& p = *opt_.checkpoints;
+  if (p.every_steps > 0 && state_.step >= checkpoint_step_ + p.every_steps) return true;
+  return p.every_seconds > 0 && seconds_since(checkpoint_clock_) >= p.every_seconds;
+}
+
+void Simulation::save_checkpoint() {
+  checkpoint_step_ = state_.step;
+  checkpoint_clock_ = Clock::now();
+  if (!opt_.checkpoints || opt_.out_dir.empty()) return;
+  CheckpointSections sections;
+  if (opt_.checkpoint_sections) opt_.checkpoint_sections(sections);
+  // The rows the checkpoint counts must be on the disk before it is.
+  if (log_) log_->sync();
+  CheckpointStore store(opt_.out_dir / "checkpoints", opt_.checkpoints->keep);
+  try {
+    last_checkpoint_ = store.save(opt_.checkpoints->identity, state_, sections);
+  } catch (const RuntimeFailure& e) {
+    throw RuntimeFailure(fmt::format("step {}, t = {:.6g} s: the checkpoint could not be written: {}{}", state_.step,
+                                     state_.time, e.what(),
+                                     last_checkpoint_.empty()
+                                         ? std::string()
+                                         : fmt::format("\nthe last good checkpoint is {}", last_checkpoint_.string())));
+  }
 }
 
 RunStatus Simulation::run() {
   const auto start = Clock::now();
   if (!opt_.out_dir.empty()) {
-    frames_.emplace(opt_.out_dir);
+    if (resumed_)
+      frames_.emplace(FrameWriter::continue_after(opt_.out_dir, state_.frames_written));
+    else
+      frames_.emplace(opt_.out_dir);
     open_log();
   }
   Progress progress(sc_.end_time, opt_.quiet);
-  write_frame();
-  log_row(0.0);
   const double eps = 1e-12 * std::max(1.0, sc_.end_time);
-  bool stopped = opt_.observer && !opt_.observer(*this);
+  bool stopped = false;
+  if (!resumed_) {
+    // The state a resumed run starts from was logged and observed by the
+    // run that wrote the checkpoint.
+    write_frame();
+    log_row(0.0);
+    stopped = opt_.observer && !opt_.observer(*this);
+  }
+  checkpoint_step_ = state_.step;
+  checkpoint_clock_ = Clock::now();
   try {
     while (!stopped && state_.time < sc_.end_time - eps) {
       step();
@@ -447,6 +511,15 @@ RunStatus Simulation::run() {
       stopped = opt_.observer && !opt_.observer(*this);
       if (stopped || state_.time >= state_.next_frame_time - eps || state_.time >= sc_.end_time - eps) write_frame();
       progress.update(state_.time, state_.step, report_);
+      if (stopped) break;
+      if (const int sig = stop_requested()) {
+        // Between steps, so the checkpoint is a state the run passes through.
+        interrupt_signal_ = sig;
+        save_checkpoint();
+        progress.finish(state_.time, state_.step, "interrupted");
+        return RunStatus::Interrupted;
+      }
+      if (checkpoint_due()) save_checkpoint();
     }
   } catch (const NumericalFault& e) {
     write_frame();  // the state at the fault, for a look in ParaView

@@ -1,6 +1,7 @@
 #pragma once
 // The time loop of the incompressible MPS solver: owns the state, the
 // neighbour search and the physics steps, and writes frames and the CSV log.
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -15,6 +16,7 @@
 #include "output/frame_writer.hpp"
 #include "scenario/scenario.hpp"
 #include "setup/particle_setup.hpp"
+#include "simulation/checkpointing.hpp"
 #include "simulation/progress.hpp"
 #include "solver/collision.hpp"
 #include "solver/mps_constants.hpp"
@@ -27,8 +29,9 @@
 
 namespace mpsoil {
 
-// Completed: reached the end time; Stopped: an observer ended the run early.
-enum class RunStatus { Completed, Stopped, Failed };
+// Completed: reached the end time; Stopped: an observer ended the run
+// early; Interrupted: SIGINT/SIGTERM, after writing a checkpoint.
+enum class RunStatus { Completed, Stopped, Interrupted };
 
 // A fault that stops a run: a linear solve that failed, NaN, a particle
 // outside the domain, a step below dt_min. The message names the step, the
@@ -41,6 +44,15 @@ struct SimulationOptions {
   // Called after every step (and once before the first, at t = 0);
   // returning false ends the run with RunStatus::Stopped and a last frame.
   std::function<bool(const Simulation&)> observer;
+  // Checkpoints into out_dir/checkpoints (needs out_dir); none: no
+  // checkpoints, and a stop request still ends the run (Interrupted).
+  std::optional<CheckpointPolicy> checkpoints;
+  // The observer's own state for a checkpoint (it may also flush its files).
+  std::function<void(CheckpointSections&)> checkpoint_sections;
+  // Continue from this state (a checkpoint's) instead of the set-up: run()
+  // then continues the frames and the log where the checkpoint left them,
+  // without calling the observer for the state it starts from.
+  const SimulationState* resume_from = nullptr;
 };
 
 class Simulation {
@@ -63,6 +75,10 @@ class Simulation {
   // Forces on the bodies at the current state (index = body index).
   std::vector<BodyForce> body_forces() const;
   const StepReport& last_report() const { return report_; }
+  // The last checkpoint written by this run (empty if none).
+  const std::filesystem::path& last_checkpoint() const { return last_checkpoint_; }
+  // The signal that interrupted run() (RunStatus::Interrupted), or 0.
+  int interrupt_signal() const { return interrupt_signal_; }
   // Per particle: the flow state of its material at its shear rate
   // (Newtonian, rigid or fluid; walls Newtonian).
   FlowState flow_state(std::size_t i) const;
@@ -83,6 +99,8 @@ class Simulation {
   // fault_particles.vtu in the output folder: the particles of a fault.
   void write_fault_particles(const std::vector<std::uint32_t>& ids) const;
   void open_log();
+  void save_checkpoint();
+  bool checkpoint_due() const;
   void log_row(double wall_seconds);
 
   const Scenario& sc_;
@@ -105,11 +123,15 @@ class Simulation {
   std::vector<BodyForce> consistent_forces_;
   ParticleShifting shifting_;
   StepReport report_;
-  double last_max_accel_ = 0.0;
   std::vector<double> u0x_, u0y_, u0z_;
   std::vector<Vec3> wall_patches_;  // by particle id, see measure/wall_patches.hpp
   std::optional<FrameWriter> frames_;
   std::optional<CsvWriter> log_;
+  bool resumed_ = false;
+  std::filesystem::path last_checkpoint_;
+  std::uint64_t checkpoint_step_ = 0;
+  std::chrono::steady_clock::time_point checkpoint_clock_;
+  int interrupt_signal_ = 0;
 };
 
 }  // namespace mpsoil

@@ -14,12 +14,18 @@ struct SimulationState {
   explicit SimulationState(int dimension) : particles(dimension) {}
 
   ParticleSet particles;
-  double time = 0.0;       // simulated time [s]
-  std::uint64_t step = 0;  // completed time steps
-  double dt = 0.0;         // the last step size [s]
+  double time = 0.0;                    // simulated time [s]
+  std::uint64_t step = 0;               // completed time steps
+  double dt = 0.0;                      // the last step size [s]
   std::vector<Vec3> body_displacement;  // rigid-body offset from the initial position, per body [m]
+  // The largest fluid acceleration of the last step [m/s^2]: the classic
+  // scheme's next step size depends on it.
+  double last_max_accel = 0.0;
+  // Output bookkeeping: frames listed in the PVD and rows in log.csv, so a
+  // restart continues both without a duplicated or missing entry.
   std::uint64_t frames_written = 0;
   double next_frame_time = 0.0;  // [s]
+  std::uint64_t log_rows = 0;
 };
 
 }  // namespace mpsoil

@@ -33,6 +33,7 @@
 #include "output/run_info.hpp"
 #include "output/vtu_writer.hpp"
 #include "particles/particle_set.hpp"
+#include "temp_dir.hpp"
 
 using namespace mpsoil;
 namespace fs = std::filesystem;
@@ -41,32 +42,7 @@ namespace {
 
 // ---------------------------------------------------------------- helpers
 
-// A fresh folder per test, removed afterwards unless the test failed (then
-// its files are kept for inspection and the path is printed).
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            fmt::format("mpsoil_{}_{}_{}", info->test_suite_name(), info->name(), static_cast<long>(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    if (::testing::Test::HasFailure()) {
-      std::fprintf(stderr, "test files kept in %s\n", path_.c_str());
-    } else {
-      std::error_code ec;
-      fs::permissions(path_, fs::perms::owner_all, fs::perm_options::add, ec);
-      fs::remove_all(path_, ec);
-    }
-  }
-  const fs::path& path() const { return path_; }
-  fs::path operator/(const std::string& s) const { return path_ / s; }
-
- private:
-  fs::path path_;
-};
+using mpsoil::testing::TempDir;
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "core/json_diff.hpp"
 
 namespace mpsoil::trials {
 
@@ -45,14 +46,7 @@ void append_line(const fs::path& path, const std::string& line) {
 // What differs between two headers, for the refusal message.
 std::string header_differences(const nlohmann::json& was, const nlohmann::json& now) {
   std::string out;
-  for (const auto& [key, value] : now.items()) {
-    if (!was.contains(key))
-      out += fmt::format("\n  {}: not in the journal", key);
-    else if (was.at(key) != value)
-      out += fmt::format("\n  {}: journal has {}, now {}", key, was.at(key).dump(), value.dump());
-  }
-  for (const auto& [key, value] : was.items())
-    if (!now.contains(key)) out += fmt::format("\n  {}: in the journal only", key);
+  for (const std::string& d : json_differences(was, now)) out += "\n  " + d;
   return out;
 }
 

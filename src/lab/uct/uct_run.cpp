@@ -14,6 +14,8 @@
 #include "output/csv_writer.hpp"
 #include "output/svg_plot.hpp"
 #include "simulation/simulation.hpp"
+#include "state/byte_stream.hpp"
+#include "state/checkpoint_store.hpp"
 
 namespace mpsoil::uct {
 
@@ -27,6 +29,8 @@ const char* to_string(UctStatus s) {
       return "collapsed";
     case UctStatus::Failed:
       return "failed";
+    case UctStatus::Interrupted:
+      return "interrupted";
   }
   return "?";
 }
@@ -77,10 +81,40 @@ void write_plot(const std::filesystem::path& file, const UctCase& c, const UctOu
   write_file_atomic(file, svg_line_plot(spec, series, marks));
 }
 
+// The UCT's part of a checkpoint: every row so far (the curve, the CSV
+// row count), A0 and the wall time spent.
+constexpr const char* kCheckpointSection = "uct";
+static_assert(std::is_trivially_copyable_v<UctRow>);
+
+std::string encode(const UctOutcome& o, double wall_seconds) {
+  ByteWriter w;
+  w.vector(o.rows);
+  w.value(o.area);
+  w.value<std::uint64_t>(o.steps);
+  w.value(wall_seconds);
+  return w.take();
+}
+
+void restore(const std::string& bytes, UctOutcome& o, double& wall_seconds) {
+  try {
+    ByteReader r(bytes);
+    o.rows = r.vector<UctRow>();
+    o.area = r.value<double>();
+    o.steps = r.value<std::uint64_t>();
+    wall_seconds = r.value<double>();
+    if (o.rows.empty() || !r.at_end()) throw ByteStreamError("unexpected length");
+  } catch (const ByteStreamError& e) {
+    throw RuntimeFailure(fmt::format("--resume: the UCT measurements in the checkpoint are damaged ({})", e.what()));
+  }
+}
+
 }  // namespace
 
 UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  const auto seconds_since = [](auto t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
   const Scenario& sc = c.scenario;
   const int axis = sc.dimension - 1;
   UctOutcome out;
@@ -90,11 +124,31 @@ UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
       c.spec.measured.empty() ? std::vector<std::pair<double, double>>{}
                               : read_measured_curve(c.spec.measured, "[uct] measured", false);
 
-  std::optional<CsvWriter> csv;
-  if (!options.out_dir.empty()) csv.emplace(options.out_dir / "uct.csv", uct_columns());
-
-  SimulationOptions so{.out_dir = options.out_dir, .quiet = options.quiet};
   std::vector<CurvePoint> curve;
+  double earlier_wall_seconds = 0.0;  // of the runs before a resume
+  if (options.resume) {
+    const auto it = options.resume->sections.find(kCheckpointSection);
+    if (it == options.resume->sections.end())
+      throw InputError("--resume: the checkpoint is not one of a UCT (it has no UCT measurements)");
+    restore(it->second, out, earlier_wall_seconds);
+    for (std::size_t k = 1; k < out.rows.size(); ++k) curve.push_back({out.rows[k].strain, out.rows[k].stress});
+  }
+  std::optional<CsvWriter> csv;
+  if (!options.out_dir.empty()) {
+    if (options.resume)
+      csv.emplace(CsvWriter::continue_after(options.out_dir / "uct.csv", uct_columns(), out.rows.size()));
+    else
+      csv.emplace(options.out_dir / "uct.csv", uct_columns());
+  }
+
+  SimulationOptions so{.out_dir = options.out_dir,
+                       .quiet = options.quiet,
+                       .checkpoints = options.checkpoints,
+                       .resume_from = options.resume ? &options.resume->state : nullptr};
+  so.checkpoint_sections = [&](CheckpointSections& sections) {
+    if (csv) csv->sync();
+    sections[kCheckpointSection] = encode(out, earlier_wall_seconds + seconds_since(start));
+  };
   const double soil_density = sc.materials[sc.bodies[kSpecimen].material].density;
   const double self_weight_stress = soil_density * c.spec.gravity * c.spec.height;
   so.observer = [&](const Simulation& sim) {
@@ -169,7 +223,14 @@ UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
 
   try {
     Simulation sim(sc, so);
-    sim.run();
+    const RunStatus status = sim.run();
+    out.last_checkpoint = sim.last_checkpoint();
+    if (status == RunStatus::Interrupted) {
+      out.status = UctStatus::Interrupted;
+      out.interrupt_signal = sim.interrupt_signal();
+      out.event_time = sim.state().time;
+      out.event_strain = out.rows.empty() ? 0.0 : out.rows.back().strain;
+    }
   } catch (const NumericalFault& e) {
     out.status = UctStatus::Failed;
     out.message = e.what();
@@ -179,9 +240,10 @@ UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
     }
   }
   out.strength = evaluate_strength(curve);
-  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.wall_seconds = earlier_wall_seconds + seconds_since(start);
 
-  if (!options.out_dir.empty()) {
+  // An interrupted run is not finished: its summary comes when it is.
+  if (!options.out_dir.empty() && out.status != UctStatus::Interrupted) {
     nlohmann::json j;
     j["status"] = to_string(out.status);
     if (!out.message.empty()) j["message"] = out.message;
@@ -210,6 +272,8 @@ UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
     j["dimension"] = sc.dimension;
     write_file_atomic(options.out_dir / "summary.json", j.dump(2) + "\n");
     write_plot(options.out_dir / "stress_strain.svg", c, out, measured);
+    // The results are complete: nothing is left to resume.
+    CheckpointStore(options.out_dir / "checkpoints", 1).remove_all();
   }
   return out;
 }

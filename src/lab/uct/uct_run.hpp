@@ -8,10 +8,13 @@
 
 #include "lab/uct/jis_a1216.hpp"
 #include "lab/uct/uct_spec.hpp"
+#include "simulation/checkpointing.hpp"
 
 namespace mpsoil::uct {
 
-enum class UctStatus { Completed, StoppedAfterPeak, Collapsed, Failed };
+// Interrupted: SIGINT/SIGTERM; a checkpoint was written and the run can
+// be resumed (no summary is written for it).
+enum class UctStatus { Completed, StoppedAfterPeak, Collapsed, Failed, Interrupted };
 const char* to_string(UctStatus s);
 
 struct UctRow {
@@ -33,6 +36,8 @@ struct UctOutcome {
   double event_strain = 0.0;
   double wall_seconds = 0.0;
   std::size_t steps = 0;
+  int interrupt_signal = 0;                // Interrupted: the signal
+  std::filesystem::path last_checkpoint;  // the last checkpoint written, if any
   double area = 0.0;    // A0 [m^2] (per unit depth [m] in 2-D)
   double height = 0.0;  // H0 [m]
 };
@@ -40,6 +45,10 @@ struct UctOutcome {
 struct UctRunOptions {
   std::filesystem::path out_dir;  // empty: nothing written (tests)
   bool quiet = true;
+  std::optional<CheckpointPolicy> checkpoints;  // needs out_dir
+  // Continue this checkpoint of a run in out_dir (its scenario already
+  // checked against the case's by the caller).
+  const Checkpoint* resume = nullptr;
 };
 
 // Throws InputError for an unusable case; a numerical fault is an outcome

@@ -1,0 +1,42 @@
+#pragma once
+// Checkpoints seen from the command line: what a new run writes into its
+// checkpoints to be resumable, and how `--resume DIR` finds the input and
+// the state to continue.
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "app/commands.hpp"
+#include "simulation/checkpointing.hpp"
+#include "state/checkpoint.hpp"
+
+namespace mpsoil::app {
+
+// The checkpoint policy of a run of `command` ("run" or "uct") from
+// `input`, whose file text is `source_text`, resolving to `sc`.
+CheckpointPolicy checkpoint_policy(const RunOptions& opt, const std::string& command, const Scenario& sc);
+
+struct ResumePoint {
+  std::filesystem::path dir;   // the run's output folder
+  std::filesystem::path file;  // the checkpoint loaded
+  Checkpoint checkpoint{3};
+  std::string command;  // "run" or "uct": what wrote it
+  // The input as stored, with the --set values of this call added; or the
+  // input named on this command line when it names a file.
+  ScenarioInput input;
+  std::optional<std::string> stored_text;  // the stored file text, when `input` is the stored one
+};
+
+// Loads the newest intact checkpoint of `opt.resume_dir`. Refuses --force
+// and an --out that names another folder.
+ResumePoint load_resume_point(const RunOptions& opt);
+
+// Checks the scenario against the checkpoint's (InputError listing the
+// differences) and notes the resumption in run.json.
+void accept_resume(const ResumePoint& rp, const Scenario& sc);
+
+// The message and exit code of a run stopped by `signal`.
+int report_interrupted(const std::string& command, const std::filesystem::path& out, int signal,
+                       const std::filesystem::path& checkpoint);
+
+}  // namespace mpsoil::app
