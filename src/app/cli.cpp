@@ -28,6 +28,9 @@ void add_checkpoint_options(CLI::App* cmd, RunOptions& r) {
   cmd->add_option("--resume", r.resume_dir,
                   "continue the run in this output folder from its newest checkpoint (the input it was started "
                   "with is stored there; a scenario named here must resolve to the same)");
+  cmd->add_flag("--resume-or-start", r.resume_or_start,
+                "resume from the checkpoint in --out when it was written for this very input, else start anew "
+                "(with --force); what the trials of a study use");
   cmd->add_option("--checkpoint-steps", r.checkpoint_steps, "also write a checkpoint every N steps (default: off)");
   cmd->add_option("--checkpoint-minutes", r.checkpoint_minutes,
                   "write a checkpoint every M minutes of wall time (default 10; 0: off). A run also writes one when "
@@ -52,6 +55,10 @@ void add_study_options(CLI::App* cmd, StudyOptions& s, const char* default_out) 
          "OpenMP threads of each trial (default: the cores shared among the runs at once; fix it for "
          "bitwise-reproducible studies)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--checkpoint-minutes", s.checkpoint_minutes,
+                  "each trial writes a checkpoint every M minutes (default 10), and a trial cut short by a killed "
+                  "study continues from its last one on --resume")
+      ->check(CLI::PositiveNumber);
 }
 
 // The calibration flags are shorthands for [calibrate] keys: they become

@@ -22,6 +22,9 @@ struct RunOptions {
   int threads = 0;                               // 0: the scenario's setting
   // Continue the run in this folder from its newest checkpoint.
   std::optional<std::filesystem::path> resume_dir;
+  // Resume from the output folder's checkpoint when it belongs to this very
+  // input, else start anew (with --force): for trials of a resumed study.
+  bool resume_or_start = false;
   std::uint64_t checkpoint_steps = 0;  // also a checkpoint every N steps (0: not by steps)
   double checkpoint_minutes = 10.0;    // a checkpoint every M minutes of wall time (0: not by time)
   int checkpoint_keep = 2;             // checkpoints kept
@@ -36,6 +39,7 @@ struct StudyOptions {
   bool quiet = false;
   int runs_at_once = 0;     // trial processes at once per rank; 0: automatic
   int threads_per_run = 0;  // OpenMP threads per trial; 0: the cores shared among the runs
+  double checkpoint_minutes = 10.0;  // checkpoints of each trial, so a trial of a killed study resumes
 };
 
 int run_command(const RunOptions& options);

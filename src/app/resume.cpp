@@ -63,6 +63,24 @@ ResumePoint load_resume_point(const RunOptions& opt) {
   return rp;
 }
 
+std::optional<ResumePoint> matching_resume_point(const fs::path& dir, const std::string& command,
+                                                 const Scenario& sc, const ScenarioInput& input) {
+  CheckpointStore store(dir / "checkpoints", 1);
+  if (store.files().empty()) return std::nullopt;
+  ResumePoint rp;
+  try {
+    rp.checkpoint = store.load_latest(&rp.file);
+    if (rp.checkpoint.identity.fingerprint != scenario_fingerprint(sc)) return std::nullopt;
+    rp.command = nlohmann::json::parse(rp.checkpoint.identity.input).at("command").get<std::string>();
+    if (rp.command != command) return std::nullopt;
+  } catch (const std::exception&) {
+    return std::nullopt;  // no intact checkpoint of this run: start anew
+  }
+  rp.dir = dir;
+  rp.input = input;
+  return rp;
+}
+
 void accept_resume(const ResumePoint& rp, const Scenario& sc) {
   refuse_changed_scenario(rp.checkpoint.identity.fingerprint, scenario_fingerprint(sc), rp.file.string());
   // run.json keeps the record of the first start and lists each resumption.

@@ -31,6 +31,12 @@ struct ResumePoint {
 // and an --out that names another folder.
 ResumePoint load_resume_point(const RunOptions& opt);
 
+// With --resume-or-start: the newest intact checkpoint of a `command` run
+// in `dir` when it was written for this very scenario (fingerprint); none
+// otherwise, and the run starts anew.
+std::optional<ResumePoint> matching_resume_point(const std::filesystem::path& dir, const std::string& command,
+                                                 const Scenario& sc, const ScenarioInput& input);
+
 // Checks the scenario against the checkpoint's (InputError listing the
 // differences) and notes the resumption in run.json.
 void accept_resume(const ResumePoint& rp, const Scenario& sc);

@@ -22,7 +22,8 @@ Study open_study(const StudyOptions& opt, const trials::StudyInput& input, const
   trials::TrialSetup setup{.program = trials::current_executable(),
                            .scenario = input.file,
                            .overrides = input.test_overrides,
-                           .study_dir = s.dir};
+                           .study_dir = s.dir,
+                           .checkpoint_minutes = opt.checkpoint_minutes};
   s.executor = std::make_unique<trials::TrialExecutor>(
       setup,
       trials::ParallelOptions{.runs_at_once = opt.runs_at_once, .threads_per_run = opt.threads_per_run},

@@ -41,13 +41,14 @@ int uct_command(const RunOptions& opt) {
                                    "mpsoil {} --resume",
                                    rp->dir.string(), rp->command, rp->command));
   }
-  const ScenarioInput& input = rp ? rp->input : opt.input;
+  const ScenarioInput input = rp ? rp->input : opt.input;
   const uct::UctCase c = rp && rp->stored_text
                              ? uct::load_uct_text(*rp->stored_text,
                                                   input.path ? input.path->string() : kDefaultUctName, input.overrides)
                              : uct::load_uct(input.path, input.overrides);
   const std::string name = input.path ? input.path->stem().string() : kDefaultUctName;
   const fs::path out = rp ? rp->dir : opt.out_dir ? *opt.out_dir : fs::path("out") / name;
+  if (!rp && opt.resume_or_start) rp = matching_resume_point(out, "uct", c.scenario, input);
   const int threads = opt.threads > 0 ? opt.threads : c.scenario.threads;
   if (threads > 0) omp_set_num_threads(threads);
 
@@ -59,8 +60,8 @@ int uct_command(const RunOptions& opt) {
                              .resume = rp ? &rp->checkpoint : nullptr};
   if (rp) {
     accept_resume(*rp, c.scenario);
-    if (!opt.quiet)
-      fmt::print("mpsoil uct: resuming {} at step {}, t = {:g} s\n", rp->file.string(), rp->checkpoint.state.step,
+    // Even when quiet: a resumed run says so (a study's trial log shows it).
+    fmt::print("mpsoil uct: resuming {} at step {}, t = {:g} s\n", rp->file.string(), rp->checkpoint.state.step,
                  rp->checkpoint.state.time);
   } else {
     prepare_output_dir(out, opt.force);

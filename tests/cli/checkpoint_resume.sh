@@ -6,12 +6,16 @@
 # (log.csv less its timing columns). SIGTERM writes a checkpoint and exits
 # 143; a changed scenario is refused with the difference named; a damaged
 # newest checkpoint falls back to the one before; a checkpoint that cannot
-# be written (file size limit, and a full disk where tmpfs can be mounted)
-# stops the run with a clear error and leaves the last good checkpoint.
+# be written (a rename that fails, and a full disk where tmpfs can be mounted)
+# stops the run with a clear error and leaves the last good checkpoint; a
+# read-only output folder is a clear error too.
 set -uo pipefail
 bin=$1; src=$2
 tmp=$(mktemp -d)
-cleanup() { mountpoint -q "$tmp/full" 2>/dev/null && umount "$tmp/full"; rm -rf "$tmp"; }
+cleanup() {
+  for m in full readonly; do mountpoint -q "$tmp/$m" 2>/dev/null && umount "$tmp/$m"; done
+  rm -rf "$tmp"
+}
 trap cleanup EXIT
 cd "$tmp"
 fail() { echo "FAIL: $*" >&2; exit 1; }
@@ -35,7 +39,7 @@ kill_at() {
   wait "$pid"
 }
 
-uct=(--set uct.particle_spacing=5mm --set uct.duration=150s --threads 2 --quiet)
+uct=(--set uct.particle_spacing=5mm --set uct.duration=90s --threads 2 --quiet)
 "$bin" uct "${uct[@]}" --out ref >/dev/null || fail "the reference UCT failed"
 steps=$(( $(rows ref/uct.csv) - 2 ))
 
@@ -71,16 +75,20 @@ out=$("$bin" uct --resume damaged --quiet 2>&1) || fail "resume past a damaged c
 grep -q "not a usable checkpoint.*trying an older one" <<<"$out" || fail "no warning about the damaged checkpoint: $out"
 same_uct ref damaged
 
-# 4. A checkpoint that cannot be written: the run stops with exit 1 and a
-# message naming it; the last good checkpoint is still there and resumes.
-size=$(stat -c %s term_copy/checkpoints/*.ckpt)
-before=$(md5sum term_copy/checkpoints/*.ckpt)
-out=$(bash -c "trap '' XFSZ; ulimit -f $(( size / 1024 - 8 )); exec \"\$@\"" _ \
-      "$bin" uct --resume term_copy --checkpoint-steps 3 --quiet 2>&1); rc=$?
+# 4. A checkpoint that cannot be written (a folder squats on the name of the
+# next one, so its rename fails as a full disk makes a write fail): the run
+# stops with exit 1 and a message naming it; the last good checkpoint is
+# untouched and still resumes.
+last=$(ls term_copy/checkpoints/step_*.ckpt)
+step=$(basename "$last" .ckpt); step=$((10#${step#step_}))
+mkdir -p "term_copy/checkpoints/$(printf 'step_%012d.ckpt' $((step + 3)))/squat"
+before=$(md5sum <"$last")
+out=$("$bin" uct --resume term_copy --checkpoint-steps 3 --quiet 2>&1); rc=$?
 [[ $rc == 1 ]] && grep -q "the checkpoint could not be written" <<<"$out" ||
   fail "a failed checkpoint write: exit $rc: $out"
-[[ $(md5sum term_copy/checkpoints/step_*.ckpt | head -1) == "$before" ]] || fail "the last good checkpoint was replaced"
-ls term_copy/checkpoints | grep -qv '\.ckpt$' && fail "a temporary file was left: $(ls term_copy/checkpoints)"
+[[ $(md5sum <"$last") == "$before" ]] || fail "the last good checkpoint was replaced"
+ls -a term_copy/checkpoints | grep -q '\.tmp' && fail "a temporary file was left: $(ls -a term_copy/checkpoints)"
+rm -r term_copy/checkpoints/step_*.ckpt/
 "$bin" uct --resume term_copy --quiet >/dev/null || fail "resume after the failed checkpoint write failed"
 same_uct ref term_copy
 
@@ -90,8 +98,13 @@ if mount -t tmpfs -o size=600k tmpfs full 2>/dev/null; then
   out=$("$bin" uct "${uct[@]}" --out full/run --checkpoint-steps 2 2>&1); rc=$?
   [[ $rc == 1 ]] && grep -qi "no space left on device" <<<"$out" || fail "a full disk: exit $rc: $out"
   echo "full disk: $(tail -1 <<<"$out")"
+  # A read-only file system stops even root (permissions do not).
+  mkdir readonly
+  mount -t tmpfs -o size=100k,ro tmpfs readonly || fail "mounting a read-only tmpfs failed"
+  out=$("$bin" uct "${uct[@]}" --out readonly/run 2>&1); rc=$?
+  [[ $rc == 1 ]] && grep -qi "read-only file system" <<<"$out" || fail "a read-only folder: exit $rc: $out"
 else
-  echo "note: cannot mount a tmpfs here; the full-disk case was not run"
+  echo "note: cannot mount a tmpfs here; the full-disk and read-only cases were not run"
 fi
 
 # 6. `mpsoil run` of a plain scenario: log.csv (less timings) and frames.
@@ -104,4 +117,26 @@ cols=$(head -1 run_ref/log.csv | tr ',' '\n' | grep -vn '^t_\|^wall_time' | cut 
 cmp <(cut -d, -f"$cols" run_ref/log.csv) <(cut -d, -f"$cols" run_killed/log.csv) || fail "run: log.csv differs"
 cmp run_ref/particles.pvd run_killed/particles.pvd || fail "run: particles.pvd differs"
 for f in run_ref/frames/*.vtu; do cmp "$f" "run_killed/frames/$(basename "$f")" || fail "run: $(basename "$f") differs"; done
-echo "killed and resumed runs are bitwise identical to uninterrupted ones"
+
+# 7. A study killed in the middle of a trial: on --resume the trial continues
+# from its own last checkpoint (not from its start) and the results are those
+# of the uninterrupted study.
+cat >study.toml <<'TOML'
+[uct]
+particle_spacing = "5 mm"
+duration = "90 s"
+[sweep.vary]
+density = ["1400 kg/m^3"]
+TOML
+study=(sweep study.toml --threads-per-run 2 --runs-at-once 1 --quiet)
+"$bin" "${study[@]}" --out study_ref >/dev/null || fail "the reference sweep failed"
+"$bin" "${study[@]}" --out study_killed --checkpoint-minutes 0.005 >/dev/null 2>&1 &
+pid=$!
+while kill -0 $pid 2>/dev/null && (( $(rows study_killed/trials/0001/uct.csv) < 30 )); do sleep 0.02; done
+kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+ls study_killed/trials/0001/checkpoints/*.ckpt >/dev/null 2>&1 || fail "the second trial had no checkpoint when killed"
+"$bin" "${study[@]}" --out study_killed --resume >/dev/null || fail "the resumed sweep failed"
+grep -q "resuming .*checkpoints/step_" study_killed/trials/0001.log || fail "the cut trial started again from its start"
+cmp study_ref/results.csv study_killed/results.csv || fail "the resumed sweep's results differ"
+cmp study_ref/trials/0001/uct.csv study_killed/trials/0001/uct.csv || fail "the resumed trial's uct.csv differs"
+echo "killed and resumed runs and studies are bitwise identical to uninterrupted ones"

@@ -28,7 +28,10 @@ std::vector<std::string> trial_command(const TrialSetup& setup, const TrialJob& 
   if (setup.scenario) args.push_back(setup.scenario->string());
   for (const std::string& o : setup.overrides) args.insert(args.end(), {"--set", o});
   for (const Setting& s : job.request.settings) args.insert(args.end(), {"--set", s.path + "=" + s.value});
+  // --resume-or-start: a trial cut short by a killed study continues from
+  // its last checkpoint when the study resumes (same settings only).
   args.insert(args.end(), {"--out", (setup.study_dir / trial_dir_name(job.index)).string(), "--force",
+                           "--resume-or-start", "--checkpoint-minutes", fmt::format("{}", setup.checkpoint_minutes),
                            "--quiet", "--threads", std::to_string(job.threads)});
   return args;
 }
@@ -141,8 +144,8 @@ void run_trial_processes(const TrialSetup& setup, const std::vector<TrialJob>& j
   while (next < jobs.size() || !running.empty()) {
     while (next < jobs.size() && static_cast<int>(running.size()) < parallel) {
       const TrialJob& job = jobs[next++];
-      const fs::path dir = setup.study_dir / trial_dir_name(job.index);
-      fs::remove_all(dir);  // what an interrupted run of this trial left
+      // What an interrupted run of this trial left is the child's business:
+      // it resumes from its checkpoint (--resume-or-start) or starts anew.
       const pid_t pid =
           spawn(trial_command(setup, job), setup.study_dir / (trial_dir_name(job.index) + ".log"));
       running.emplace(pid, Running{job, std::chrono::steady_clock::now()});

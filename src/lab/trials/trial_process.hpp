@@ -18,6 +18,7 @@ struct TrialSetup {
   std::optional<std::filesystem::path> scenario;  // the base UCT file; none: the built-in default
   std::vector<std::string> overrides;             // --set of the whole study, before each trial's own
   std::filesystem::path study_dir;
+  double checkpoint_minutes = 10.0;  // of each trial (a trial of a killed study resumes from its last)
 };
 
 struct TrialJob {

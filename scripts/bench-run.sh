@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Whole-run benchmark of a scenario (issue 3 item 9): runs `mpsoil run` and
+# prints particles, steps, wall time, particle-steps per second and the
+# time split per phase from log.csv.
+#   scripts/bench-run.sh SCENARIO [--threads N] [--set k=v ...]
+#   scripts/bench-run.sh --dam-break-2d [--threads N]   # a = 80 l0: 12,800 water particles
+#   scripts/bench-run.sh --dam-break-3d [--threads N]   # about 1e5 particles
+set -euo pipefail
+cd "$(dirname "$0")/.."
+[[ -x build/release/bin/mpsoil ]] || { echo "build first: cmake --preset release && cmake --build build/release" >&2; exit 2; }
+args=()
+case "${1:-}" in
+  --dam-break-2d) shift; args=(examples/dam_break_2d.toml --set simulation.particle_spacing=3.125mm
+                               --set simulation.end_time=0.1s --set output.frame_interval=1s) ;;
+  --dam-break-3d) shift; args=(examples/dam_break_3d.toml --set simulation.end_time=0.05s
+                               --set output.frame_interval=1s) ;;
+  "") echo "usage: $0 SCENARIO|--dam-break-2d|--dam-break-3d [mpsoil run options]" >&2; exit 2 ;;
+esac
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+start=$(date +%s.%N)
+/usr/bin/time -f "%M" -o "$out/rss" build/release/bin/mpsoil run "${args[@]}" "$@" --out "$out/run" --quiet
+end=$(date +%s.%N)
+/usr/bin/python3 - "$out/run" "$start" "$end" "$(cat "$out/rss")" <<'PY'
+import csv, json, sys
+run, start, end, rss_kb = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4])
+info = json.load(open(f"{run}/run.json"))
+rows = list(csv.DictReader(open(f"{run}/log.csv")))[1:]
+def col(name):
+    key = next(k for k in rows[0] if k.split(" [")[0] == name)
+    return [float(r[key]) for r in rows]
+n = info["particles_total"]
+steps = len(rows)
+phases = {p: sum(col(p)) for p in ["t_neighbors", "t_viscosity", "t_pressure_assembly", "t_pressure_solve", "t_other"]}
+in_steps = sum(phases.values())
+print(f"{n} particles, {steps} steps, threads {info['threads']}: wall time {end - start:.2f} s "
+      f"(in steps {in_steps:.2f} s), {n * steps / in_steps:.3g} particle-steps/s in steps, "
+      f"{n * steps / (end - start):.3g} with set-up and output; peak RSS {rss_kb / 1024:.0f} MB")
+its = col("pressure_iterations")
+print(f"pressure CG iterations per step: mean {sum(its) / steps:.1f}, max {max(its):.0f}")
+for p, t in phases.items():
+    print(f"  {p:20s} {t:8.2f} s  {100 * t / in_steps:5.1f} %")
+PY
