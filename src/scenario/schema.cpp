@@ -147,7 +147,7 @@ const Schema& pressure() {
                "relative residual of the pressure solve"),
           integer("max_iterations", 2000, between(1, 1000000), "iteration limit of the pressure solve"),
           choice("preconditioner", "auto", {"auto", "none", "jacobi", "ssor", "ic0", "amg"},
-                 "preconditioner of the CG solve; auto: jacobi below 20000 unknowns, amg (smoothed "
+                 "preconditioner of the CG solve; auto: jacobi below 10000 unknowns, amg (smoothed "
                  "aggregation) above"),
           choice("on_failure", "stop", {"stop", "continue"},
                  "what a solve that does not converge does: stop the run (final frame written) or continue"),

@@ -21,10 +21,12 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-LinearSolveSettings solve_settings(double tol, int maxit, const std::string& preconditioner) {
+LinearSolveSettings solve_settings(double tol, int maxit, const std::string& preconditioner,
+                                   std::size_t amg_min_rows = LinearSolveSettings{}.amg_min_rows) {
   LinearSolveSettings s;
   s.tolerance = tol;
   s.max_iterations = maxit;
+  s.amg_min_rows = amg_min_rows;
   if (preconditioner != "auto") s.preconditioner = linear::parse_preconditioner(preconditioner);
   return s;
 }
@@ -299,7 +301,8 @@ void Simulation::step_classic(double dt) {
   number_density(ps, nl_, consts_.r_nd, ps.number_density);
   report_.t_neighbors += seconds_since(t0);
   report_.pressure = pressure_.solve(ps, nl_, props_, consts_, sc_.pressure, dt,
-                                     solve_settings(sc_.pressure.tolerance, sc_.pressure.max_iterations, sc_.pressure.preconditioner));
+                                     solve_settings(sc_.pressure.tolerance, sc_.pressure.max_iterations, sc_.pressure.preconditioner,
+                                                    kPressureAmgMinRows));
   report_.t_pressure_assembly = pressure_.assembly_seconds();
   report_.t_pressure_solve = pressure_.solve_seconds();
   report_.surface_particles = pressure_.surface_count();

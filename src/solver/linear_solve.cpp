@@ -17,7 +17,7 @@ SolveStats SpdSolver::solve(const linear::CsrMatrix& a, std::span<const double> 
                             const LinearSolveSettings& s, bool reuse_setup) {
   linear::SolverSettings ls = impl_->pcg.settings();
   const linear::Preconditioner kind = s.preconditioner.value_or(
-      a.rows() >= kAmgMinRows ? linear::Preconditioner::amg : linear::Preconditioner::jacobi);
+      a.rows() >= s.amg_min_rows ? linear::Preconditioner::amg : linear::Preconditioner::jacobi);
   const bool changed = ls.preconditioner != kind;
   ls.tolerance = s.tolerance;
   ls.max_iterations = s.max_iterations;

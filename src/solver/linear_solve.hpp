@@ -17,13 +17,18 @@ struct LinearSolveSettings {
   double tolerance = 1e-8;  // relative residual ||b - Ax|| / ||b||
   int max_iterations = 2000;
   // nullopt: automatic, Jacobi for small systems (cheapest per solve with a
-  // fresh set-up) and smoothed-aggregation AMG from kAmgMinRows unknowns on
+  // fresh set-up) and smoothed-aggregation AMG from amg_min_rows unknowns on
   // (iterations independent of size and viscosity contrast); see the linear
   // solver figures in docs/PERFORMANCE.md.
   std::optional<linear::Preconditioner> preconditioner;
+  std::size_t amg_min_rows = 20000;  // automatic: AMG from this many unknowns on
 };
 
-inline constexpr std::size_t kAmgMinRows = 20000;
+// The pressure Poisson matrix is worse conditioned than the viscosity
+// matrix (Jacobi-CG needs ~250 iterations at 17k unknowns against ~10 for
+// AMG), so AMG pays from fewer unknowns on: measured crossover between 5k
+// (Jacobi 15 % faster) and 17k (AMG 1.8x faster), docs/PERFORMANCE.md.
+inline constexpr std::size_t kPressureAmgMinRows = 10000;
 
 class SpdSolver {
  public:
