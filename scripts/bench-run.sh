@@ -12,7 +12,7 @@ args=()
 case "${1:-}" in
   --dam-break-2d) shift; args=(examples/dam_break_2d.toml --set simulation.particle_spacing=3.125mm
                                --set simulation.end_time=0.1s --set output.frame_interval=1s) ;;
-  --dam-break-3d) shift; args=(examples/dam_break_3d.toml --set simulation.end_time=0.05s
+  --dam-break-3d) shift; args=(examples/dam_break_3d.toml --set simulation.particle_spacing=4.5mm --set simulation.end_time=0.05s
                                --set output.frame_interval=1s) ;;
   "") echo "usage: $0 SCENARIO|--dam-break-2d|--dam-break-3d [mpsoil run options]" >&2; exit 2 ;;
 esac
