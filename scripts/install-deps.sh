@@ -11,10 +11,13 @@ BUILD_PKGS=(
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libeigen3-dev
   libnlopt-dev libopenmpi-dev openmpi-bin
 )
-# Test and benchmark packages (needed by ./test.sh).
+# Test and benchmark packages (needed by ./test.sh). clang 14 with its
+# runtimes (libFuzzer, the sanitizers) and LLVM's OpenMP with its TSan tool
+# libarcher are for scripts/fuzz.sh and scripts/tsan.sh.
 TEST_PKGS=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-paraview
+  clang-14 libclang-rt-14-dev libomp-14-dev
 )
 
 want=("${BUILD_PKGS[@]}")
