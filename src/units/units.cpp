@@ -100,6 +100,9 @@ std::optional<Factor> lookup_symbol(std::string_view s) {
   return std::nullopt;
 }
 
+// The largest power of m, kg or s a unit expression may add up to.
+constexpr int kMaxExponent = 12;
+
 bool is_separator(char c) { return c == '*' || c == '.' || c == ' ' || c == '\t'; }
 
 std::string_view trim(std::string_view s) {
@@ -118,6 +121,12 @@ Factor parse_unit_expression(std::string_view text, std::string_view whole) {
   auto fail = [&](const std::string& why) {
     throw UnitError(fmt::format("'{}': {}; known units: {}", whole, why, known_units()));
   };
+  // "1/s", "1/min": a numerator of one, as si_unit() writes a rate.
+  if (!text.empty() && text[0] == '1') {
+    std::size_t k = 1;
+    while (k < text.size() && (text[k] == ' ' || text[k] == '\t')) ++k;
+    if (k < text.size() && text[k] == '/') i = k;
+  }
   while (i < text.size()) {
     // The middle dot "·" is two bytes in UTF-8 (0xC2 0xB7).
     if (text.compare(i, 2, "\xC2\xB7") == 0) {
@@ -163,7 +172,18 @@ Factor parse_unit_expression(std::string_view text, std::string_view whole) {
       i = static_cast<std::size_t>(ptr - text.data());
     }
     const int e = sign * power;
+    // Dimension holds int8 exponents: check the sum before it is stored, so
+    // that a long product ("m^9*m^9*...") is refused instead of wrapping
+    // around to another dimension.
+    const int exps[] = {result.dim.length + f->dim.length * e, result.dim.mass + f->dim.mass * e,
+                        result.dim.time + f->dim.time * e};
+    for (const int x : exps)
+      if (std::abs(x) > kMaxExponent)
+        fail(fmt::format("the powers add up to m, kg or s to the power {}; at most {} is allowed", x,
+                         kMaxExponent));
     result.factor *= std::pow(f->factor, e);
+    if (!std::isfinite(result.factor) || result.factor == 0.0)
+      fail("the unit's conversion factor to SI is out of range");
     result.dim = result.dim * f->dim.pow(e);
     // '/' applies to the next factor only: "kg/m^3*s" is kg*s/m^3.
     sign = +1;
@@ -223,7 +243,10 @@ Quantity parse_quantity(std::string_view text) {
   const std::string_view rest = trim(std::string_view(ptr, static_cast<std::size_t>(end - ptr)));
   if (rest.empty()) return {value, kDimensionless};
   const Factor f = parse_unit_expression(rest, t);
-  return {value * f.factor, f.dim};
+  const double si = value * f.factor;
+  if (!std::isfinite(si))
+    throw UnitError(fmt::format("'{}': the value is out of range once converted to {}", t, si_unit(f.dim)));
+  return {si, f.dim};
 }
 
 double parse_as(std::string_view text, const Dimension& expected) {

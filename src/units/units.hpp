@@ -57,8 +57,11 @@ class UnitError : public std::invalid_argument {
 
 // Parses "<number> [unit expression]". A unit expression is a product of
 // units joined by '*', '.', '·' or a space, divided by '/', each with an
-// optional integer power ("m^3", "s^-2", "m3" is not accepted). Examples:
+// optional integer power ("m^3", "s^-2", "m3" is not accepted); it may start
+// with "1/" ("0.5 1/s", as si_unit writes a rate). Examples:
 // "3 mm", "1.0e-3 Pa*s", "1600 kg/m^3", "9.81 m/s^2", "1 %/min".
+// A number that is not finite, or not finite once converted to SI, is an
+// error, and so is a unit whose powers of m, kg or s add up beyond 12.
 Quantity parse_quantity(std::string_view text);
 
 // Parses text and converts it to SI, requiring the given dimension.
