@@ -104,5 +104,18 @@ TEST(UctInput, DefaultIsThePapersTest) {
   expect_input_error("[uct]\nmaterial = \"water\"\nyield_parameter = 1e-3\n", "yield_parameter");
 }
 
+// Plates of more layers than a body's 8 dummy layers allow (10 mm at
+// l0 < 1.1 mm) are made with 8, not refused for a key the user never wrote.
+// (A plate too thick for an int of layers: fuzz/regressions/uct.)
+TEST(UctInput, ThickPlatesKeepEightDummyLayers) {
+  for (const char* l0 : {"uct.particle_spacing=1 mm", "uct.particle_spacing=0.9 mm"}) {
+    const UctCase c = load_uct(std::nullopt, {l0});
+    ASSERT_EQ(c.scenario.bodies.size(), 3u);
+    EXPECT_EQ(c.scenario.bodies[1].dummy_layers, 8) << l0;
+    EXPECT_EQ(c.scenario.bodies[2].dummy_layers, 8) << l0;
+  }
+  EXPECT_EQ(load_uct(std::nullopt, {}).scenario.bodies[1].dummy_layers, 1);  // 10 mm at 3 mm: 3 layers
+}
+
 }  // namespace
 }  // namespace mpsoil::uct

@@ -388,10 +388,16 @@ void generate(toml::table& root, const UctSpec& s, const ParamValues& uct_values
   toml::table top = body("top_plate", "moving_wall", "plate", rp, h, t, "top_plate_mesh", meshes.top_shift);
   const double v = -s.strain_rate * h;
   top.insert("velocity", dim == 3 ? vec(3, 0, 0, v) : vec(2, 0, v, 0));
+  // The plate's layers beyond its 2 wall layers, as many as it holds up to
+  // the 8 dummy layers a body may have: the [mps] radii reach at most 5 l0,
+  // so deeper layers are never seen by the soil. Clamped as a double, since
+  // t / l0 has no upper bound.
+  const double plate_layers = std::floor(t / s.spacing + 1e-9);
+  const int dummy_layers = static_cast<int>(std::clamp(plate_layers - 2.0, 0.0, 8.0));
   for (toml::table* p : {&bottom, &top}) {
     p->insert("slip", s.free_slip ? "free_slip" : "no_slip");
     p->insert("wall_layers", 2);
-    p->insert("dummy_layers", std::max(0, static_cast<int>(t / s.spacing + 1e-9) - 2));
+    p->insert("dummy_layers", dummy_layers);
   }
   bodies.push_back(std::move(bottom));
   bodies.push_back(std::move(top));
