@@ -70,6 +70,8 @@ struct LatticeBlock {
     return n;
   }
 };
+// Throws InputError for a block of more than kMaxLatticePoints points.
+inline constexpr double kMaxLatticePoints = 2e9;
 LatticeBlock lattice_block(const Lattice& lattice, const Vec3& lo, const Vec3& hi);
 
 // Calls f(point) for every lattice point in [lo, hi), x fastest, then y, z.

@@ -467,3 +467,15 @@ TEST(GeometryRemove, RemovesOnlyFluidInsideAndRenumbers) {
   }
   EXPECT_EQ(remove_fluid_inside(ps, hole), 0u);
 }
+
+// Hostile sizes (found while fuzzing): a body far too large for its
+// spacing is refused at once with the count, not allocated for minutes.
+TEST(Lattice, AnImpossibleNumberOfPointsIsRefused) {
+  try {
+    lattice_block(Lattice{3, 0.01}, {0, 0, 0}, {1e6, 1e6, 1e6});
+    FAIL() << "1e24 lattice points accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("1e+24 lattice points"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(lattice_block(Lattice{3, 0.01}, {0, 0, 0}, {10, 10, 10}).count(), 1000000000u);  // 1e9: allowed
+}
