@@ -1,6 +1,7 @@
 #include "state/checkpoint_store.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -56,13 +57,30 @@ fs::path CheckpointStore::save(const CheckpointIdentity& id, const SimulationSta
   write_checkpoint(path, id, state, sections);
   std::vector<fs::path> all = files();
   for (std::size_t k = 0; k + static_cast<std::size_t>(keep_) < all.size(); ++k) fs::remove(all[k], ec);
+  remove_stale_temporaries(true);
   return path;
 }
 
 void CheckpointStore::remove_all() const {
   std::error_code ec;
   for (const fs::path& f : files()) fs::remove(f, ec);
+  remove_stale_temporaries(false);
   fs::remove(dir_, ec);  // only if nothing else is in it
+}
+
+void CheckpointStore::remove_stale_temporaries(bool keep_own) const {
+  // A checkpoint write cut by a kill leaves its temporary (".step_<N>.ckpt.tmp.<pid>.<k>",
+  // output/atomic_file.cpp) behind; it is never a checkpoint.
+  const std::string own = fmt::format(".tmp.{}.", static_cast<long>(::getpid()));
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (fs::directory_iterator it(dir_, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.starts_with(std::string(".") + kPrefix) && name.find(".tmp.") != std::string::npos &&
+        !(keep_own && name.find(own) != std::string::npos))
+      stale.push_back(it->path());
+  }
+  for (const fs::path& p : stale) fs::remove(p, ec);
 }
 
 Checkpoint CheckpointStore::load_latest(fs::path* loaded_from) const {

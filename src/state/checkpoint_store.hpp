@@ -40,6 +40,10 @@ class CheckpointStore {
   static std::filesystem::path file_name(std::uint64_t step);
 
  private:
+  // Removes the temporaries of checkpoint writes cut short (by a kill), of
+  // other processes only when `keep_own`.
+  void remove_stale_temporaries(bool keep_own) const;
+
   std::filesystem::path dir_;
   int keep_;
 };

@@ -44,7 +44,7 @@ uct=(--set uct.particle_spacing=5mm --set uct.duration=90s --threads 2 --quiet)
 steps=$(( $(rows ref/uct.csv) - 2 ))
 
 # 1. SIGKILL at a random step (reported, so a failure can be replayed).
-at=$(( 6 + RANDOM % (steps - 10) ))
+at=$(( 5 + RANDOM % (steps / 2) ))  # well before the end: a fast machine must not finish first
 echo "SIGKILL after $at rows of $steps steps"
 kill_at KILL "$at" killed/uct.csv -- "$bin" uct "${uct[@]}" --out killed --checkpoint-steps 4
 (( $(ls killed/checkpoints | wc -l) == 2 )) || fail "expected the last 2 checkpoints: $(ls killed/checkpoints)"
@@ -111,7 +111,7 @@ fi
 run=("$src/examples/dam_break_2d.toml" --set simulation.end_time=0.6s --threads 2 --quiet)
 "$bin" run "${run[@]}" --out run_ref >/dev/null || fail "the reference run failed"
 n=$(rows run_ref/log.csv)
-kill_at KILL $(( 50 + RANDOM % (n - 100) )) run_killed/log.csv -- "$bin" run "${run[@]}" --out run_killed --checkpoint-steps 25
+kill_at KILL $(( 50 + RANDOM % (n / 2) )) run_killed/log.csv -- "$bin" run "${run[@]}" --out run_killed --checkpoint-steps 25
 "$bin" run --resume run_killed --quiet >/dev/null || fail "resume of a plain run failed"
 cols=$(head -1 run_ref/log.csv | tr ',' '\n' | grep -vn '^t_\|^wall_time' | cut -d: -f1 | paste -sd,)
 cmp <(cut -d, -f"$cols" run_ref/log.csv) <(cut -d, -f"$cols" run_killed/log.csv) || fail "run: log.csv differs"

@@ -125,6 +125,8 @@ TEST(CheckpointStore, KeepsTheNewestAndFallsBackPastADamagedOne) {
   ::testing::internal::CaptureStderr();
   EXPECT_THROW(store.load_latest(), InputError);
   ::testing::internal::GetCapturedStderr();
+  // What a write cut by a kill leaves behind goes too.
+  std::ofstream(dir / "checkpoints" / ".step_000000000040.ckpt.tmp.1.0") << "cut";
   store.remove_all();
   EXPECT_FALSE(fs::exists(dir / "checkpoints"));
   EXPECT_THROW(store.load_latest(), InputError);
