@@ -17,18 +17,19 @@ namespace mpsoil::app {
 
 namespace fs = std::filesystem;
 
-CheckpointPolicy checkpoint_policy(const RunOptions& opt, const std::string& command, const Scenario& sc) {
+CheckpointPolicy checkpoint_policy(const RunOptions& opt, const ScenarioInput& input,
+                                   const std::string& command, const Scenario& sc) {
   CheckpointPolicy p;
   p.every_steps = opt.checkpoint_steps;
   p.every_seconds = 60.0 * opt.checkpoint_minutes;
   p.keep = opt.checkpoint_keep;
   p.identity.fingerprint = scenario_fingerprint(sc);
-  nlohmann::json input = {
+  const nlohmann::json stored = {
       {"command", command},
-      {"path", opt.input.path ? nlohmann::json(opt.input.path->string()) : nlohmann::json()},
+      {"path", input.path ? nlohmann::json(input.path->string()) : nlohmann::json()},
       {"text", sc.source_text},
-      {"overrides", opt.input.overrides}};
-  p.identity.input = input.dump();
+      {"overrides", input.overrides}};
+  p.identity.input = stored.dump();
   return p;
 }
 

@@ -12,9 +12,10 @@
 
 namespace mpsoil::app {
 
-// The checkpoint policy of a run of `command` ("run" or "uct") from
-// `input`, whose file text is `source_text`, resolving to `sc`.
-CheckpointPolicy checkpoint_policy(const RunOptions& opt, const std::string& command, const Scenario& sc);
+// The checkpoint policy (opt's checkpoint flags) of a run of `command`
+// ("run" or "uct") from `input`, resolving to `sc`.
+CheckpointPolicy checkpoint_policy(const RunOptions& opt, const ScenarioInput& input,
+                                   const std::string& command, const Scenario& sc);
 
 struct ResumePoint {
   std::filesystem::path dir;   // the run's output folder

@@ -39,11 +39,9 @@ int run_command(const RunOptions& opt) {
     for (const auto& b : sc.bodies)
       if (b.mesh)
         for (const auto& line : b.mesh->report()) fmt::print("mpsoil: body {}: {}\n", b.name, line);
-  RunOptions policy_opt = opt;
-  policy_opt.input = input;
   Simulation sim(sc, SimulationOptions{.out_dir = out,
                                        .quiet = opt.quiet,
-                                       .checkpoints = checkpoint_policy(policy_opt, "run", sc),
+                                       .checkpoints = checkpoint_policy(opt, input, "run", sc),
                                        .resume_from = rp ? &rp->checkpoint.state : nullptr});
   if (!rp) {
     nlohmann::json info = make_run_info(sc.source_text, sc.source_path.string(), sc.resolved_json());

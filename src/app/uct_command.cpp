@@ -52,11 +52,9 @@ int uct_command(const RunOptions& opt) {
   const int threads = opt.threads > 0 ? opt.threads : c.scenario.threads;
   if (threads > 0) omp_set_num_threads(threads);
 
-  RunOptions policy_opt = opt;
-  policy_opt.input = input;
   uct::UctRunOptions run_opt{.out_dir = out,
                              .quiet = opt.quiet,
-                             .checkpoints = checkpoint_policy(policy_opt, "uct", c.scenario),
+                             .checkpoints = checkpoint_policy(opt, input, "uct", c.scenario),
                              .resume = rp ? &rp->checkpoint : nullptr};
   if (rp) {
     accept_resume(*rp, c.scenario);

@@ -81,28 +81,25 @@ void write_plot(const std::filesystem::path& file, const UctCase& c, const UctOu
   write_file_atomic(file, svg_line_plot(spec, series, marks));
 }
 
-// The UCT's part of a checkpoint: every row so far (the curve, the CSV
-// row count), A0 and the wall time spent.
+// The UCT's part of a checkpoint: every row so far (the curve, the CSV row
+// count) and the wall time spent. A0 and the step count follow from the
+// simulation state.
 constexpr const char* kCheckpointSection = "uct";
 static_assert(std::is_trivially_copyable_v<UctRow>);
 
-std::string encode(const UctOutcome& o, double wall_seconds) {
+std::string encode(const std::vector<UctRow>& rows, double wall_seconds) {
   ByteWriter w;
-  w.vector(o.rows);
-  w.value(o.area);
-  w.value<std::uint64_t>(o.steps);
+  w.vector(rows);
   w.value(wall_seconds);
   return w.take();
 }
 
-void restore(const std::string& bytes, UctOutcome& o, double& wall_seconds) {
+void restore(const std::string& bytes, std::vector<UctRow>& rows, double& wall_seconds) {
   try {
     ByteReader r(bytes);
-    o.rows = r.vector<UctRow>();
-    o.area = r.value<double>();
-    o.steps = r.value<std::uint64_t>();
+    rows = r.vector<UctRow>();
     wall_seconds = r.value<double>();
-    if (o.rows.empty() || !r.at_end()) throw ByteStreamError("unexpected length");
+    if (rows.empty() || !r.at_end()) throw ByteStreamError("unexpected length");
   } catch (const ByteStreamError& e) {
     throw RuntimeFailure(fmt::format("--resume: the UCT measurements in the checkpoint are damaged ({})", e.what()));
   }
@@ -130,7 +127,8 @@ UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
     const auto it = options.resume->sections.find(kCheckpointSection);
     if (it == options.resume->sections.end())
       throw InputError("--resume: the checkpoint is not one of a UCT (it has no UCT measurements)");
-    restore(it->second, out, earlier_wall_seconds);
+    restore(it->second, out.rows, earlier_wall_seconds);
+    out.steps = options.resume->state.step;
     for (std::size_t k = 1; k < out.rows.size(); ++k) curve.push_back({out.rows[k].strain, out.rows[k].stress});
   }
   std::optional<CsvWriter> csv;
@@ -147,7 +145,7 @@ UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
                        .resume_from = options.resume ? &options.resume->state : nullptr};
   so.checkpoint_sections = [&](CheckpointSections& sections) {
     if (csv) csv->sync();
-    sections[kCheckpointSection] = encode(out, earlier_wall_seconds + seconds_since(start));
+    sections[kCheckpointSection] = encode(out.rows, earlier_wall_seconds + seconds_since(start));
   };
   const double soil_density = sc.materials[sc.bodies[kSpecimen].material].density;
   const double self_weight_stress = soil_density * c.spec.gravity * c.spec.height;
