@@ -419,6 +419,10 @@ Scenario load_scenario_table(const toml::table& root, std::string_view text, con
   sc.shifting.coefficient = shv.real("coefficient");
   sc.shifting.max_shift = shv.real("max_shift") * sc.spacing;
 
+  const ParamValues stv = parse_section(scenario_schema::surface_tension());
+  sc.surface_tension.enabled = stv.boolean("enabled");
+  sc.surface_tension.time_step_factor = stv.real("time_step_factor");
+
   const ParamValues dv = parse_section(scenario_schema::domain());
 
   if (const toml::table* mats = sub_table(root, "materials", source_name)) {

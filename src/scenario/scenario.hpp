@@ -143,6 +143,12 @@ struct ShiftingSettings {
   double max_shift = 0.0;     // absolute [m] (0.05 l0 once loaded)
 };
 
+// Surface tension (solver/surface_tension.hpp); sigma is per material.
+struct SurfaceTensionSettings {
+  bool enabled = false;
+  double time_step_factor = 0.5;  // of the capillary limit sqrt(rho l0^3 / (2 pi sigma))
+};
+
 struct DomainSettings {
   Vec3 min{}, max{};
   std::array<bool, 3> periodic{false, false, false};
@@ -168,6 +174,7 @@ struct Scenario {
   Scheme scheme = Scheme::Classic;
   ConsistentSettings consistent;
   ShiftingSettings shifting;
+  SurfaceTensionSettings surface_tension;
   DomainSettings domain;
   std::vector<MaterialSpec> materials;
   std::vector<BodySpec> bodies;

@@ -235,6 +235,25 @@ const Schema& shifting() {
   return s;
 }
 
+const Schema& surface_tension() {
+  static const Schema s{
+      .name = "surface_tension",
+      .doc = "Surface tension of the free surface (paper Eq. 2, the continuum-surface-force term sigma kappa "
+             "delta n; solver/surface_tension.hpp): each fluid particle near the surface feels sigma kappa grad C / "
+             "S, with C the smoothed fluid fraction, kappa the divergence of its outward normal and S the lattice "
+             "integral of |grad C| across a flat surface. sigma is the particle's material's surface_tension. "
+             "Interfaces between two fluids carry no tension.",
+      .params = {
+          boolean("enabled", false,
+                  "apply surface tension to the materials with surface_tension > 0 (off by default: the presets "
+                  "carry the paper's sigma, and for soil the paper found it negligible)"),
+          real("time_step_factor", u::kDimensionless, 0.5, between(0.01, 1.0),
+               "the step stays below this times the capillary limit sqrt(rho l0^3 / (2 pi sigma)) (Brackbill et al. "
+               "1992)"),
+      }};
+  return s;
+}
+
 namespace {
 std::vector<std::string> model_names() {
   std::vector<std::string> v;
@@ -298,7 +317,7 @@ std::span<const MaterialPreset> material_presets() {
 
 const std::vector<const Schema*>& section_schemas() {
   static const std::vector<const Schema*> v = {&simulation(), &mps(), &time_step(), &pressure(),
-                                               &viscosity(),  &collision(), &solver(), &shifting(), &domain(), &output()};
+                                               &viscosity(),  &collision(), &solver(), &shifting(), &surface_tension(), &domain(), &output()};
   return v;
 }
 
@@ -309,7 +328,7 @@ const std::vector<std::string>& shape_names() {
 
 const std::vector<std::string>& top_level_sections() {
   static const std::vector<std::string> v = {"simulation", "mps",       "time_step", "pressure", "viscosity",
-                                             "collision",  "solver",    "shifting",  "domain",    "output",    "materials", "bodies"};
+                                             "collision",  "solver",    "shifting",  "surface_tension", "domain",    "output",    "materials", "bodies"};
   return v;
 }
 

@@ -21,6 +21,7 @@ const params::Schema& viscosity();
 const params::Schema& collision();
 const params::Schema& solver();
 const params::Schema& shifting();
+const params::Schema& surface_tension();
 // Keys common to every material; the chosen model adds its own.
 const params::Schema& material_common();
 // The full schema of a material with the given (registered) model: the

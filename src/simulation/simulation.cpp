@@ -63,6 +63,10 @@ Simulation::Simulation(const Scenario& scenario, SimulationOptions options)
   }
   ParticleSet& ps = state_.particles;
   for (const auto& m : sc_.materials) shear_dependent_ = shear_dependent_ || m.instance->shear_dependent();
+  if (sc_.surface_tension.enabled) {
+    for (const auto& m : sc_.materials) sigma_.push_back(m.surface_tension);
+    if (std::all_of(sigma_.begin(), sigma_.end(), [](double s) { return s <= 0.0; })) sigma_.clear();
+  }
   free_slip_axis_.assign(sc_.bodies.size(), -1);
   consistent_forces_.assign(sc_.bodies.size(), BodyForce{});  // no force before the first step
   if (sc_.scheme == Scheme::Consistent) {
@@ -100,7 +104,12 @@ Simulation::Simulation(const Scenario& scenario, SimulationOptions options)
 void Simulation::rebuild_neighbors(bool sort) {
   grid_.build(state_.particles, consts_.r_max, &domain_, sort);
   nl_.build(state_.particles, grid_, consts_.r_max);
+  refresh_properties();
+}
+
+void Simulation::refresh_properties() {
   update_properties(sc_, state_.particles, state_.particles.shear_rate, props_);
+  set_wall_densities(state_.particles, nl_, consts_.r_lap, props_);
 }
 
 FlowState Simulation::flow_state(std::size_t i) const {
@@ -115,7 +124,7 @@ void Simulation::update_shear_rates() {
   std::vector<double> rates;
   shear_rates(state_.particles, shear_stencil_, rates);
   state_.particles.shear_rate = std::move(rates);
-  update_properties(sc_, state_.particles, state_.particles.shear_rate, props_);
+  refresh_properties();
 }
 
 std::vector<std::uint8_t> Simulation::fixed_components() const {
@@ -171,6 +180,10 @@ double Simulation::choose_dt() const {
     dt = std::min(dt, ts.courant * std::sqrt(consts_.spacing / state_.last_max_accel));
   if (sc_.scheme == Scheme::Classic && !use_implicit_viscosity(dt))
     dt = std::min(dt, explicit_viscosity_limit(consts_, props_.min_density, props_.max_viscosity));
+  if (!sigma_.empty())
+    dt = std::min(dt, capillary_time_step(consts_.spacing, props_.min_density,
+                                          *std::max_element(sigma_.begin(), sigma_.end()),
+                                          sc_.surface_tension.time_step_factor));
   // Land exactly on frame times and on the end time by spreading the rest
   // evenly over the steps still needed, never by one short step: the
   // density source scales with 1/dt^2, so a sliver of a step before each
@@ -274,10 +287,19 @@ const StepReport& Simulation::step() {
   return report_;
 }
 
+void Simulation::apply_surface_tension(double dt) {
+  if (sigma_.empty()) return;
+  const auto t0 = Clock::now();
+  surface_tension_.compute(state_.particles, nl_, props_, consts_, sigma_);
+  surface_tension_.add_to_velocities(state_.particles, dt);
+  report_.t_surface_tension += seconds_since(t0);
+}
+
 void Simulation::step_classic(double dt) {
   ParticleSet& ps = state_.particles;
 
-  // 1. Predictor: gravity and viscosity on the positions x^n.
+  // 1. Predictor: surface tension, gravity and viscosity on the positions x^n.
+  apply_surface_tension(dt);
   auto t0 = Clock::now();
   report_.implicit_viscosity = use_implicit_viscosity(dt * 1.000001);
   report_.viscosity = viscosity_.apply(ps, nl_, props_, consts_, sc_.gravity, dt, report_.implicit_viscosity,
@@ -322,6 +344,7 @@ void Simulation::step_classic(double dt) {
 
 void Simulation::step_consistent(double dt) {
   ParticleSet& ps = state_.particles;
+  apply_surface_tension(dt);
   auto t0 = Clock::now();
   StokesResult res = stokes_.solve(ps, nl_, props_, consts_, sc_.gravity, dt, sc_.consistent, fixed_components(),
                                   *wall_distance_, state_.body_displacement);
@@ -331,10 +354,11 @@ void Simulation::step_consistent(double dt) {
     // its rigid-state stress for one step (a false peak at the first strain
     // increment). One more solve with the rates of the first gives the step
     // the state of its own flow. Later steps lag by one step, as tested.
-    update_properties(sc_, ps, ps.shear_rate, props_);
+    refresh_properties();
     ps.vx = u0x_;
     ps.vy = u0y_;
     ps.vz = u0z_;
+    if (!sigma_.empty()) surface_tension_.add_to_velocities(ps, dt);
     res = stokes_.solve(ps, nl_, props_, consts_, sc_.gravity, dt, sc_.consistent, fixed_components(),
                         *wall_distance_, state_.body_displacement);
   }
@@ -400,7 +424,16 @@ void Simulation::write_frame() {
                               {"shear_rate", 1, ps.shear_rate},
                               {"viscosity", 1, viscosity},
                               {"flow_state", 1, state}};
-  frames_->write(ps, state_.time, extra);
+  if (!sigma_.empty()) {
+    // The curvature of the surface-tension force on these positions [1/m]
+    // (the next step computes the same again).
+    surface_tension_.compute(ps, nl_, props_, consts_, sigma_);
+    std::vector<PointField> fields(std::begin(extra), std::end(extra));
+    fields.push_back({"curvature", 1, surface_tension_.curvature()});
+    frames_->write(ps, state_.time, fields);
+  } else {
+    frames_->write(ps, state_.time, extra);
+  }
   state_.frames_written = frames_->frame_count();
   while (state_.next_frame_time <= state_.time + 1e-12 * std::max(1.0, sc_.end_time))
     state_.next_frame_time += sc_.frame_interval;
@@ -425,8 +458,10 @@ void Simulation::open_log() {
       for (int a = 0; a < sc_.dimension; ++a)
         cols.push_back({fmt::format("{}_force_{}_{}", b.name, "xyz"[a], part), force_unit});
   }
-  for (const char* t : {"t_neighbors", "t_viscosity", "t_pressure_assembly", "t_pressure_solve", "t_other", "wall_time"})
+  for (const char* t : {"t_neighbors", "t_viscosity", "t_pressure_assembly", "t_pressure_solve", "t_other"})
     cols.push_back({t, "s"});
+  if (!sigma_.empty()) cols.push_back({"t_surface_tension", "s"});
+  cols.push_back({"wall_time", "s"});
   if (resumed_)
     log_.emplace(CsvWriter::continue_after(opt_.out_dir / "log.csv", std::move(cols), state_.log_rows));
   else
@@ -453,8 +488,9 @@ void Simulation::log_row(double wall_seconds) {
     for (const Vec3* v : {&forces[b].pressure, &forces[b].viscous})
       for (int a = 0; a < sc_.dimension; ++a) row.push_back((*v)[a]);
   }
-  for (double t : {r.t_neighbors, r.t_viscosity, r.t_pressure_assembly, r.t_pressure_solve, r.t_other, wall_seconds})
-    row.push_back(t);
+  for (double t : {r.t_neighbors, r.t_viscosity, r.t_pressure_assembly, r.t_pressure_solve, r.t_other}) row.push_back(t);
+  if (!sigma_.empty()) row.push_back(r.t_surface_tension);
+  row.push_back(wall_seconds);
   log_->row(row);
   ++state_.log_rows;
 }

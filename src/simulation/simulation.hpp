@@ -24,6 +24,7 @@
 #include "solver/particle_shifting.hpp"
 #include "solver/pressure_step.hpp"
 #include "solver/stokes_step.hpp"
+#include "solver/surface_tension.hpp"
 #include "solver/viscosity_step.hpp"
 #include "state/simulation_state.hpp"
 
@@ -85,8 +86,14 @@ class Simulation {
 
  private:
   void rebuild_neighbors(bool sort);
+  // Density and viscosity of every particle from its material (and shear
+  // rate); walls take the density of the fluid beside them.
+  void refresh_properties();
   void step_classic(double dt);
   void step_consistent(double dt);
+  // Surface tension on the current positions, as dt a added to the fluid
+  // velocities (both schemes take it as a body force).
+  void apply_surface_tension(double dt);
   void update_shear_rates();
   std::vector<std::uint8_t> fixed_components() const;
   double choose_dt() const;
@@ -122,6 +129,9 @@ class Simulation {
   std::vector<int> free_slip_axis_;  // per body: the normal axis of a free-slip plate (consistent), or -1
   std::vector<BodyForce> consistent_forces_;
   ParticleShifting shifting_;
+  SurfaceTension surface_tension_;
+  // sigma per material while [surface_tension] is enabled, else empty.
+  std::vector<double> sigma_;
   StepReport report_;
   std::vector<double> u0x_, u0y_, u0z_;
   std::vector<Vec3> wall_patches_;  // by particle id, see measure/wall_patches.hpp

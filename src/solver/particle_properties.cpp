@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "mps/pair_loop.hpp"
+
 namespace mpsoil {
 
 void update_properties(const Scenario& sc, const ParticleSet& ps, std::span<const double> shear_rate,
@@ -15,10 +17,15 @@ void update_properties(const Scenario& sc, const ParticleSet& ps, std::span<cons
   // A wall's pressure row must use the density of the fluid it holds, not
   // its own (steel would make the wall pressure 8x too large): walls take
   // the largest fluid density of the scenario.
-  double wall_density = 0.0;
+  double wall_density = 0.0, lightest = std::numeric_limits<double>::infinity();
   for (const auto& b : sc.bodies)
-    if (b.role == BodyRole::Fluid) wall_density = std::max(wall_density, sc.materials[b.material].density);
+    if (b.role == BodyRole::Fluid) {
+      wall_density = std::max(wall_density, sc.materials[b.material].density);
+      lightest = std::min(lightest, sc.materials[b.material].density);
+    }
   if (wall_density == 0.0) wall_density = sc.materials.empty() ? 1000.0 : sc.materials[0].density;
+  props.reference_density = wall_density;
+  props.uniform_density = !(lightest < wall_density);
 
   double eta_max = 0.0, rho_min = std::numeric_limits<double>::infinity();
   const auto sn = static_cast<std::ptrdiff_t>(n);
@@ -40,6 +47,21 @@ void update_properties(const Scenario& sc, const ParticleSet& ps, std::span<cons
   }
   props.max_viscosity = eta_max;
   props.min_density = std::isfinite(rho_min) ? rho_min : wall_density;
+}
+
+void set_wall_densities(const ParticleSet& ps, const NeighborList& nl, double radius, ParticleProperties& props) {
+  if (props.uniform_density) return;
+  const std::size_t n = ps.size();
+  for_each_row(n, nl, [&](std::size_t i, auto periodic) {
+    if (ps.role[i] == ParticleRole::Fluid) return;
+    double sum_w = 0.0, sum_rho = 0.0;
+    for_each_pair<decltype(periodic)::value>(ps, nl, i, radius, [&](std::uint32_t j, double, double, double, double, double w) {
+      if (ps.role[j] != ParticleRole::Fluid) return;
+      sum_w += w;
+      sum_rho += w * props.density[j];
+    });
+    props.density[i] = sum_w > 0.0 ? sum_rho / sum_w : props.reference_density;
+  });
 }
 
 }  // namespace mpsoil

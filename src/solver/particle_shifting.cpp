@@ -19,7 +19,8 @@ double ParticleShifting::apply(ParticleSet& ps, const NeighborList& nl, const Mp
     constexpr bool P = decltype(periodic)::value;
     double gx = 0, gy = 0, gz = 0;  // sum x w / r^2
     double ax = 0, ay = 0, az = 0;  // sum x w: points into the fluid
-    bool near_surface = false;
+    double bx = 0, by = 0, bz = 0;  // sum x w over other fluids: points across the interface
+    bool near_surface = false, near_interface = false;
     for_each_pair<P>(ps, nl, i, c.r_nd, [&](std::uint32_t j, double rx, double ry, double rz, double r2, double w) {
       gx += rx * w / r2;
       gy += ry * w / r2;
@@ -28,15 +29,27 @@ double ParticleShifting::apply(ParticleSet& ps, const NeighborList& nl, const Mp
       ay += ry * w;
       az += rz * w;
       near_surface = near_surface || surface[j];
+      if (ps.material[j] != ps.material[i] && ps.role[j] == ParticleRole::Fluid) {
+        near_interface = true;
+        bx += rx * w;
+        by += ry * w;
+        bz += rz * w;
+      }
     });
     double sx = coef * gx, sy = coef * gy, sz = coef * gz;
-    const double a2 = ax * ax + ay * ay + az * az;
-    if (near_surface && a2 > 0.0) {
-      const double along = (sx * ax + sy * ay + sz * az) / a2;
-      sx -= along * ax;
-      sy -= along * ay;
-      sz -= along * az;
-    }
+    // Only along the free surface and along an interface between two
+    // materials: a shift across either would carry particles out of the
+    // fluid or into the other material (spurious mixing).
+    const auto drop_component = [&](double nx, double ny, double nz) {
+      const double n2 = nx * nx + ny * ny + nz * nz;
+      if (n2 <= 0.0) return;
+      const double along = (sx * nx + sy * ny + sz * nz) / n2;
+      sx -= along * nx;
+      sy -= along * ny;
+      sz -= along * nz;
+    };
+    if (near_surface) drop_component(ax, ay, az);
+    if (near_interface) drop_component(bx, by, bz);
     const double len = std::sqrt(sx * sx + sy * sy + sz * sz);
     if (len > s.max_shift) {
       const double f = s.max_shift / len;

@@ -6,10 +6,13 @@
 // which is -D times the gradient of the particle concentration (zero on a
 // uniform packing). Velocities are not changed: the shift is a
 // redistribution of the particles over the fluid, not a motion of it.
-// Free-surface particles do not shift, and a particle with a surface
+// Free-surface particles do not shift; a particle with a surface
 // neighbour shifts only along the surface (the component along the
 // outward normal -sum_j w_ij x_ij is removed), so the surface is not
-// pushed outward. Wall and dummy particles complete the neighbourhood.
+// pushed outward; likewise a particle with a neighbour of another fluid
+// material shifts only along the interface (the component along
+// sum_{j other} w_ij x_ij is removed), so shifting does not mix materials.
+// Wall and dummy particles complete the neighbourhood.
 #include <vector>
 
 #include "neighbors/neighbor_list.hpp"

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "mps/pair_loop.hpp"
+#include "solver/particle_properties.hpp"
 #include "solver/pressure_step.hpp"
 
 namespace mpsoil {
@@ -42,12 +43,14 @@ bool invert(const Sym3& m, int d, Sym3& inv) {
 }  // namespace
 
 void pressure_gradient(const ParticleSet& ps, const NeighborList& nl, const MpsConstants& c, GradientForm form,
-                       std::vector<double>& gx, std::vector<double>& gy, std::vector<double>& gz) {
+                       std::span<const double> density, std::vector<double>& gx, std::vector<double>& gy,
+                       std::vector<double>& gz) {
   const std::size_t n = ps.size();
   gx.assign(n, 0.0);
   gy.assign(n, 0.0);
   gz.assign(n, 0.0);
   const bool corrected = form == GradientForm::Corrected;
+  const bool weighted = !density.empty();
   for_each_row(n, nl, [&](std::size_t i, auto periodic) {
     if (ps.role[i] != ParticleRole::Fluid) return;
     constexpr bool P = decltype(periodic)::value;
@@ -68,7 +71,8 @@ void pressure_gradient(const ParticleSet& ps, const NeighborList& nl, const MpsC
     double sx = 0, sy = 0, sz = 0;
     for_each_pair<P>(ps, nl, i, c.r_nd, [&](std::uint32_t j, double dx, double dy, double dz, double r2, double w) {
       if (!has_pressure(ps.role[j])) return;
-      const double f = (ps.pressure[j] - p_min) / r2 * w;
+      double f = (ps.pressure[j] - p_min) / r2 * w;
+      if (weighted) f *= pair_density_ratio(density[i], density[j]);
       sx += f * dx;
       sy += f * dy;
       sz += f * dz;

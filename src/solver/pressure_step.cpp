@@ -54,11 +54,14 @@ SolveStats PressureStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
     });
   }
 
-  // Row i of -<lap p> = b: A_ii = k sum_j w_ij (+ alpha rho/dt^2), A_ij = -k w_ij
-  // for unknown j; surface particles (p = 0) drop out of the columns, dummy
-  // particles carry no pressure and take no part. Symmetric, and positive
-  // definite as long as every connected group touches the surface or has
-  // compressibility.
+  // Row i of -rho_ref <div(grad p / rho)> = b: A_ii = k sum_j s_ij w_ij
+  // (+ alpha rho_ref/dt^2), A_ij = -k s_ij w_ij for unknown j, with
+  // s_ij = rho_ref/rho_ij and the pair density rho_ij = (rho_i + rho_j)/2
+  // (1 for a single density, where this is the plain Laplacian scaled by
+  // rho); surface particles (p = 0) drop out of the columns, dummy
+  // particles carry no pressure and take no part. Symmetric (s_ij is), and
+  // positive definite as long as every connected group touches the surface
+  // or has compressibility.
   matrix_.begin_assembly(rows, rows);
   for_each_row(rows, nl, [&](std::size_t r, auto periodic) {
     std::size_t count = 1;
@@ -71,16 +74,18 @@ SolveStats PressureStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
   rhs_.resize(rows);
   sol_.resize(rows);
   const double gamma = settings.mixed_weight;
+  const double rho = props.reference_density;
+  const bool uniform = props.uniform_density;
   for_each_row(rows, nl, [&](std::size_t r, auto periodic) {
     const std::size_t i = particle_of_[r];
     auto cols = matrix_.row_cols_mut(r);
     auto vals = matrix_.row_vals_mut(r);
-    const double rho = props.density[i];
     double diag = settings.compressibility * rho / (dt * dt);
     std::size_t k = 1;
     for_each_pair<decltype(periodic)::value>(ps, nl, i, c.r_lap, [&](std::uint32_t j, double, double, double, double, double w) {
       if (!has_pressure(ps.role[j])) return;
-      const double a = c.lap_coef * w;
+      const double a =
+          uniform ? c.lap_coef * w : c.lap_coef * w * (2.0 * rho / (props.density[i] + props.density[j]));
       diag += a;
       if (row_of_[j] != kNoRow) {
         cols[k] = row_of_[j];
@@ -111,7 +116,8 @@ SolveStats PressureStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
 void PressureStep::correct(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props,
                            const MpsConstants& c, const PressureSettings& settings, double dt) {
   const std::size_t n = ps.size();
-  pressure_gradient(ps, nl, c, settings.gradient, dux_, duy_, duz_);
+  pressure_gradient(ps, nl, c, settings.gradient, props.uniform_density ? std::span<const double>{} : props.density,
+                    dux_, duy_, duz_);
   const bool three_d = c.dimension == 3;
   for (std::size_t i = 0; i < n; ++i) {
     if (ps.role[i] != ParticleRole::Fluid) continue;

@@ -21,6 +21,7 @@ struct StepReport {
   double max_speed = 0.0;  // fluid, after the step [m/s]
   // Wall-clock seconds per phase.
   double t_neighbors = 0.0, t_viscosity = 0.0, t_pressure_assembly = 0.0, t_pressure_solve = 0.0, t_other = 0.0;
+  double t_surface_tension = 0.0;
 };
 
 }  // namespace mpsoil
