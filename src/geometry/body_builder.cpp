@@ -221,6 +221,7 @@ std::size_t remove_fluid_inside(ParticleSet& particles, const Shape& solid) {
   if (removed == 0) return 0;
 
   particles.erase_flagged(remove);
+  particles.renumber_ids();
   return removed;
 }
 

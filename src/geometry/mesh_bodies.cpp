@@ -138,7 +138,10 @@ std::size_t remove_fluid_inside(ParticleSet& particles, const TriangleMesh& mesh
     remove[p] = in ? 1 : 0;
   }
   const auto removed = static_cast<std::size_t>(std::count(remove.begin(), remove.end(), 1));
-  if (removed > 0) particles.erase_flagged(remove);
+  if (removed > 0) {
+    particles.erase_flagged(remove);
+    particles.renumber_ids();
+  }
   return removed;
 }
 

@@ -37,6 +37,7 @@ std::size_t ParticleSet::add(const Vec3& p, ParticleRole r, std::uint16_t mat, s
   material.push_back(mat);
   body.push_back(bod);
   role.push_back(r);
+  inlet_buffer.push_back(0);
   return i;
 }
 
@@ -60,6 +61,9 @@ void ParticleSet::erase_flagged(std::span<const unsigned char> remove) {
       if (!remove[i]) v[kept++] = v[i];
     v.resize(kept);
   });
+}
+
+void ParticleSet::renumber_ids() {
   for (std::size_t i = 0; i < id.size(); ++i) id[i] = static_cast<std::uint32_t>(i);
 }
 

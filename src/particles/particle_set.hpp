@@ -42,9 +42,14 @@ class ParticleSet {
   void permute(std::span<const std::uint32_t> order);
 
   // Removes the particles whose flag in `remove` is non-zero, keeping the
-  // order of the rest. Ids are renumbered 0..size()-1 in that order, so they
-  // stay dense (ids are assigned at set-up, before any step).
+  // order of the rest and their ids: a run removes particles (outlets), and
+  // everything keyed by id (wall patches, fault reports, frames) must keep
+  // naming the same particle.
   void erase_flagged(std::span<const unsigned char> remove);
+  // Sets id[i] = i. For the set-up only, which builds the bodies with dense
+  // ids 0..size()-1 (tables by id, such as the wall patches, rely on it for
+  // the set-up's particles); a running simulation never renumbers.
+  void renumber_ids();
 
   // Calls f(vector&) for every per-particle field. Every operation that must
   // touch all fields (reorder, erase, reserve, checkpoint) goes through
@@ -52,12 +57,12 @@ class ParticleSet {
   template <class F>
   void for_each_field(F&& f) {
     f(x), f(y), f(z), f(vx), f(vy), f(vz), f(pressure), f(number_density), f(shear_rate);
-    f(id), f(material), f(body), f(role);
+    f(id), f(material), f(body), f(role), f(inlet_buffer);
   }
   template <class F>
   void for_each_field(F&& f) const {
     f(x), f(y), f(z), f(vx), f(vy), f(vz), f(pressure), f(number_density), f(shear_rate);
-    f(id), f(material), f(body), f(role);
+    f(id), f(material), f(body), f(role), f(inlet_buffer);
   }
 
   std::size_t count(ParticleRole role) const;
@@ -73,10 +78,16 @@ class ParticleSet {
   // models take their viscosity from it (lagged by one step), so it is
   // state a restart must carry.
   std::vector<double> shear_rate;
-  std::vector<std::uint32_t> id;       // stable particle id, 0-based
+  // Stable particle id, 0-based: the set-up's particles are 0..n-1, and
+  // particles made during a run (inlets) take the next free id
+  // (SimulationState::next_id); removed ids are never reused.
+  std::vector<std::uint32_t> id;
   std::vector<std::uint16_t> material; // index into the scenario's material list
   std::vector<std::uint16_t> body;     // index into the scenario's body list
   std::vector<ParticleRole> role;
+  // k + 1 while a fluid particle is held at the velocity of inlet k (its
+  // buffer zone, simulation/inflow.hpp), 0 otherwise.
+  std::vector<std::uint16_t> inlet_buffer;
 
  private:
   int dimension_;

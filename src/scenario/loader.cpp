@@ -15,6 +15,7 @@
 
 #include "params/closest.hpp"
 #include "params/toml_parse.hpp"
+#include "scenario/inflow_loader.hpp"
 #include "scenario/overrides.hpp"
 #include "scenario/schema.hpp"
 #include "units/units.hpp"
@@ -445,6 +446,7 @@ Scenario load_scenario_table(const toml::table& root, std::string_view text, con
   }
   resolve_domain(sc, dv);
   check_fluid_is_held(sc, SourceLocation{source_name});
+  load_inlets_and_outlets(root, sc, source_name);
   return sc;
 }
 

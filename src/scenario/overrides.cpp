@@ -58,9 +58,12 @@ void apply_overrides(toml::table& root, const std::vector<std::string>& override
 
     toml::table* target = &root;
     std::size_t i = 0;
-    if (parts[0] == "bodies") {
-      if (parts.size() != 3) throw InputError(fmt::format("{}: body overrides are bodies.<name>.<key>", origin));
-      toml::array* arr = root.get_as<toml::array>("bodies");
+    if (parts[0] == "bodies" || parts[0] == "inlets" || parts[0] == "outlets") {
+      // Array-of-tables sections: an element is addressed by its name.
+      const std::string& array = parts[0];
+      const std::string kind = array == "bodies" ? "body" : array.substr(0, array.size() - 1);
+      if (parts.size() != 3) throw InputError(fmt::format("{}: {} overrides are {}.<name>.<key>", origin, kind, array));
+      toml::array* arr = root.get_as<toml::array>(array);
       std::vector<std::string> names;
       target = nullptr;
       if (arr) {
@@ -73,8 +76,8 @@ void apply_overrides(toml::table& root, const std::vector<std::string>& override
         }
       }
       if (!target)
-        throw InputError(fmt::format("{}: no body named '{}'{}; bodies: {}", origin, parts[1],
-                                     params::did_you_mean(parts[1], names), fmt::join(names, ", ")));
+        throw InputError(fmt::format("{}: no {} named '{}'{}; {}: {}", origin, kind, parts[1],
+                                     params::did_you_mean(parts[1], names), array, fmt::join(names, ", ")));
       i = 2;
     }
     for (; i + 1 < parts.size(); ++i) {

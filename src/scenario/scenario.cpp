@@ -1,5 +1,7 @@
 #include "scenario/scenario.hpp"
 
+#include <cmath>
+
 namespace mpsoil {
 
 const char* to_string(ShapeKind k) {
@@ -93,6 +95,29 @@ nlohmann::json Scenario::resolved_json() const {
       jb["motion"] = rows;
     }
     j["bodies"].push_back(jb);
+  }
+  auto vec = [&](const Vec3& v) { return std::vector<double>(v.begin(), v.begin() + dimension); };
+  // Written only when present, so that the fingerprint of a scenario
+  // without them (and the checkpoints that carry it) stays as it was.
+  if (!inlets.empty()) {
+    j["inlets"] = nlohmann::json::array();
+    for (const auto& in : inlets) {
+      nlohmann::json ji;
+      ji["name"] = in.name;
+      ji["material"] = materials.at(in.material).name;
+      ji["center"] = vec(in.center);
+      ji["direction"] = vec(in.direction);
+      ji["diameter"] = in.diameter;
+      ji["speed"] = in.speed;
+      ji["start_time"] = in.start_time;
+      if (std::isfinite(in.end_time)) ji["end_time"] = in.end_time;
+      ji["buffer_length_m"] = in.buffer_length;
+      j["inlets"].push_back(ji);
+    }
+  }
+  if (!outlets.empty()) {
+    j["outlets"] = nlohmann::json::array();
+    for (const auto& out : outlets) j["outlets"].push_back({{"name", out.name}, {"min", vec(out.min)}, {"max", vec(out.max)}});
   }
   return j;
 }

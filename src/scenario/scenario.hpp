@@ -73,6 +73,29 @@ struct BodySpec {
   SourceLocation where;
 };
 
+// A velocity inlet (nozzle): emits layers of fluid particles of `material`
+// across a line segment (2-D) or a disc (3-D) of `diameter` centred on
+// `center`, moving along `direction` at `speed` (simulation/inflow.hpp).
+struct InletSpec {
+  std::string name;
+  std::size_t material = 0;  // index into Scenario::materials
+  Vec3 center{};             // centre of the nozzle exit [m]
+  Vec3 direction{};          // unit vector, downstream
+  double diameter = 0.0;     // [m]
+  double speed = 0.0;        // [m/s]
+  double start_time = 0.0;   // [s]
+  double end_time = 0.0;     // [s]; infinity: until the run ends
+  double buffer_length = 0.0;  // downstream distance over which emitted particles are held at the inlet velocity [m]
+  SourceLocation where;
+};
+
+// A sink: fluid particles inside the box are removed at the end of every step.
+struct OutletSpec {
+  std::string name;
+  Vec3 min{}, max{};  // [m]
+  SourceLocation where;
+};
+
 struct TimeStepSettings {
   double courant = 0.2;
   double dt_max = 0.0;      // [s]
@@ -171,6 +194,8 @@ struct Scenario {
   DomainSettings domain;
   std::vector<MaterialSpec> materials;
   std::vector<BodySpec> bodies;
+  std::vector<InletSpec> inlets;
+  std::vector<OutletSpec> outlets;
 
   // Every section's resolved values (SI), by section name, for `check` and run.json.
   std::vector<std::pair<std::string, params::ParamValues>> sections;

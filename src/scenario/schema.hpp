@@ -32,6 +32,10 @@ const params::Schema& body(std::string_view shape);
 const params::Schema& body_common();
 const params::Schema& shape_keys(std::string_view shape);
 
+// [[inlets]] (velocity inlets, nozzles) and [[outlets]] (sinks).
+const params::Schema& inlet();
+const params::Schema& outlet();
+
 // The plain sections ([simulation], [mps], ...), in the order of the docs.
 // Every top-level section but materials and bodies is one of them.
 const std::vector<const params::Schema*>& section_schemas();

@@ -43,6 +43,7 @@ WallCounts add_periodic_box_wall(ParticleSet& ps, const Scenario& sc, const Body
     if (!drop[i]) (ps.role[i] == ParticleRole::Wall ? c.wall : c.dummy)++;
   }
   ps.erase_flagged(drop);
+  ps.renumber_ids();
   return c;
 }
 }  // namespace

@@ -33,7 +33,11 @@ LinearSolveSettings solve_settings(double tol, int maxit, const std::string& pre
 }  // namespace
 
 Simulation::Simulation(const Scenario& scenario, SimulationOptions options)
-    : sc_(scenario), opt_(std::move(options)), setup_(build_particles(scenario)), state_(scenario.dimension) {
+    : sc_(scenario),
+      opt_(std::move(options)),
+      setup_(build_particles(scenario)),
+      state_(scenario.dimension),
+      inflow_(scenario) {
   consts_ = make_mps_constants(sc_);
   domain_.lo = sc_.domain.min;
   domain_.hi = sc_.domain.max;
@@ -45,12 +49,20 @@ Simulation::Simulation(const Scenario& scenario, SimulationOptions options)
     viscosity_.set_no_slip_surface(wall_surface_points(sc_, setup_.particles));
   if (opt_.resume_from) {
     const SimulationState& from = *opt_.resume_from;
-    if (from.particles.dimension() != sc_.dimension || from.particles.size() != setup_.particles.size() ||
-        from.body_displacement.size() != sc_.bodies.size())
-      throw InputError(fmt::format("--resume: the checkpoint holds {} particles in {}-D and {} bodies, the scenario "
-                                   "makes {} in {}-D and {} bodies",
-                                   from.particles.size(), from.particles.dimension(), from.body_displacement.size(),
-                                   setup_.particles.size(), sc_.dimension, sc_.bodies.size()));
+    // Inlets and outlets change the fluid count; walls are never made or removed.
+    const bool flow = !inflow_.empty();
+    const auto fixed = [](const ParticleSet& p) { return p.size() - p.count(ParticleRole::Fluid); };
+    if (from.particles.dimension() != sc_.dimension || fixed(from.particles) != fixed(setup_.particles) ||
+        (!flow && from.particles.size() != setup_.particles.size()) ||
+        from.body_displacement.size() != sc_.bodies.size() || from.inlets.size() != sc_.inlets.size() ||
+        from.outlets.size() != sc_.outlets.size())
+      throw InputError(fmt::format("--resume: the checkpoint holds {} particles ({} wall and dummy) in {}-D, {} bodies, "
+                                   "{} inlets and {} outlets; the scenario makes {} ({} wall and dummy) in {}-D, {} "
+                                   "bodies, {} inlets and {} outlets",
+                                   from.particles.size(), fixed(from.particles), from.particles.dimension(),
+                                   from.body_displacement.size(), from.inlets.size(), from.outlets.size(),
+                                   setup_.particles.size(), fixed(setup_.particles), sc_.dimension, sc_.bodies.size(),
+                                   sc_.inlets.size(), sc_.outlets.size()));
     state_ = from;
     resumed_ = true;
   } else {
@@ -60,6 +72,7 @@ Simulation::Simulation(const Scenario& scenario, SimulationOptions options)
     set_wall_velocities(sc_, state_.particles, 0.0);
     state_.last_max_accel = norm(sc_.gravity);
     state_.next_frame_time = 0.0;
+    inflow_.start(state_, setup_.particles.size());
   }
   ParticleSet& ps = state_.particles;
   for (const auto& m : sc_.materials) shear_dependent_ = shear_dependent_ || m.instance->shear_dependent();
@@ -244,11 +257,14 @@ const StepReport& Simulation::step() {
   u0x_ = ps.vx;
   u0y_ = ps.vy;
   u0z_ = ps.vz;
+  inflow_.begin_step(ps, state_.time, dt);
   if (sc_.scheme == Scheme::Consistent)
     step_consistent(dt);
   else
     step_classic(dt);
   auto t0 = Clock::now();
+  inflow_.hold_positions(ps);
+  wrap_periodic();
 
   double a_max = 0.0, u_max = 0.0;
   for (std::size_t i = 0; i < ps.size(); ++i) {
@@ -262,6 +278,9 @@ const StepReport& Simulation::step() {
   state_.time += dt;
   state_.dt = dt;
   ++state_.step;
+  // Particles leave and enter only here, between steps: within a step the
+  // indices (and the saved u^n) stay valid.
+  inflow_.end_step(state_);
   check_state();
   report_.t_other = seconds_since(t0);
 
@@ -289,7 +308,9 @@ void Simulation::step_classic(double dt) {
                                      state_.step, state_.time, report_.viscosity.relative_residual,
                                      report_.viscosity.iterations));
 
-  // 2. Move to x* = x^n + dt u*; walls follow their prescribed motion.
+  // 2. Move to x* = x^n + dt u*; walls follow their prescribed motion, and
+  // the particles held at an inlet move at its velocity.
+  inflow_.hold_velocities(ps);
   advance_fluid(dt);
   move_walls(dt);
   wrap_periodic();
@@ -395,11 +416,14 @@ void Simulation::write_frame() {
     viscosity[i] = props_.viscosity[i];
     state[i] = static_cast<double>(flow_state(i));
   }
-  // flow_state: 0 Newtonian (and walls), 1 rigid, 2 fluid (yielded).
+  // flow_state: 0 Newtonian (and walls), 1 rigid, 2 fluid (yielded);
+  // inlet_buffer: k + 1 while held at inlet k, else 0.
+  const std::vector<double> buffer(ps.inlet_buffer.begin(), ps.inlet_buffer.end());
   const PointField extra[] = {{"free_surface", 1, surface},
                               {"shear_rate", 1, ps.shear_rate},
                               {"viscosity", 1, viscosity},
-                              {"flow_state", 1, state}};
+                              {"flow_state", 1, state},
+                              {"inlet_buffer", 1, buffer}};
   frames_->write(ps, state_.time, extra);
   state_.frames_written = frames_->frame_count();
   while (state_.next_frame_time <= state_.time + 1e-12 * std::max(1.0, sc_.end_time))
@@ -424,6 +448,18 @@ void Simulation::open_log() {
     for (const char* part : {"pressure", "viscous"})
       for (int a = 0; a < sc_.dimension; ++a)
         cols.push_back({fmt::format("{}_force_{}_{}", b.name, "xyz"[a], part), force_unit});
+  }
+  // Inflow and outflow: cumulative particle counts, and the mass that
+  // crossed in the step over the step size (a layer at a time, so spiky).
+  const std::string mass_flow_unit = sc_.dimension == 2 ? "kg/(s*m)" : "kg/s";
+  cols.push_back({"fluid_particles", "-"});
+  for (const auto& in : sc_.inlets) {
+    cols.push_back({fmt::format("{}_emitted", in.name), "-"});
+    cols.push_back({fmt::format("{}_mass_flow", in.name), mass_flow_unit});
+  }
+  for (const auto& out : sc_.outlets) {
+    cols.push_back({fmt::format("{}_removed", out.name), "-"});
+    cols.push_back({fmt::format("{}_mass_flow", out.name), mass_flow_unit});
   }
   for (const char* t : {"t_neighbors", "t_viscosity", "t_pressure_assembly", "t_pressure_solve", "t_other", "wall_time"})
     cols.push_back({t, "s"});
@@ -452,6 +488,18 @@ void Simulation::log_row(double wall_seconds) {
     if (sc_.bodies[b].role == BodyRole::Fluid) continue;
     for (const Vec3* v : {&forces[b].pressure, &forces[b].viscous})
       for (int a = 0; a < sc_.dimension; ++a) row.push_back((*v)[a]);
+  }
+  row.push_back(double(state_.particles.count(ParticleRole::Fluid)));
+  // The row at t = 0 comes before any step: nothing has crossed yet.
+  const FlowReport& flow = inflow_.last_report();
+  const double per_dt = state_.step > 0 && r.dt > 0 ? 1.0 / r.dt : 0.0;
+  for (std::size_t k = 0; k < sc_.inlets.size(); ++k) {
+    row.push_back(double(state_.inlets[k].particles));
+    row.push_back(state_.step > 0 ? flow.emitted_mass[k] * per_dt : 0.0);
+  }
+  for (std::size_t o = 0; o < sc_.outlets.size(); ++o) {
+    row.push_back(double(state_.outlets[o].particles));
+    row.push_back(state_.step > 0 ? flow.removed_mass[o] * per_dt : 0.0);
   }
   for (double t : {r.t_neighbors, r.t_viscosity, r.t_pressure_assembly, r.t_pressure_solve, r.t_other, wall_seconds})
     row.push_back(t);

@@ -17,6 +17,7 @@
 #include "scenario/scenario.hpp"
 #include "setup/particle_setup.hpp"
 #include "simulation/checkpointing.hpp"
+#include "simulation/inflow.hpp"
 #include "simulation/progress.hpp"
 #include "solver/collision.hpp"
 #include "solver/mps_constants.hpp"
@@ -75,6 +76,10 @@ class Simulation {
   // Forces on the bodies at the current state (index = body index).
   std::vector<BodyForce> body_forces() const;
   const StepReport& last_report() const { return report_; }
+  // What the inlets emitted and the outlets removed in the last step, and
+  // the inlets' layer sizes and particle masses.
+  const FlowReport& last_flow() const { return inflow_.last_report(); }
+  const Inflow& inflow() const { return inflow_; }
   // The last checkpoint written by this run (empty if none).
   const std::filesystem::path& last_checkpoint() const { return last_checkpoint_; }
   // The signal that interrupted run() (RunStatus::Interrupted), or 0.
@@ -122,6 +127,7 @@ class Simulation {
   std::vector<int> free_slip_axis_;  // per body: the normal axis of a free-slip plate (consistent), or -1
   std::vector<BodyForce> consistent_forces_;
   ParticleShifting shifting_;
+  Inflow inflow_;
   StepReport report_;
   std::vector<double> u0x_, u0y_, u0z_;
   std::vector<Vec3> wall_patches_;  // by particle id, see measure/wall_patches.hpp

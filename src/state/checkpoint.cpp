@@ -60,6 +60,9 @@ std::string encode_checkpoint(const CheckpointIdentity& id, const SimulationStat
   w.value(s.frames_written);
   w.value(s.next_frame_time);
   w.value(s.log_rows);
+  w.value(s.next_id);
+  w.vector(s.inlets);
+  w.vector(s.outlets);
   w.value<std::uint64_t>(sections.size());
   for (const auto& [name, bytes] : sections) {
     w.string(name);
@@ -112,6 +115,9 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& source) 
     s.frames_written = r.value<std::uint64_t>();
     s.next_frame_time = r.value<double>();
     s.log_rows = r.value<std::uint64_t>();
+    s.next_id = r.value<std::uint32_t>();
+    s.inlets = r.vector<InletState>();
+    s.outlets = r.vector<OutletState>();
     const auto sections = r.value<std::uint64_t>();
     for (std::uint64_t k = 0; k < sections; ++k) {
       std::string name = r.string();

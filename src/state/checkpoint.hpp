@@ -20,7 +20,9 @@
 
 namespace mpsoil {
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+// 2: particles carry inlet_buffer; the state carries next_id and the
+// inlet and outlet tallies.
+inline constexpr std::uint32_t kCheckpointVersion = 2;
 
 // Which run a checkpoint belongs to.
 struct CheckpointIdentity {

@@ -10,6 +10,22 @@
 
 namespace mpsoil {
 
+// What an inlet has emitted so far (simulation/inflow.hpp).
+struct InletState {
+  // Length of fluid that has left the exit, the integral of the speed over
+  // time [m]; the layers follow from it, so their count never drifts.
+  double emitted_length = 0.0;
+  std::uint64_t layers = 0;     // layers emitted
+  std::uint64_t particles = 0;  // particles emitted
+  double mass = 0.0;            // mass emitted [kg; kg/m in 2-D]
+};
+
+// What an outlet has removed so far.
+struct OutletState {
+  std::uint64_t particles = 0;
+  double mass = 0.0;  // [kg; kg/m in 2-D]
+};
+
 struct SimulationState {
   explicit SimulationState(int dimension) : particles(dimension) {}
 
@@ -26,6 +42,11 @@ struct SimulationState {
   std::uint64_t frames_written = 0;
   double next_frame_time = 0.0;  // [s]
   std::uint64_t log_rows = 0;
+  // Inflow and outflow: the id the next new particle gets (ids are never
+  // reused), and the tallies of each inlet and outlet, in scenario order.
+  std::uint32_t next_id = 0;
+  std::vector<InletState> inlets;
+  std::vector<OutletState> outlets;
 };
 
 }  // namespace mpsoil

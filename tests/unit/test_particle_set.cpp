@@ -28,7 +28,7 @@ TEST(ParticleSet, TwoDimensionalIgnoresZ) {
   EXPECT_THROW(ParticleSet(4), std::invalid_argument);
 }
 
-TEST(ParticleSet, EraseFlaggedKeepsOrderAndRenumbers) {
+TEST(ParticleSet, EraseFlaggedKeepsOrderAndIds) {
   ParticleSet ps(2);
   for (int i = 0; i < 6; ++i) ps.add({double(i), 0, 0}, ParticleRole::Fluid, std::uint16_t(i), 0);
   ps.pressure[4] = 7.0;
@@ -38,6 +38,9 @@ TEST(ParticleSet, EraseFlaggedKeepsOrderAndRenumbers) {
   EXPECT_DOUBLE_EQ(ps.x[2], 4.0);
   EXPECT_DOUBLE_EQ(ps.pressure[2], 7.0);
   EXPECT_EQ(ps.material[2], 4);
+  const std::uint32_t kept[] = {1, 2, 4, 5};
+  for (std::size_t i = 0; i < ps.size(); ++i) EXPECT_EQ(ps.id[i], kept[i]) << "an erase must not renumber";
+  ps.renumber_ids();
   for (std::size_t i = 0; i < ps.size(); ++i) EXPECT_EQ(ps.id[i], i);
   ps.for_each_field([&](const auto& v) { EXPECT_EQ(v.size(), 4u); });
 }

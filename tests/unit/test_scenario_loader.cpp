@@ -7,6 +7,7 @@
 #include "scenario/schema.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 using namespace mpsoil;
 
@@ -195,10 +196,13 @@ TEST(ScenarioLoader, EverySectionIsDeclaredAndDocumented) {
   std::vector<std::string> declared;
   for (const auto* s : scenario_schema::section_schemas()) declared.push_back(s->name);
   for (const auto& name : scenario_schema::top_level_sections()) {
-    if (name == "materials" || name == "bodies") continue;
+    // The arrays of tables have schemas of their own.
+    if (name == "materials" || name == "bodies" || name == "inlets" || name == "outlets") continue;
     EXPECT_NE(std::find(declared.begin(), declared.end(), name), declared.end()) << name;
   }
-  EXPECT_EQ(declared.size() + 2, scenario_schema::top_level_sections().size());
+  EXPECT_EQ(declared.size() + 4, scenario_schema::top_level_sections().size());
+  EXPECT_EQ(scenario_schema::inlet().name, "inlets");
+  EXPECT_EQ(scenario_schema::outlet().name, "outlets");
 }
 
 TEST(ScenarioLoader, FluidUnderGravityNeedsAWall) {
@@ -206,4 +210,81 @@ TEST(ScenarioLoader, FluidUnderGravityNeedsAWall) {
   expect_contains(error_of(no_tank), "no wall holds them");
   // Without gravity a free body of fluid is fine.
   EXPECT_EQ(error_of(no_tank, {"simulation.gravity=[0, 0]"}), "");
+}
+
+namespace {
+// kBase with a nozzle above the column and a drain at the tank's right end.
+std::string with_flow(const std::string& inlet_extra = "", const std::string& outlet_extra = "") {
+  return std::string(kBase) + R"(
+[[inlets]]
+name = "nozzle"
+material = "water"
+center = [0.4, 0.5]
+direction = [0, -1]
+diameter = "30 mm"
+speed = "0.5 m/s"
+)" + inlet_extra + R"(
+[[outlets]]
+name = "drain"
+min = [0.7, 0.0]
+max = [0.8, 0.1]
+)" + outlet_extra;
+}
+}  // namespace
+
+TEST(ScenarioLoader, InletsAndOutletsAreRead) {
+  const Scenario sc = load_scenario_text(with_flow("start_time = \"0.1 s\"\nbuffer_length = 3\n"), "case.toml");
+  ASSERT_EQ(sc.inlets.size(), 1u);
+  ASSERT_EQ(sc.outlets.size(), 1u);
+  const InletSpec& in = sc.inlets[0];
+  EXPECT_EQ(in.name, "nozzle");
+  EXPECT_EQ(in.material, 0u);
+  EXPECT_DOUBLE_EQ(in.direction[1], -1.0);
+  EXPECT_DOUBLE_EQ(in.diameter, 0.03);
+  EXPECT_DOUBLE_EQ(in.speed, 0.5);
+  EXPECT_DOUBLE_EQ(in.start_time, 0.1);
+  EXPECT_TRUE(std::isinf(in.end_time));
+  EXPECT_DOUBLE_EQ(in.buffer_length, 0.03);
+  EXPECT_DOUBLE_EQ(sc.outlets[0].max[0], 0.8);
+  // The direction is normalised; the buffer defaults to the largest radius.
+  const Scenario d = load_scenario_text(with_flow(), "case.toml", {"inlets.nozzle.direction=[3, -4]"});
+  EXPECT_DOUBLE_EQ(d.inlets[0].direction[0], 0.6);
+  EXPECT_DOUBLE_EQ(d.inlets[0].direction[1], -0.8);
+  EXPECT_DOUBLE_EQ(d.inlets[0].buffer_length, d.radius_laplacian);
+  EXPECT_TRUE(d.resolved_json().contains("inlets"));
+  EXPECT_FALSE(load_scenario_text(kBase, "case.toml").resolved_json().contains("inlets"))
+      << "a scenario without inlets keeps its fingerprint";
+}
+
+TEST(ScenarioLoader, BadInletsAndOutletsAreRefusedWithReasons) {
+  // Line of the inlet's keys in with_flow(): kBase has 30 lines.
+  std::string msg = error_of(replace(with_flow(), "material = \"water\"\ncenter", "material = \"watr\"\ncenter"));
+  expect_contains(msg, "case.toml:");
+  expect_contains(msg, "inlet 'nozzle': material 'watr' is not defined (did you mean 'water'?)");
+  msg = error_of(with_flow(), {"inlets.nozzle.center=[0.4, 5.0]"});
+  expect_contains(msg, "inlet 'nozzle': the nozzle");
+  expect_contains(msg, "outside the domain");
+  msg = error_of(with_flow(), {"inlets.nozzle.diameter=5mm"});
+  expect_contains(msg, "diameter = 0.005 m is smaller than particle_spacing = 0.01 m");
+  msg = error_of(with_flow(), {"inlets.nozzle.speed=0"});
+  expect_contains(msg, "speed");
+  expect_contains(msg, "> 0");
+  msg = error_of(with_flow(), {"inlets.nozzle.speed=-1"});
+  expect_contains(msg, "speed");
+  msg = error_of(with_flow(), {"inlets.nozzle.direction=[0, 0]"});
+  expect_contains(msg, "direction [0, 0] has no length");
+  msg = error_of(with_flow("start_time = 2\nend_time = 1\n"));
+  expect_contains(msg, "end_time = 1 s must come after start_time = 2 s");
+  msg = error_of(with_flow("spede = 1\n"));
+  expect_contains(msg, "unknown key 'spede' in inlet 'nozzle' (did you mean 'speed'?)");
+  msg = error_of(with_flow(), {"outlets.drain.max=[0.7, 0.1]"});
+  expect_contains(msg, "outlet 'drain': the box is empty");
+  msg = error_of(with_flow(), {"outlets.drain.min=[7, 0]", "outlets.drain.max=[8, 1]"});
+  expect_contains(msg, "outlet 'drain': the box [7, 0] .. [8, 1] m lies outside the domain");
+  msg = error_of(with_flow(), {"solver.scheme=consistent"});
+  expect_contains(msg, "inlets and outlets need [solver] scheme = \"classic\"");
+  msg = error_of(with_flow() + "\n[[outlets]]\nname = \"drain\"\nmin = [0, 0]\nmax = [1, 1]\n");
+  expect_contains(msg, "outlet name 'drain' is used twice");
+  expect_contains(error_of(with_flow(), {"inlets.nozle.speed=1"}), "no inlet named 'nozle' (did you mean 'nozzle'?)");
+  expect_contains(error_of("inlets = 3\n" + std::string(kBase)), "'inlets' must be an array of tables");
 }
