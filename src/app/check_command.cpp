@@ -5,12 +5,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
 #include "app/commands.hpp"
 #include "app/load_input.hpp"
 #include "app/run_setup.hpp"
+#include "geometry/nozzle.hpp"
 #include "lab/calibration/calibration_spec.hpp"
 #include "lab/sweep/sweep_spec.hpp"
 #include "mps/lattice.hpp"
@@ -92,6 +94,26 @@ int check_command(const ScenarioInput& input) {
   }
 
   const double l0 = sc.spacing;
+  if (!sc.inlets.empty()) {
+    // What the lattice makes of each nozzle: particles per layer and the
+    // mass flow they carry, against the nominal rho U A.
+    const bool plane = sc.dimension == 2;
+    const char* unit = plane ? "kg/(s m)" : "kg/s";
+    fmt::print("\ninlets:\n");
+    for (const auto& in : sc.inlets) {
+      const std::size_t n = exit_offsets(in.direction, in.diameter, l0, sc.dimension).size();
+      const double rho = sc.materials[in.material].density;
+      const double area = plane ? in.diameter : std::numbers::pi * in.diameter * in.diameter / 4.0;
+      const double flow = rho * in.speed * static_cast<double>(n) * std::pow(l0, sc.dimension - 1);
+      fmt::print("  {:<16} {} per layer, a layer every {:.4g} s, mass flow {:.6g} {} (rho U A = {:.6g}), ",
+                 in.name, n, l0 / in.speed, flow, unit, rho * in.speed * area);
+      fmt::print("buffer {:g} l0\n", in.buffer_length / l0);
+    }
+  }
+  for (const auto& out : sc.outlets)
+    fmt::print("{}outlet {}: [{:g}] .. [{:g}] m\n", &out == &sc.outlets.front() ? "\n" : "", out.name,
+               fmt::join(out.min.begin(), out.min.begin() + sc.dimension, ", "),
+               fmt::join(out.max.begin(), out.max.begin() + sc.dimension, ", "));
   const LatticeConstants nd = lattice_constants(sc.dimension, l0, sc.radius_number_density);
   const LatticeConstants lap = lattice_constants(sc.dimension, l0, sc.radius_laplacian);
   fmt::print("\nMPS constants (l0 = {:g} m):\n", l0);

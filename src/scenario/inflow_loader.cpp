@@ -37,7 +37,8 @@ bool inside_domain(const Scenario& sc, const Vec3& p) {
 }
 
 std::string domain_text(const Scenario& sc) {
-  return fmt::format("{} .. {} m", point_text(sc.domain.min, sc.dimension), point_text(sc.domain.max, sc.dimension));
+  return fmt::format("{} .. {} m", point_text(sc.domain.min, sc.dimension),
+                     point_text(sc.domain.max, sc.dimension));
 }
 
 // The tables of an array-of-tables key (absent: none), each with its label.
@@ -82,39 +83,44 @@ InletSpec load_inlet(const toml::table& t, const Scenario& sc, std::size_t index
   const Vec3 dir = to_vec3(v.vector("direction"));
   const double len = norm(dir);
   if (!(len > 0.0) || !std::isfinite(len))
-    throw InputError(v.where("direction"), fmt::format("{}: direction {} has no length; give a non-zero vector "
-                                                       "pointing downstream, e.g. [1, 0{}]",
-                                                       label, point_text(dir, dim), dim == 3 ? ", 0" : ""));
+    throw InputError(v.where("direction"),
+                     fmt::format("{}: direction {} has no length; give a non-zero vector "
+                                 "pointing downstream, e.g. [1, 0{}]",
+                                 label, point_text(dir, dim), dim == 3 ? ", 0" : ""));
   in.direction = (1.0 / len) * dir;
 
   in.diameter = v.real("diameter");
   if (in.diameter < sc.spacing * (1.0 - 1e-9))
-    throw InputError(v.where("diameter"), fmt::format("{}: diameter = {:g} m is smaller than particle_spacing = {:g} m; "
-                                                      "allowed: diameter >= particle_spacing (the exit must hold at "
-                                                      "least one particle)",
-                                                      label, in.diameter, sc.spacing));
+    throw InputError(v.where("diameter"),
+                     fmt::format("{}: diameter = {:g} m is smaller than particle_spacing = {:g} m; "
+                                 "allowed: diameter >= particle_spacing (the exit must hold at "
+                                 "least one particle)",
+                                 label, in.diameter, sc.spacing));
   in.speed = v.real("speed");
   in.start_time = v.real("start_time");
   in.end_time = v.has("end_time") ? v.real("end_time") : std::numeric_limits<double>::infinity();
   if (!(in.start_time < in.end_time))
-    throw InputError(v.where("end_time"), fmt::format("{}: end_time = {:g} s must come after start_time = {:g} s",
-                                                      label, in.end_time, in.start_time));
+    throw InputError(v.where("end_time"),
+                     fmt::format("{}: end_time = {:g} s must come after start_time = {:g} s", label,
+                                 in.end_time, in.start_time));
   const double r_max = std::max(sc.radius_number_density, sc.radius_laplacian);
   in.buffer_length = v.has("buffer_length") ? v.real("buffer_length") * sc.spacing : r_max;
 
   // The exit's lattice points and the end of the buffer must lie in the
   // domain: emitted particles start there, and one outside would stop the run.
   std::vector<Vec3> probes;
-  for (const Vec3& q : exit_offsets(in.direction, in.diameter, sc.spacing, dim)) probes.push_back(in.center + q);
+  for (const Vec3& q : exit_offsets(in.direction, in.diameter, sc.spacing, dim))
+    probes.push_back(in.center + q);
   probes.push_back(in.center);
   probes.push_back(in.center + in.buffer_length * in.direction);
   for (const Vec3& p : probes)
     if (!inside_domain(sc, p))
-      throw InputError(v.where("center"),
-                       fmt::format("{}: the nozzle (centre {} m, diameter {:g} m, buffer to {:g} m downstream) reaches "
-                                   "{} m, outside the domain {}; move it inside or enlarge [domain]",
-                                   label, point_text(in.center, dim), in.diameter, in.buffer_length, point_text(p, dim),
-                                   domain_text(sc)));
+      throw InputError(
+          v.where("center"),
+          fmt::format("{}: the nozzle (centre {} m, diameter {:g} m, buffer to {:g} m downstream) reaches "
+                      "{} m, outside the domain {}; move it inside or enlarge [domain]",
+                      label, point_text(in.center, dim), in.diameter, in.buffer_length, point_text(p, dim),
+                      domain_text(sc)));
   return in;
 }
 
@@ -129,16 +135,18 @@ OutletSpec load_outlet(const toml::table& t, const Scenario& sc, std::size_t ind
   bool overlaps = true;
   for (int a = 0; a < sc.dimension; ++a) {
     if (!(out.min[a] < out.max[a]))
-      throw InputError(v.where("max"), fmt::format("{}: the box is empty; max must exceed min on every axis, and on "
-                                                   "axis {} min = {:g} m, max = {:g} m",
-                                                   ctx.label, "xyz"[a], out.min[a], out.max[a]));
+      throw InputError(v.where("max"),
+                       fmt::format("{}: the box is empty; max must exceed min on every axis, and on "
+                                   "axis {} min = {:g} m, max = {:g} m",
+                                   ctx.label, "xyz"[a], out.min[a], out.max[a]));
     overlaps = overlaps && out.min[a] < sc.domain.max[a] && out.max[a] > sc.domain.min[a];
   }
   if (!overlaps)
-    throw InputError(v.where("min"), fmt::format("{}: the box {} .. {} m lies outside the domain {}; it would never "
-                                                 "remove anything",
-                                                 ctx.label, point_text(out.min, sc.dimension),
-                                                 point_text(out.max, sc.dimension), domain_text(sc)));
+    throw InputError(v.where("min"),
+                     fmt::format("{}: the box {} .. {} m lies outside the domain {}; it would never "
+                                 "remove anything",
+                                 ctx.label, point_text(out.min, sc.dimension),
+                                 point_text(out.max, sc.dimension), domain_text(sc)));
   return out;
 }
 
@@ -147,7 +155,8 @@ void refuse_duplicate_names(const std::vector<Spec>& specs, const char* kind) {
   std::set<std::string> seen;
   for (const auto& s : specs)
     if (!seen.insert(s.name).second)
-      throw InputError(s.where, fmt::format("{} name '{}' is used twice; names must be unique", kind, s.name));
+      throw InputError(s.where,
+                       fmt::format("{} name '{}' is used twice; names must be unique", kind, s.name));
 }
 
 }  // namespace
@@ -155,19 +164,22 @@ void refuse_duplicate_names(const std::vector<Spec>& specs, const char* kind) {
 void load_inlets_and_outlets(const toml::table& root, Scenario& sc, const std::string& source_name) {
   (void)source_name;
   if (const toml::array* arr = array_of_tables(root, "inlets"))
-    for (std::size_t i = 0; i < arr->size(); ++i) sc.inlets.push_back(load_inlet(*arr->get(i)->as_table(), sc, i));
+    for (std::size_t i = 0; i < arr->size(); ++i)
+      sc.inlets.push_back(load_inlet(*arr->get(i)->as_table(), sc, i));
   if (const toml::array* arr = array_of_tables(root, "outlets"))
-    for (std::size_t i = 0; i < arr->size(); ++i) sc.outlets.push_back(load_outlet(*arr->get(i)->as_table(), sc, i));
+    for (std::size_t i = 0; i < arr->size(); ++i)
+      sc.outlets.push_back(load_outlet(*arr->get(i)->as_table(), sc, i));
   refuse_duplicate_names(sc.inlets, "inlet");
   refuse_duplicate_names(sc.outlets, "outlet");
   // The consistent scheme keeps per-particle tables over the run (wall
   // distances, reactions) that a changing particle count would break.
   if (sc.scheme == Scheme::Consistent && (!sc.inlets.empty() || !sc.outlets.empty())) {
     const bool inlet = !sc.inlets.empty();
-    throw InputError(inlet ? sc.inlets.front().where : sc.outlets.front().where,
-                     fmt::format("{} '{}': inlets and outlets need [solver] scheme = \"classic\"; the consistent "
-                                 "scheme does not support them",
-                                 inlet ? "inlet" : "outlet", inlet ? sc.inlets.front().name : sc.outlets.front().name));
+    throw InputError(
+        inlet ? sc.inlets.front().where : sc.outlets.front().where,
+        fmt::format("{} '{}': inlets and outlets need [solver] scheme = \"classic\"; the consistent "
+                    "scheme does not support them",
+                    inlet ? "inlet" : "outlet", inlet ? sc.inlets.front().name : sc.outlets.front().name));
   }
 }
 

@@ -3,8 +3,9 @@
 // declarations (scenario/schema.hpp) and checked against the rest of the
 // scenario (materials, domain, particle spacing, scheme). Needs the domain
 // resolved first.
-#include <string>
 #include <toml++/toml.h>
+
+#include <string>
 
 #include "scenario/scenario.hpp"
 

@@ -62,7 +62,8 @@ void apply_overrides(toml::table& root, const std::vector<std::string>& override
       // Array-of-tables sections: an element is addressed by its name.
       const std::string& array = parts[0];
       const std::string kind = array == "bodies" ? "body" : array.substr(0, array.size() - 1);
-      if (parts.size() != 3) throw InputError(fmt::format("{}: {} overrides are {}.<name>.<key>", origin, kind, array));
+      if (parts.size() != 3)
+        throw InputError(fmt::format("{}: {} overrides are {}.<name>.<key>", origin, kind, array));
       toml::array* arr = root.get_as<toml::array>(array);
       std::vector<std::string> names;
       target = nullptr;

@@ -117,7 +117,8 @@ nlohmann::json Scenario::resolved_json() const {
   }
   if (!outlets.empty()) {
     j["outlets"] = nlohmann::json::array();
-    for (const auto& out : outlets) j["outlets"].push_back({{"name", out.name}, {"min", vec(out.min)}, {"max", vec(out.max)}});
+    for (const auto& out : outlets)
+      j["outlets"].push_back({{"name", out.name}, {"min", vec(out.min)}, {"max", vec(out.max)}});
   }
   return j;
 }

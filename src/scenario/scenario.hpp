@@ -85,7 +85,8 @@ struct InletSpec {
   double speed = 0.0;        // [m/s]
   double start_time = 0.0;   // [s]
   double end_time = 0.0;     // [s]; infinity: until the run ends
-  double buffer_length = 0.0;  // downstream distance over which emitted particles are held at the inlet velocity [m]
+  // Downstream distance over which emitted particles are held at the inlet velocity [m].
+  double buffer_length = 0.0;
   SourceLocation where;
 };
 

@@ -308,9 +308,9 @@ const std::vector<std::string>& shape_names() {
 }
 
 const std::vector<std::string>& top_level_sections() {
-  static const std::vector<std::string> v = {"simulation", "mps",       "time_step", "pressure", "viscosity",
-                                             "collision",  "solver",    "shifting",  "domain",    "output",    "materials", "bodies",
-                                             "inlets",     "outlets"};
+  static const std::vector<std::string> v = {"simulation", "mps",    "time_step", "pressure", "viscosity",
+                                             "collision",  "solver", "shifting",  "domain",   "output",
+                                             "materials",  "bodies", "inlets",    "outlets"};
   return v;
 }
 
@@ -356,24 +356,26 @@ const Schema& body_common() {
 const Schema& inlet() {
   static const Schema s{
       .name = "inlets",
-      .doc = "An array of tables ([[inlets]]): a velocity inlet (a nozzle) that emits fluid particles of a "
-             "material across its exit, a line segment (2-D) or a disc (3-D) of the given diameter, at the given "
-             "speed along its direction. The particles come in layers on a lattice of spacing l0 across the "
-             "exit; a layer appears at the exit each time the emitted length (the integral of the speed over "
-             "time) has grown by l0, so the mass flow is rho U (particles per layer) l0^(d-1). Emitted "
-             "particles are held at the inlet velocity until they are buffer_length downstream of the exit, "
-             "so that the pressure of the flow in front cannot push them back into the nozzle. Classic "
-             "scheme only.",
+      .doc =
+          "An array of tables ([[inlets]]): a velocity inlet (a nozzle) that emits fluid particles of a "
+          "material across its exit, a line segment (2-D) or a disc (3-D) of the given diameter, at the "
+          "given speed along its direction. The particles come in layers on a lattice of spacing l0 across "
+          "the exit; a layer appears at the exit each time the emitted length (the integral of the speed "
+          "over time) has grown by l0, so the mass flow is rho U (particles per layer) l0^(d-1). Emitted "
+          "particles are held at the inlet velocity until they are buffer_length downstream of the exit, "
+          "so that the pressure of the flow in front cannot push them back into the nozzle. Classic "
+          "scheme only.",
       .params = {
-          text("name", std::nullopt, "unique name of the inlet (log.csv columns, messages, --set inlets.<name>.<key>)"),
+          text("name", std::nullopt,
+               "unique name of the inlet (log.csv columns, messages, --set inlets.<name>.<key>)"),
           text("material", std::nullopt, "name of a [materials.<name>] table: what the inlet emits"),
           vector("center", u::kLength, std::nullopt, "centre of the nozzle exit; must lie inside the domain"),
           vector("direction", u::kDimensionless, std::nullopt,
                  "direction of the flow out of the nozzle (normalised when loaded; must not be zero)"),
           real("diameter", u::kLength, std::nullopt, greater_than(0.0),
-               "width of the exit (2-D) or diameter of its disc (3-D); at least particle_spacing. The exit holds "
-               "round(diameter / l0) lattice points across (in 3-D those of a square lattice that lie within "
-               "the disc)"),
+               "width of the exit (2-D) or diameter of its disc (3-D); at least particle_spacing. The "
+               "exit holds round(diameter / l0) lattice points across (in 3-D those of a square lattice "
+               "that lie within the disc)"),
           real("speed", u::kVelocity, std::nullopt, greater_than(0.0), "speed of the emitted fluid U"),
           real("start_time", u::kTime, 0.0, at_least(0.0), "time at which the inlet opens"),
           [] {
@@ -384,10 +386,11 @@ const Schema& inlet() {
           }(),
           [] {
             auto p = real("buffer_length", u::kDimensionless, std::nullopt, between(1.0, 20.0),
-                          "distance downstream of the exit, in units of l0, over which emitted particles are held "
-                          "at the inlet velocity");
-            p.default_note = "the largest influence radius (4 l0 in 2-D, 3.1 l0 in 3-D with the [mps] defaults): "
-                             "the first free particle then has a full neighbourhood of held ones behind it";
+                          "distance downstream of the exit, in units of l0, over which emitted particles "
+                          "are held at the inlet velocity");
+            p.default_note =
+                "the largest influence radius (4 l0 in 2-D, 3.1 l0 in 3-D with the [mps] defaults): "
+                "the first free particle then has a full neighbourhood of held ones behind it";
             return p;
           }(),
       }};
@@ -397,8 +400,10 @@ const Schema& inlet() {
 const Schema& outlet() {
   static const Schema s{
       .name = "outlets",
-      .doc = "An array of tables ([[outlets]]): a sink. At the end of every step the fluid particles inside "
-             "the box are removed (wall and dummy particles are never removed). The box must overlap the domain.",
+      .doc =
+          "An array of tables ([[outlets]]): a sink. At the end of every step the fluid particles "
+          "inside the box are removed (wall and dummy particles are never removed). The box must "
+          "overlap the domain. Classic scheme only.",
       .params = {
           text("name", std::nullopt, "unique name of the outlet (log.csv columns, messages)"),
           vector("min", u::kLength, std::nullopt, "lower corner of the box"),

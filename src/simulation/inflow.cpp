@@ -131,7 +131,8 @@ void Inflow::emit(SimulationState& s) {
       const double downstream = st.emitted_length - (static_cast<double>(st.layers) + 0.5) * sc_.spacing;
       const bool held = open && downstream < in.buffer_length;
       for (const Vec3& q : exits_[k]) {
-        const std::size_t i = ps.add(in.center + q + downstream * in.direction, ParticleRole::Fluid, material, body);
+        const std::size_t i =
+            ps.add(in.center + q + downstream * in.direction, ParticleRole::Fluid, material, body);
         ps.id[i] = s.next_id++;
         ps.vx[i] = velocity[0];
         ps.vy[i] = velocity[1];

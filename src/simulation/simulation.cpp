@@ -56,13 +56,13 @@ Simulation::Simulation(const Scenario& scenario, SimulationOptions options)
         (!flow && from.particles.size() != setup_.particles.size()) ||
         from.body_displacement.size() != sc_.bodies.size() || from.inlets.size() != sc_.inlets.size() ||
         from.outlets.size() != sc_.outlets.size())
-      throw InputError(fmt::format("--resume: the checkpoint holds {} particles ({} wall and dummy) in {}-D, {} bodies, "
-                                   "{} inlets and {} outlets; the scenario makes {} ({} wall and dummy) in {}-D, {} "
-                                   "bodies, {} inlets and {} outlets",
-                                   from.particles.size(), fixed(from.particles), from.particles.dimension(),
-                                   from.body_displacement.size(), from.inlets.size(), from.outlets.size(),
-                                   setup_.particles.size(), fixed(setup_.particles), sc_.dimension, sc_.bodies.size(),
-                                   sc_.inlets.size(), sc_.outlets.size()));
+      throw InputError(fmt::format(
+          "--resume: the checkpoint holds {} particles ({} wall and dummy) in {}-D, {} bodies, "
+          "{} inlets and {} outlets; the scenario makes {} ({} wall and dummy) in {}-D, {} "
+          "bodies, {} inlets and {} outlets",
+          from.particles.size(), fixed(from.particles), from.particles.dimension(),
+          from.body_displacement.size(), from.inlets.size(), from.outlets.size(), setup_.particles.size(),
+          fixed(setup_.particles), sc_.dimension, sc_.bodies.size(), sc_.inlets.size(), sc_.outlets.size()));
     state_ = from;
     resumed_ = true;
   } else {

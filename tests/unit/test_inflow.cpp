@@ -27,8 +27,8 @@ constexpr double kSpacing = 0.005;  // l0 [m]
 constexpr double kSpeed = 1.0;      // U [m/s]
 constexpr double kDiameter = 0.05;  // d [m]: 10 particles across
 constexpr double kDensity = 1000.0;
-constexpr double kEndTime = 1.2;      // [s]
-constexpr double kSteadyFrom = 0.6;   // [s]: the jet reaches the outlet at about 0.3 s
+constexpr double kEndTime = 1.2;     // [s]
+constexpr double kSteadyFrom = 0.6;  // [s]: the jet reaches the outlet at about 0.3 s
 
 // The nozzle's exit is the first fluid lattice column beside the left wall
 // (x = l0/2), its lower edge on the floor.
@@ -81,6 +81,8 @@ struct JetRun {
   double buffer_length = 0;
   std::uint32_t max_id = 0, next_id = 0;
   bool ids_unique = true;
+  std::size_t new_particles = 0;
+  std::uint64_t emitted = 0, removed = 0;
 };
 
 const JetRun& jet_run() {
@@ -124,6 +126,13 @@ const JetRun& jet_run() {
     r.ids_unique = std::adjacent_find(ids.begin(), ids.end()) == ids.end();
     r.max_id = ids.empty() ? 0 : ids.back();
     r.next_id = sim.state().next_id;
+    // The tallies against the particles themselves: every emitted particle
+    // (a new id) is in the set or was removed by the outlet.
+    const auto setup_size = static_cast<std::uint32_t>(sim.setup().particles.size());
+    r.new_particles = static_cast<std::size_t>(
+        std::count_if(ps.id.begin(), ps.id.end(), [&](std::uint32_t id) { return id >= setup_size; }));
+    r.emitted = sim.state().inlets[0].particles;
+    r.removed = sim.state().outlets[0].particles;
     return r;
   }();
   return run;
@@ -180,15 +189,17 @@ TEST(Inflow, EmittedMassFlowIsRhoUTimesTheLayerWidth) {
        {"tolerance", fmt::format("1 % against rho U N l0; {:.1f} % (1 % + l0/(2d)) against rho U d",
                                  100 * tolerance_nominal)},
        {"passed", passed},
-       {"notes", fmt::format("tests/unit/test_inflow.cpp: water jet, d = {} mm, U = {} m/s, l0 = {} mm, {} s along "
-                             "the floor of a 0.4 m channel into an outlet at x >= 0.3 m. A layer appears when its "
-                             "centre reaches the exit, so the count follows the emitted length without bias; the "
-                             "error of the run average is at most half a layer over the run.",
-                             1000 * kDiameter, kSpeed, 1000 * kSpacing, kEndTime)}});
+       {"notes",
+        fmt::format("tests/unit/test_inflow.cpp: water jet, d = {} mm, U = {} m/s, l0 = {} mm, {} s along "
+                    "the floor of a 0.4 m channel into an outlet at x >= 0.3 m. A layer appears when its "
+                    "centre reaches the exit, so the count follows the emitted length without bias; the "
+                    "error of the run average is at most half a layer over the run.",
+                    1000 * kDiameter, kSpeed, 1000 * kSpacing, kEndTime)}});
   EXPECT_LE(std::abs(error), 0.01) << measured << " vs " << expected;
   EXPECT_LE(std::abs(error_nominal), tolerance_nominal) << measured << " vs " << nominal;
   EXPECT_TRUE(r.ids_unique);
   EXPECT_LT(r.max_id, r.next_id);
+  EXPECT_EQ(r.new_particles + r.removed, r.emitted);
 }
 
 TEST(Inflow, OutflowMatchesInflowInSteadyState) {
@@ -209,7 +220,8 @@ TEST(Inflow, OutflowMatchesInflowInSteadyState) {
       hi = std::max(hi, s.fluid);
     }
   const double spread = static_cast<double>(hi - lo) / static_cast<double>(hi);
-  const double tolerance = 0.05, spread_tolerance = 0.10;
+  // Measured -0.8 % and 3.3 % (2 threads, l0 = 5 mm).
+  const double tolerance = 0.03, spread_tolerance = 0.08;
   const bool passed = std::abs(error) <= tolerance && spread <= spread_tolerance;
   mpsoil::testing::record_verification(
       "inflow_outflow_balance",
@@ -218,10 +230,12 @@ TEST(Inflow, OutflowMatchesInflowInSteadyState) {
        {"measured", fmt::format("{:.6g} kg/(s m); fluid particles {} .. {}", outflow, lo, hi)},
        {"reference", fmt::format("inlet mass flow over the same window {:.6g} kg/(s m)", inflow)},
        {"error", fmt::format("{:+.2f} %; particle count spread {:.2f} %", 100 * error, 100 * spread)},
-       {"tolerance", fmt::format("{:.0f} % on the flow, {:.0f} % on the count", 100 * tolerance, 100 * spread_tolerance)},
+       {"tolerance",
+        fmt::format("{:.0f} % on the flow, {:.0f} % on the count", 100 * tolerance, 100 * spread_tolerance)},
        {"passed", passed},
-       {"notes", "tests/unit/test_inflow.cpp, the run of inflow_mass_flow. The fluid in the channel still "
-                 "changes a little (the film on the floor thins as it runs), which the difference holds."}});
+       {"notes",
+        "tests/unit/test_inflow.cpp, the run of inflow_mass_flow. The fluid in the channel still "
+        "changes a little (the film on the floor thins as it runs), which the difference holds."}});
   EXPECT_LE(std::abs(error), tolerance) << "outflow " << outflow << ", inflow " << inflow;
   EXPECT_LE(spread, spread_tolerance) << lo << " .. " << hi;
 }
@@ -233,22 +247,25 @@ TEST(Inflow, ParticlesLeaveTheNozzleAtTheSetSpeed) {
   const double held = r.held_speed_sum / static_cast<double>(r.held_count);
   const double released = r.released_u_sum / static_cast<double>(r.released_count);
   const double error = held / kSpeed - 1.0, error_released = released / kSpeed - 1.0;
-  const double tolerance_released = 0.10;
+  // Measured -1.4 %: the pressure in front barely slows the jet as it is released.
+  const double tolerance_released = 0.05;
   const bool passed = std::abs(error) <= 0.01 && std::abs(error_released) <= tolerance_released;
   mpsoil::testing::record_verification(
       "inflow_exit_speed",
       {{"title", "Velocity inlet: speed of the emitted particles"},
-       {"quantity", "mean speed of the held (buffer) particles; mean downstream velocity within 2 l0 past the buffer"},
+       {"quantity",
+        "mean speed of the held (buffer) particles; mean downstream velocity within 2 l0 past the buffer"},
        {"measured", fmt::format("held {:.6g} m/s (min {:.6g}, max {:.6g}); released {:.4g} m/s", held,
                                 r.held_speed_min, r.held_speed_max, released)},
        {"exact", fmt::format("U = {} m/s", kSpeed)},
        {"error", fmt::format("held {:+.3g} %, released {:+.2f} %", 100 * error, 100 * error_released)},
        {"tolerance", fmt::format("held 1 %, released {:.0f} %", 100 * tolerance_released)},
        {"passed", passed},
-       {"notes", fmt::format("tests/unit/test_inflow.cpp, the run of inflow_mass_flow, every step from t = {} s; "
-                             "buffer length {:.3g} l0. The held particles move at U by construction; the released "
-                             "ones show whether the pressure in front slows the jet as it leaves the buffer.",
-                             kSteadyFrom, r.buffer_length / kSpacing)}});
+       {"notes",
+        fmt::format("tests/unit/test_inflow.cpp, the run of inflow_mass_flow, every step from t = {} s; "
+                    "buffer length {:.3g} l0. The held particles move at U by construction; the released "
+                    "ones show whether the pressure in front slows the jet as it leaves the buffer.",
+                    kSteadyFrom, r.buffer_length / kSpacing)}});
   EXPECT_LE(std::abs(error), 0.01) << held;
   EXPECT_LE(std::abs(error_released), tolerance_released) << released;
 }
@@ -259,10 +276,12 @@ TEST(Inflow, ResumedRunContinuesBitForBit) {
   const Scenario sc = load_scenario_text(kJet, "jet.toml", {"outlets.drain.min=[0.04, -0.1]"});
   Simulation whole(sc, {});
   for (int k = 0; k < 60; ++k) whole.step();
-  ASSERT_GT(whole.state().outlets[0].particles, 0u) << "the outlet must have removed particles by the checkpoint";
+  ASSERT_GT(whole.state().outlets[0].particles, 0u)
+      << "the outlet must have removed particles by the checkpoint";
   const Checkpoint c = decode_checkpoint(encode_checkpoint({}, whole.state(), {}), "memory");
   Simulation resumed(sc, SimulationOptions{.resume_from = &c.state});
-  const std::uint64_t removed_before = c.state.outlets[0].particles, emitted_before = c.state.inlets[0].particles;
+  const std::uint64_t removed_before = c.state.outlets[0].particles,
+                      emitted_before = c.state.inlets[0].particles;
   for (int k = 0; k < 60; ++k) {
     whole.step();
     resumed.step();
@@ -279,8 +298,8 @@ TEST(Inflow, ResumedRunContinuesBitForBit) {
   EXPECT_EQ(sa.outlets[0].particles, sb.outlets[0].particles);
   std::size_t differing = 0;
   for (std::size_t i = 0; i < a.size(); ++i)
-    if (a.id[i] != b.id[i] || a.x[i] != b.x[i] || a.y[i] != b.y[i] || a.vx[i] != b.vx[i] || a.vy[i] != b.vy[i] ||
-        a.pressure[i] != b.pressure[i] || a.inlet_buffer[i] != b.inlet_buffer[i])
+    if (a.id[i] != b.id[i] || a.x[i] != b.x[i] || a.y[i] != b.y[i] || a.vx[i] != b.vx[i] ||
+        a.vy[i] != b.vy[i] || a.pressure[i] != b.pressure[i] || a.inlet_buffer[i] != b.inlet_buffer[i])
       ++differing;
   EXPECT_EQ(differing, 0u) << "of " << a.size() << " particles";
 }
@@ -314,6 +333,7 @@ direction = [0, 0, -1]
 diameter = "100 mm"
 speed = "0.5 m/s"
 start_time = "0.01 s"
+end_time = "0.1 s"
 
 [[outlets]]
 name = "floor"
@@ -328,12 +348,18 @@ max = [0.2, 0.2, 0.03]
   const std::size_t fixed = sim.state().particles.size();
   for (int k = 0; k < 40; ++k) sim.step();
   const SimulationState& s = sim.state();
+  ASSERT_GT(s.time, 0.1) << "the run must pass the inlet's end_time";
   ASSERT_GT(s.inlets[0].layers, 2u);
   EXPECT_EQ(s.inlets[0].particles, s.inlets[0].layers * layer);
-  // Layers appear at L = (k + 1/2) l0 of emitted length L = U (t - start).
-  const double length = 0.5 * (s.time - 0.01);
+  // Layers appear at L = (k + 1/2) l0 of emitted length L = U (t - start),
+  // and the inlet is open from 0.01 to 0.1 s.
+  const double length = 0.5 * (0.1 - 0.01);
   EXPECT_NEAR(s.inlets[0].emitted_length, length, 1e-12);
   EXPECT_EQ(s.inlets[0].layers, static_cast<std::uint64_t>(std::floor(length / 0.01 + 0.5)));
   EXPECT_EQ(s.particles.size(), fixed + s.inlets[0].particles - s.outlets[0].particles);
   EXPECT_EQ(s.next_id, fixed + s.inlets[0].particles);
+  EXPECT_EQ(std::count_if(s.particles.inlet_buffer.begin(), s.particles.inlet_buffer.end(),
+                          [](std::uint16_t b) { return b != 0; }),
+            0)
+      << "a closed inlet holds nothing";
 }

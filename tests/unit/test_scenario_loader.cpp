@@ -1,13 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "core/error.hpp"
 #include "scenario/loader.hpp"
 #include "scenario/schema.hpp"
-
-#include <algorithm>
-#include <cmath>
 
 using namespace mpsoil;
 
@@ -223,7 +222,8 @@ center = [0.4, 0.5]
 direction = [0, -1]
 diameter = "30 mm"
 speed = "0.5 m/s"
-)" + inlet_extra + R"(
+)" + inlet_extra +
+         R"(
 [[outlets]]
 name = "drain"
 min = [0.7, 0.0]
@@ -233,7 +233,8 @@ max = [0.8, 0.1]
 }  // namespace
 
 TEST(ScenarioLoader, InletsAndOutletsAreRead) {
-  const Scenario sc = load_scenario_text(with_flow("start_time = \"0.1 s\"\nbuffer_length = 3\n"), "case.toml");
+  const Scenario sc =
+      load_scenario_text(with_flow("start_time = \"0.1 s\"\nbuffer_length = 3\n"), "case.toml");
   ASSERT_EQ(sc.inlets.size(), 1u);
   ASSERT_EQ(sc.outlets.size(), 1u);
   const InletSpec& in = sc.inlets[0];
@@ -258,7 +259,8 @@ TEST(ScenarioLoader, InletsAndOutletsAreRead) {
 
 TEST(ScenarioLoader, BadInletsAndOutletsAreRefusedWithReasons) {
   // Line of the inlet's keys in with_flow(): kBase has 30 lines.
-  std::string msg = error_of(replace(with_flow(), "material = \"water\"\ncenter", "material = \"watr\"\ncenter"));
+  std::string msg =
+      error_of(replace(with_flow(), "material = \"water\"\ncenter", "material = \"watr\"\ncenter"));
   expect_contains(msg, "case.toml:");
   expect_contains(msg, "inlet 'nozzle': material 'watr' is not defined (did you mean 'water'?)");
   msg = error_of(with_flow(), {"inlets.nozzle.center=[0.4, 5.0]"});
@@ -285,6 +287,7 @@ TEST(ScenarioLoader, BadInletsAndOutletsAreRefusedWithReasons) {
   expect_contains(msg, "inlets and outlets need [solver] scheme = \"classic\"");
   msg = error_of(with_flow() + "\n[[outlets]]\nname = \"drain\"\nmin = [0, 0]\nmax = [1, 1]\n");
   expect_contains(msg, "outlet name 'drain' is used twice");
-  expect_contains(error_of(with_flow(), {"inlets.nozle.speed=1"}), "no inlet named 'nozle' (did you mean 'nozzle'?)");
+  expect_contains(error_of(with_flow(), {"inlets.nozle.speed=1"}),
+                  "no inlet named 'nozle' (did you mean 'nozzle'?)");
   expect_contains(error_of("inlets = 3\n" + std::string(kBase)), "'inlets' must be an array of tables");
 }
