@@ -105,8 +105,9 @@ int check_command(const ScenarioInput& input) {
       const double rho = sc.materials[in.material].density;
       const double area = plane ? in.diameter : std::numbers::pi * in.diameter * in.diameter / 4.0;
       const double flow = rho * in.speed * static_cast<double>(n) * std::pow(l0, sc.dimension - 1);
-      fmt::print("  {:<16} {} per layer, a layer every {:.4g} s, mass flow {:.6g} {} (rho U A = {:.6g}), ",
-                 in.name, n, l0 / in.speed, flow, unit, rho * in.speed * area);
+      fmt::print("  {:<16} {} per layer, {}a layer every {:.4g} s, mass flow {:.6g} {} (rho U A = {:.6g}), ",
+                 in.name, n, in.speed_table.empty() ? "" : "at the table's largest speed ", l0 / in.speed,
+                 flow, unit, rho * in.speed * area);
       fmt::print("buffer {:g} l0\n", in.buffer_length / l0);
     }
   }

@@ -86,6 +86,13 @@ ParamSpec time_table(std::string key, units::Dimension dim, std::string doc) {
   return s;
 }
 
+ParamSpec scalar_time_table(std::string key, units::Dimension dim, Range range, std::string doc) {
+  ParamSpec s = time_table(std::move(key), dim, std::move(doc));
+  s.table_columns = 1;
+  s.range = range;
+  return s;
+}
+
 ParamSpec with_default_note(ParamSpec spec, std::string note) {
   spec.default_note = std::move(note);
   return spec;
@@ -108,6 +115,10 @@ std::string kind_name(const ParamSpec& spec) {
                                                       : fmt::format("vector [{}]", units::si_unit(spec.dimension));
     case Kind::ChoiceList: return "list of strings";
     case Kind::TimeTable:
+      if (spec.table_columns == 1)
+        return fmt::format("table of rows [t [s], {}]", spec.dimension == units::kDimensionless
+                                                            ? "value"
+                                                            : units::si_unit(spec.dimension));
       return fmt::format("table of rows [t [s], {} per axis]",
                          spec.dimension == units::kDimensionless ? "value" : units::si_unit(spec.dimension));
   }

@@ -47,6 +47,7 @@ struct ParamSpec {
   std::optional<Value> value_2d;  // a different default for 2-D scenarios
   Range range;                   // Real, Integer and each Vector component
   std::vector<std::string> choices;  // Choice and ChoiceList
+  int table_columns = 0;             // TimeTable: values per row after t; 0: one per spatial dimension
   std::string doc;
   std::string default_note;  // for defaults derived at load ("bounding box of the bodies")
 
@@ -75,6 +76,8 @@ ParamSpec choice_list(std::string key, std::vector<std::string> def, std::vector
 // A table in time: rows [t, v_1, .., v_d] with t >= 0 strictly increasing and
 // each v of dimension `dim`; never defaulted (absent means "no table").
 ParamSpec time_table(std::string key, units::Dimension dim, std::string doc);
+// The same with one value per row, [t, v], each v in `range`.
+ParamSpec scalar_time_table(std::string key, units::Dimension dim, Range range, std::string doc);
 
 // A parameter without a default whose absence means something: `note` says
 // what (e.g. "the material's", "none"); docs and `mpsoil check` show it.

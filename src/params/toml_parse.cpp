@@ -82,7 +82,12 @@ std::string parse_choice(const toml::node& node, const ParamSpec& spec, const Pa
 // times >= 0 and strictly increasing (a table that goes back in time has no
 // meaning; one that stands still would make the velocity jump).
 TableRows parse_time_table(const toml::node& node, const ParamSpec& spec, const ParseContext& ctx) {
-  const std::string shape = fmt::format("rows [t, {}]", ctx.dimension == 2 ? "v_x, v_y" : "v_x, v_y, v_z");
+  // One value per axis, or spec.table_columns values.
+  const int columns = spec.table_columns > 0 ? spec.table_columns : ctx.dimension;
+  const std::string values = spec.table_columns == 1 ? "v"
+                             : ctx.dimension == 2    ? "v_x, v_y"
+                                                     : "v_x, v_y, v_z";
+  const std::string shape = fmt::format("rows [t, {}]", values);
   auto a = node.as_array();
   if (!a || a->empty())
     fail(node, spec, ctx, fmt::format("expected a non-empty array of {}, got {}", shape, a ? "an empty array" : describe_node(node)));
@@ -93,10 +98,10 @@ TableRows parse_time_table(const toml::node& node, const ParamSpec& spec, const 
     cell.kind = Kind::Real;
     cell.key = fmt::format("{} (row {})", spec.key, k + 1);
     auto row = row_node.as_array();
-    if (!row || static_cast<int>(row->size()) != 1 + ctx.dimension)
+    if (!row || static_cast<int>(row->size()) != 1 + columns)
       fail(row_node, cell, ctx,
-           fmt::format("expected a row of {} numbers [t, {}] (the scenario is {}-D), got {}", 1 + ctx.dimension,
-                       ctx.dimension == 2 ? "v_x, v_y" : "v_x, v_y, v_z", ctx.dimension,
+           fmt::format("expected a row of {} numbers [t, {}]{}, got {}", 1 + columns, values,
+                       spec.table_columns > 0 ? "" : fmt::format(" (the scenario is {}-D)", ctx.dimension),
                        row ? fmt::format("{} entries", row->size()) : describe_node(row_node)));
     ParamSpec time_cell = cell;
     time_cell.dimension = units::kTime;

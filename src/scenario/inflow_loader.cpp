@@ -96,7 +96,22 @@ InletSpec load_inlet(const toml::table& t, const Scenario& sc, std::size_t index
                                  "allowed: diameter >= particle_spacing (the exit must hold at "
                                  "least one particle)",
                                  label, in.diameter, sc.spacing));
-  in.speed = v.real("speed");
+  if (v.has("speed") == v.has("speed_table"))
+    throw InputError(
+        v.has("speed") ? v.where("speed_table") : v.table_location(),
+        fmt::format("{}: give either 'speed' (constant) or 'speed_table' (rows [t, U] in time){}", label,
+                    v.has("speed") ? ", not both" : ""));
+  if (v.has("speed")) {
+    in.speed = v.real("speed");
+  } else {
+    for (const auto& row : v.table_rows("speed_table")) {
+      in.speed_table.push_back({row[0], row[1]});
+      in.speed = std::max(in.speed, row[1]);
+    }
+    if (!(in.speed > 0.0))
+      throw InputError(v.where("speed_table"),
+                       fmt::format("{}: every speed of speed_table is 0; the inlet would never emit", label));
+  }
   in.start_time = v.real("start_time");
   in.end_time = v.has("end_time") ? v.real("end_time") : std::numeric_limits<double>::infinity();
   if (!(in.start_time < in.end_time))

@@ -35,7 +35,10 @@ std::string allowed_text(const ParamSpec& p) {
     case params::Kind::Boolean: return "true, false";
     case params::Kind::Text: return "non-empty";
     case params::Kind::Vector: return fmt::format("{} components", "2 or 3 (the dimension)");
-    case params::Kind::TimeTable: return "rows of 1 + dimension numbers; t >= 0, strictly increasing";
+    case params::Kind::TimeTable:
+      if (p.table_columns == 1)
+        return fmt::format("rows of 2 numbers; t >= 0, strictly increasing; v {}", p.range.str());
+      return "rows of 1 + dimension numbers; t >= 0, strictly increasing";
     default: {
       if (!p.range.bounded()) return "any";
       const bool unit = p.kind == params::Kind::Real && !(p.dimension == units::kDimensionless);

@@ -108,7 +108,13 @@ nlohmann::json Scenario::resolved_json() const {
       ji["center"] = vec(in.center);
       ji["direction"] = vec(in.direction);
       ji["diameter"] = in.diameter;
-      ji["speed"] = in.speed;
+      if (in.speed_table.empty()) {
+        ji["speed"] = in.speed;
+      } else {
+        nlohmann::json rows = nlohmann::json::array();
+        for (const auto& row : in.speed_table) rows.push_back(std::vector<double>{row[0], row[1]});
+        ji["speed_table"] = rows;
+      }
       ji["start_time"] = in.start_time;
       if (std::isfinite(in.end_time)) ji["end_time"] = in.end_time;
       ji["buffer_length_m"] = in.buffer_length;

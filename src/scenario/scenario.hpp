@@ -82,9 +82,12 @@ struct InletSpec {
   Vec3 center{};             // centre of the nozzle exit [m]
   Vec3 direction{};          // unit vector, downstream
   double diameter = 0.0;     // [m]
-  double speed = 0.0;        // [m/s]
-  double start_time = 0.0;   // [s]
-  double end_time = 0.0;     // [s]; infinity: until the run ends
+  double speed = 0.0;        // [m/s]; with a speed table: its largest value
+  // The speed in time (rows t [s], U [m/s], linear between them); empty:
+  // the constant `speed`.
+  std::vector<std::array<double, 2>> speed_table;
+  double start_time = 0.0;  // [s]
+  double end_time = 0.0;    // [s]; infinity: until the run ends
   // Downstream distance over which emitted particles are held at the inlet velocity [m].
   double buffer_length = 0.0;
   SourceLocation where;

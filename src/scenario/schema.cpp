@@ -376,7 +376,16 @@ const Schema& inlet() {
                "width of the exit (2-D) or diameter of its disc (3-D); at least particle_spacing. The "
                "exit holds round(diameter / l0) lattice points across (in 3-D those of a square lattice "
                "that lie within the disc)"),
-          real("speed", u::kVelocity, std::nullopt, greater_than(0.0), "speed of the emitted fluid U"),
+          [] {
+            auto p =
+                real("speed", u::kVelocity, std::nullopt, greater_than(0.0), "speed of the emitted fluid U");
+            p.default_note = "required unless speed_table is given";
+            return p;
+          }(),
+          scalar_time_table("speed_table", u::kVelocity, at_least(0.0),
+                            "instead of speed: the speed in time as rows [t, U], e.g. [[0, 0], [\"0.1 s\", "
+                            "\"1 m/s\"]]; linear between rows, the first row's speed before it and the last "
+                            "row's after it; the emitted length is its exact integral"),
           real("start_time", u::kTime, 0.0, at_least(0.0), "time at which the inlet opens"),
           [] {
             auto p = real("end_time", u::kTime, std::nullopt, greater_than(0.0),

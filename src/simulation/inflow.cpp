@@ -1,8 +1,12 @@
 #include "simulation/inflow.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
+#include "core/error.hpp"
 #include "geometry/nozzle.hpp"
 
 namespace mpsoil {
@@ -17,6 +21,36 @@ Inflow::Inflow(const Scenario& sc) : sc_(sc) {
   report_.removed_mass.assign(sc.outlets.size(), 0.0);
 }
 
+namespace {
+// The inlet's speed at time t: the constant, or the table (linear between
+// rows, held beyond its ends).
+double speed_at(const InletSpec& in, double t) {
+  const auto& tab = in.speed_table;
+  if (tab.empty()) return in.speed;
+  if (t <= tab.front()[0]) return tab.front()[1];
+  if (t >= tab.back()[0]) return tab.back()[1];
+  const auto hi =
+      std::upper_bound(tab.begin(), tab.end(), t, [](double x, const auto& row) { return x < row[0]; });
+  const auto lo = hi - 1;
+  const double w = (t - (*lo)[0]) / ((*hi)[0] - (*lo)[0]);
+  return (*lo)[1] + w * ((*hi)[1] - (*lo)[1]);
+}
+
+// The integral of the speed over [a, b]: exact, the speed being linear
+// between the table's rows (trapezoids split at the rows).
+double speed_integral(const InletSpec& in, double a, double b) {
+  if (in.speed_table.empty()) return in.speed * (b - a);
+  double sum = 0.0, t = a;
+  for (const auto& row : in.speed_table) {
+    if (row[0] <= t) continue;
+    if (row[0] >= b) break;
+    sum += 0.5 * (row[0] - t) * (speed_at(in, t) + row[1]);
+    t = row[0];
+  }
+  return sum + 0.5 * (b - t) * (speed_at(in, t) + speed_at(in, b));
+}
+}  // namespace
+
 void Inflow::start(SimulationState& s, std::size_t setup_size) const {
   s.next_id = static_cast<std::uint32_t>(setup_size);
   s.inlets.assign(sc_.inlets.size(), InletState{});
@@ -29,8 +63,8 @@ double Inflow::emitted_length(std::size_t k, double t0, double t1) const {
   if (!(b > a)) return 0.0;
   // Open over the whole step: exactly speed * dt, the displacement that
   // advance_fluid gives a particle moving at the speed.
-  if (a == t0 && b == t1) return in.speed * (t1 - t0);
-  return in.speed * (b - a);
+  if (in.speed_table.empty() && a == t0 && b == t1) return in.speed * (t1 - t0);
+  return speed_integral(in, a, b);
 }
 
 void Inflow::begin_step(const ParticleSet& ps, double t, double dt) {
@@ -42,8 +76,10 @@ void Inflow::begin_step(const ParticleSet& ps, double t, double dt) {
   for (std::size_t k = 0; k < n_in; ++k) {
     const InletSpec& in = sc_.inlets[k];
     const double length = emitted_length(k, t, t + dt);
-    const bool whole_step = in.start_time <= t && t + dt <= in.end_time;
-    const double speed = whole_step ? in.speed : (dt > 0 ? length / dt : 0.0);
+    // Constant and open over the whole step: the speed itself; otherwise
+    // the step's mean, so the held particles move by the emitted length.
+    const bool constant = in.speed_table.empty() && in.start_time <= t && t + dt <= in.end_time;
+    const double speed = constant ? in.speed : (dt > 0 ? length / dt : 0.0);
     step_velocity_[k] = speed * in.direction;
     step_displacement_[k] = dt * step_velocity_[k];
   }
@@ -123,13 +159,18 @@ void Inflow::emit(SimulationState& s) {
     report_.emitted_mass[k] = 0.0;
     st.emitted_length += emitted_length(k, step_t0_, s.time);
     const bool open = s.time < in.end_time;
-    const Vec3 velocity = open ? in.speed * in.direction : Vec3{0, 0, 0};
+    const Vec3 velocity = open ? speed_at(in, s.time) * in.direction : Vec3{0, 0, 0};
     const auto body = static_cast<std::uint16_t>(sc_.bodies.size() + k);
     const auto material = static_cast<std::uint16_t>(in.material);
     while ((static_cast<double>(st.layers) + 0.5) * sc_.spacing <= st.emitted_length) {
       // This layer's centre crossed the exit (emitted_length - s) ago.
       const double downstream = st.emitted_length - (static_cast<double>(st.layers) + 0.5) * sc_.spacing;
       const bool held = open && downstream < in.buffer_length;
+      if (exits_[k].size() > std::numeric_limits<std::uint32_t>::max() - s.next_id)
+        throw RuntimeFailure(
+            fmt::format("step {}, t = {:.6g} s: inlet '{}': the particle ids are exhausted ({} "
+                        "particles made so far; ids are 32-bit and never reused)",
+                        s.step, s.time, in.name, s.next_id));
       for (const Vec3& q : exits_[k]) {
         const std::size_t i =
             ps.add(in.center + q + downstream * in.direction, ParticleRole::Fluid, material, body);

@@ -363,3 +363,30 @@ max = [0.2, 0.2, 0.03]
             0)
       << "a closed inlet holds nothing";
 }
+
+// A speed table: the inlet ramps from rest to U over 0.1 s. The emitted
+// length is the exact integral of the piecewise-linear speed, and the
+// layers follow it.
+TEST(Inflow, SpeedTableIsIntegratedExactly) {
+  std::string text = kJet;
+  text.replace(text.find("speed = \"1 m/s\""), std::string("speed = \"1 m/s\"").size(),
+               "speed_table = [[0, 0], [\"0.1 s\", \"1 m/s\"]]");
+  const Scenario sc = load_scenario_text(text, "ramp.toml");
+  ASSERT_EQ(sc.inlets[0].speed_table.size(), 2u);
+  Simulation sim(sc, {});
+  while (sim.state().time < 0.2) sim.step();
+  const double t = sim.state().time;
+  const double exact = t <= 0.1 ? 5.0 * t * t : 0.05 + (t - 0.1);  // integral of min(10 t, 1)
+  const InletState& in = sim.state().inlets[0];
+  EXPECT_NEAR(in.emitted_length, exact, 1e-12);
+  EXPECT_EQ(in.layers, static_cast<std::uint64_t>(std::floor(in.emitted_length / kSpacing + 0.5)));
+  EXPECT_EQ(in.particles, in.layers * sim.inflow().layer_size(0));
+  const ParticleSet& ps = sim.state().particles;
+  std::size_t held = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.inlet_buffer[i] != 0) {
+      ++held;
+      EXPECT_NEAR(ps.vx[i], 1.0, 1e-12) << "past the ramp the held particles move at U";
+    }
+  EXPECT_GT(held, 0u);
+}

@@ -287,6 +287,16 @@ TEST(ScenarioLoader, BadInletsAndOutletsAreRefusedWithReasons) {
   expect_contains(msg, "inlets and outlets need [solver] scheme = \"classic\"");
   msg = error_of(with_flow() + "\n[[outlets]]\nname = \"drain\"\nmin = [0, 0]\nmax = [1, 1]\n");
   expect_contains(msg, "outlet name 'drain' is used twice");
+  msg = error_of(with_flow("speed_table = [[0, 0], [1, 1]]\n"));
+  expect_contains(msg, "inlet 'nozzle': give either 'speed' (constant) or 'speed_table'");
+  expect_contains(msg, "not both");
+  msg = error_of(replace(with_flow(), "speed = \"0.5 m/s\"", "speed_table = [[0, \"1 m/s\"], [1, -1]]"));
+  expect_contains(msg, "speed_table (row 2)");
+  expect_contains(msg, "out of range");
+  msg = error_of(replace(with_flow(), "speed = \"0.5 m/s\"", "speed_table = [[0, 1, 2]]"));
+  expect_contains(msg, "expected a row of 2 numbers [t, v]");
+  msg = error_of(replace(with_flow(), "speed = \"0.5 m/s\"\n", ""));
+  expect_contains(msg, "give either 'speed' (constant) or 'speed_table'");
   expect_contains(error_of(with_flow(), {"inlets.nozle.speed=1"}),
                   "no inlet named 'nozle' (did you mean 'nozzle'?)");
   expect_contains(error_of("inlets = 3\n" + std::string(kBase)), "'inlets' must be an array of tables");
