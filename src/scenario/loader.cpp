@@ -423,6 +423,14 @@ Scenario load_scenario_table(const toml::table& root, std::string_view text, con
   const ParamValues stv = parse_section(scenario_schema::surface_tension());
   sc.surface_tension.enabled = stv.boolean("enabled");
   sc.surface_tension.time_step_factor = stv.real("time_step_factor");
+  if (sc.surface_tension.enabled && sc.scheme == Scheme::Classic)
+    // Measured (docs/VERIFICATION.md, surface tension): with p = 0 fixed on
+    // its surface particles the classic step loses about a quarter of the
+    // Laplace pressure of a droplet and sheds the corners of a square one.
+    throw InputError(stv.where("enabled"),
+                     "[surface_tension] enabled = true needs [solver] scheme = \"consistent\": the classic scheme's "
+                     "p = 0 surface condition loses about a quarter of the Laplace pressure sigma kappa (see "
+                     "solver/surface_tension.hpp)");
 
   const ParamValues dv = parse_section(scenario_schema::domain());
 

@@ -173,7 +173,7 @@ struct ShiftingSettings {
 // Surface tension (solver/surface_tension.hpp); sigma is per material.
 struct SurfaceTensionSettings {
   bool enabled = false;
-  double time_step_factor = 0.5;  // of the capillary limit sqrt(rho l0^3 / (2 pi sigma))
+  double time_step_factor = 1.0;  // of the capillary limit (solver/surface_tension.hpp)
 };
 
 struct DomainSettings {

@@ -247,9 +247,11 @@ const Schema& surface_tension() {
           boolean("enabled", false,
                   "apply surface tension to the materials with surface_tension > 0 (off by default: the presets "
                   "carry the paper's sigma, and for soil the paper found it negligible)"),
-          real("time_step_factor", u::kDimensionless, 0.5, between(0.01, 1.0),
-               "the step stays below this times the capillary limit sqrt(rho l0^3 / (2 pi sigma)) (Brackbill et al. "
-               "1992)"),
+          real("time_step_factor", u::kDimensionless, 1.0, between(0.01, 1.0),
+               "the step stays below this times the capillary limit of Galusinski & Vigneaux (2008), "
+               "(C2 tau_mu + sqrt((C2 tau_mu)^2 + 4 C1 tau_rho^2))/2 with tau_mu = eta l0/sigma, tau_rho = "
+               "sqrt(rho l0^3/sigma), C1 = 0.01, C2 = 10 (viscosity damps the shortest capillary waves: a soil "
+               "is not limited)"),
       }};
   return s;
 }

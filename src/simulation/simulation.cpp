@@ -193,10 +193,19 @@ double Simulation::choose_dt() const {
     dt = std::min(dt, ts.courant * std::sqrt(consts_.spacing / state_.last_max_accel));
   if (sc_.scheme == Scheme::Classic && !use_implicit_viscosity(dt))
     dt = std::min(dt, explicit_viscosity_limit(consts_, props_.min_density, props_.max_viscosity));
-  if (!sigma_.empty())
-    dt = std::min(dt, capillary_time_step(consts_.spacing, props_.min_density,
-                                          *std::max_element(sigma_.begin(), sigma_.end()),
-                                          sc_.surface_tension.time_step_factor));
+  if (!sigma_.empty()) {
+    // Over the particles that feel surface tension, at their viscosity now.
+    double rho_min = std::numeric_limits<double>::infinity(), eta_min = rho_min, sigma_max = 0.0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      if (ps.role[i] != ParticleRole::Fluid || sigma_[ps.material[i]] <= 0.0) continue;
+      rho_min = std::min(rho_min, props_.density[i]);
+      eta_min = std::min(eta_min, props_.viscosity[i]);
+      sigma_max = std::max(sigma_max, sigma_[ps.material[i]]);
+    }
+    if (sigma_max > 0.0)
+      dt = std::min(dt, capillary_time_step(consts_.spacing, rho_min, eta_min, sigma_max,
+                                            sc_.surface_tension.time_step_factor));
+  }
   // Land exactly on frame times and on the end time by spreading the rest
   // evenly over the steps still needed, never by one short step: the
   // density source scales with 1/dt^2, so a sliver of a step before each

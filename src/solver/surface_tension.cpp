@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 
 #include "mps/pair_loop.hpp"
 
@@ -100,9 +99,12 @@ SurfaceLatticeConstants surface_lattice_constants(int dim, double l0, double R) 
   return out;
 }
 
-double capillary_time_step(double l0, double rho_min, double sigma_max, double factor) {
+double capillary_time_step(double l0, double rho_min, double eta_min, double sigma_max, double factor) {
   if (!(sigma_max > 0.0)) return std::numeric_limits<double>::infinity();
-  return factor * std::sqrt(rho_min * l0 * l0 * l0 / (2.0 * std::numbers::pi * sigma_max));
+  constexpr double c1 = 0.01, c2 = 10.0;
+  const double tau_mu = c2 * std::max(eta_min, 0.0) * l0 / sigma_max;
+  const double tau_rho2 = rho_min * l0 * l0 * l0 / sigma_max;
+  return factor * 0.5 * (tau_mu + std::sqrt(tau_mu * tau_mu + 4.0 * c1 * tau_rho2));
 }
 
 void SurfaceTension::compute(const ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props,

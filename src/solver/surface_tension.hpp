@@ -82,8 +82,13 @@ class SurfaceTension {
   std::vector<unsigned char> band_;
 };
 
-// The largest step for which the capillary waves of the finest resolved
-// wavelength stay stable: factor * sqrt(rho_min l0^3 / (2 pi sigma_max)).
-double capillary_time_step(double l0, double rho_min, double sigma_max, double factor);
+// The largest step for which explicit surface tension stays stable, after
+// Galusinski & Vigneaux (2008): dt = (C2 tau_mu + sqrt((C2 tau_mu)^2 +
+// 4 C1 tau_rho^2)) / 2 with tau_mu = eta l0/sigma, tau_rho =
+// sqrt(rho l0^3/sigma), C1 = 0.01, C2 = 10, times `factor`. Without
+// viscosity it is the capillary-wave limit of Brackbill et al. (1992),
+// ~0.1 tau_rho; viscosity damps the shortest capillary waves, and a viscous
+// liquid or a soil (eta ~ 1e4 Pa*s: tau_mu ~ 1e4 s) is not limited at all.
+double capillary_time_step(double l0, double rho_min, double eta_min, double sigma_max, double factor);
 
 }  // namespace mpsoil
