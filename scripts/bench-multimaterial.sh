@@ -12,7 +12,9 @@
 #               sigma = 0.1 N/m from the preset)  -> tension / single, target <= 1.2
 # The ratios are of the time per step spent in the steps (set-up and frames
 # left out): the cases take different step sizes once the flows differ.
-# Each case runs --repeat times (default 3) and the fastest run counts.
+# Each case runs --repeat times (default 3, interleaved) and the fastest run
+# counts; on a shared machine run it with --threads 1 (OpenMP threads that
+# spin for cores others use make the figures scatter by tens of percent).
 #   scripts/bench-multimaterial.sh [--spacing L0] [--end-time T] [--repeat N] [--threads N]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -92,8 +94,10 @@ declare -A extra=(
   [two]="--set bodies.lower.material=heavy"
   [tension]="--set surface_tension.enabled=true"
 )
-for name in single two tension; do
-  for ((r = 1; r <= repeat; ++r)); do
+# Interleaved (single, two, tension, single, ...), so that a change in the
+# machine's load falls on every case alike.
+for ((r = 1; r <= repeat; ++r)); do
+  for name in single two tension; do
     # shellcheck disable=SC2086
     build/release/bin/mpsoil run "$out/case.toml" "${common[@]}" ${extra[$name]} --out "$out/$name.$r"
   done
@@ -131,6 +135,9 @@ for name, c in best.items():
 cost = {k: c["in_steps"] / c["steps"] for k, c in best.items()}
 print(f"multi-material step cost ratio  two/single     = {cost['two'] / cost['single']:.3f}  (target <= 1.3)")
 print(f"surface-tension step cost ratio tension/single = {cost['tension'] / cost['single']:.3f}  (target <= 1.2)")
+st = best["tension"]["phases"]["t_surface_tension"] / best["tension"]["steps"]
+print(f"  (t_surface_tension alone: {1e3 * st:.2f} ms/step = {st / cost['single']:.3f} of the single step: "
+      f"the ratio without the other phases' scatter would be {1 + st / cost['single']:.3f})")
 if best["two"]["steps"] != best["single"]["steps"] or best["tension"]["steps"] != best["single"]["steps"]:
     print(f"(step counts differ: single {best['single']['steps']}, two {best['two']['steps']}, "
           f"tension {best['tension']['steps']}; the ratios are per step)")
