@@ -8,8 +8,13 @@
 #   two         the lower half a liquid of 1600 kg/m^3 (pair densities in the
 #               pressure equation and gradient, wall densities from the fluid
 #               beside them)                      -> two / single, target <= 1.3
-#   tension     single with [surface_tension] enabled = true (water's
-#               sigma = 0.1 N/m from the preset)  -> tension / single, target <= 1.2
+#   tension     examples/droplet_2d.toml (consistent scheme: surface tension
+#               needs it, and the dam break's inviscid water does not suit
+#               it) at l0 = spacing / 12.5 (about 20,000 particles): the
+#               step against the same step less its t_surface_tension
+#               phase, target <= 1.2. (Switching the tension off changes
+#               the flow: a droplet without it has no load, and its step
+#               costs nothing — not a comparison of the model's cost.)
 # The ratios are of the time per step spent in the steps (set-up and frames
 # left out): the cases take different step sizes once the flows differ.
 # Each case runs --repeat times (default 3, interleaved) and the fastest run
@@ -92,14 +97,22 @@ common=(--set simulation.particle_spacing="$spacing" --set simulation.end_time="
 declare -A extra=(
   [single]=""
   [two]="--set bodies.lower.material=heavy"
-  [tension]="--set surface_tension.enabled=true"
+  [tension]=""
 )
+droplet_spacing=$(/usr/bin/python3 -c "import sys; s=sys.argv[1]; v=float(s.rstrip('mm')) if s.endswith('mm') else float(s)*1e3; print(f'{v / 12.5}mm')" "$spacing")
+droplet=(examples/droplet_2d.toml --set simulation.particle_spacing="$droplet_spacing" --set simulation.end_time=0.05
+         "${threads[@]}" --quiet --force)
 # Interleaved (single, two, tension, single, ...), so that a change in the
 # machine's load falls on every case alike.
 for ((r = 1; r <= repeat; ++r)); do
   for name in single two tension; do
-    # shellcheck disable=SC2086
-    build/release/bin/mpsoil run "$out/case.toml" "${common[@]}" ${extra[$name]} --out "$out/$name.$r"
+    if [[ $name == tension ]]; then
+      # shellcheck disable=SC2086
+      build/release/bin/mpsoil run "${droplet[@]}" ${extra[$name]} --out "$out/$name.$r"
+    else
+      # shellcheck disable=SC2086
+      build/release/bin/mpsoil run "$out/case.toml" "${common[@]}" ${extra[$name]} --out "$out/$name.$r"
+    fi
   done
 done
 
@@ -123,7 +136,7 @@ for name in ["single", "two", "tension"]:
     runs = [load(f"{out}/{name}.{r}") for r in range(1, repeat + 1)]
     best[name] = min(runs, key=lambda c: c["in_steps"] / c["steps"])
 labels = {"single": "one material (water)", "two": "two materials (lower half 1600 kg/m^3)",
-          "tension": "one material + surface tension"}
+          "tension": "droplet, consistent scheme + surface tension"}
 for name, c in best.items():
     per_step = c["in_steps"] / c["steps"]
     print(f"{labels[name]}: {c['n']} particles, {c['steps']} steps, threads {c['threads']}: "
@@ -134,11 +147,10 @@ for name, c in best.items():
             print(f"  {p:20s} {t:8.3f} s  {100 * t / c['in_steps']:5.1f} %")
 cost = {k: c["in_steps"] / c["steps"] for k, c in best.items()}
 print(f"multi-material step cost ratio  two/single     = {cost['two'] / cost['single']:.3f}  (target <= 1.3)")
-print(f"surface-tension step cost ratio tension/single = {cost['tension'] / cost['single']:.3f}  (target <= 1.2)")
-st = best["tension"]["phases"]["t_surface_tension"] / best["tension"]["steps"]
-print(f"  (t_surface_tension alone: {1e3 * st:.2f} ms/step = {st / cost['single']:.3f} of the single step: "
-      f"the ratio without the other phases' scatter would be {1 + st / cost['single']:.3f})")
-if best["two"]["steps"] != best["single"]["steps"] or best["tension"]["steps"] != best["single"]["steps"]:
-    print(f"(step counts differ: single {best['single']['steps']}, two {best['two']['steps']}, "
-          f"tension {best['tension']['steps']}; the ratios are per step)")
+st = best["tension"]["phases"]["t_surface_tension"]
+with_st = best["tension"]["in_steps"]
+print(f"surface-tension step cost ratio (step / step less t_surface_tension) = {with_st / (with_st - st):.3f}  "
+      f"(target <= 1.2; t_surface_tension {1e3 * st / best['tension']['steps']:.2f} ms/step)")
+if best["two"]["steps"] != best["single"]["steps"]:
+    print(f"(step counts differ: single {best['single']['steps']}, two {best['two']['steps']}; the ratio is per step)")
 PY
