@@ -10,7 +10,7 @@
 #               beside them)                      -> two / single, target <= 1.3
 #   tension     examples/droplet_2d.toml (consistent scheme: surface tension
 #               needs it, and the dam break's inviscid water does not suit
-#               it) at l0 = spacing / 12.5 (about 20,000 particles): the
+#               it) at l0 = spacing / 12.5 (5,024 particles at the default): the
 #               step against the same step less its t_surface_tension
 #               phase, target <= 1.2. (Switching the tension off changes
 #               the flow: a droplet without it has no load, and its step
