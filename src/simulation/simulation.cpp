@@ -13,6 +13,7 @@
 #include "output/vtu_writer.hpp"
 #include "simulation/body_motion.hpp"
 #include "simulation/stop_request.hpp"
+#include "solver/free_surface.hpp"
 #include "state/checkpoint_store.hpp"
 
 namespace mpsoil {
@@ -440,9 +441,12 @@ void Simulation::write_frame() {
   // that frame is this state already.
   if (frames_->frame_count() > 0 && frames_->last_time() >= state_.time) return;
   const ParticleSet& ps = state_.particles;
-  std::vector<double> surface(ps.size(), 0.0);
-  const auto& s = pressure_.surface();
-  for (std::size_t i = 0; i < ps.size() && i < s.size(); ++i) surface[i] = s[i];
+  // The pressure step's surface flags belong to its own positions and
+  // particle order (each step ends with a sort by cell, and inlets and
+  // outlets change the count): the frame's are detected on the state it shows.
+  std::vector<std::uint8_t> flags;
+  detect_free_surface(ps, nl_, consts_, sc_.pressure, flags);
+  const std::vector<double> surface(flags.begin(), flags.end());
   std::vector<double> viscosity(ps.size(), 0.0), state(ps.size(), 0.0);
   for (std::size_t i = 0; i < ps.size(); ++i) {
     if (ps.role[i] != ParticleRole::Fluid) continue;
