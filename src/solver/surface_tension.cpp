@@ -134,14 +134,15 @@ void SurfaceTension::compute(const ParticleSet& ps, const NeighborList& nl, cons
   for_each_row(n, nl, [&](std::size_t i, auto periodic) {
     if (ps.role[i] != ParticleRole::Fluid || sigma[ps.material[i]] <= 0.0) return;
     double sx = 0, sy = 0, sz = 0, sw = 0;
-    for_each_pair<decltype(periodic)::value>(ps, nl, i, R, [&](std::uint32_t, double dx, double dy, double dz, double r2, double) {
-      const double r = std::sqrt(r2);
-      sw += kernel(r, R);
-      const double f = kernel_slope(r, R) / r;
-      sx += f * dx;
-      sy += f * dy;
-      sz += f * dz;
-    });
+    for_each_pair<decltype(periodic)::value>(
+        ps, nl, i, R, [&](std::uint32_t, double dx, double dy, double dz, double r2, double) {
+          const double r = std::sqrt(r2);
+          sw += kernel(r, R);
+          const double f = kernel_slope(r, R) / r;
+          sx += f * dx;
+          sy += f * dy;
+          sz += f * dz;
+        });
     gx_[i] = sx * inv_c0;
     gy_[i] = sy * inv_c0;
     gz_[i] = sz * inv_c0;
@@ -160,23 +161,24 @@ void SurfaceTension::compute(const ParticleSet& ps, const NeighborList& nl, cons
     Sym3 m;
     double b[3][3] = {};
     double plain = 0.0, r2w = 0.0;
-    for_each_pair<decltype(periodic)::value>(ps, nl, i, R, [&](std::uint32_t j, double dx, double dy, double dz, double r2, double) {
-      if (!band_[j]) return;
-      const double w = kernel(std::sqrt(r2), R);
-      const double gj = std::sqrt(gx_[j] * gx_[j] + gy_[j] * gy_[j] + gz_[j] * gz_[j]);
-      const double ex = -gx_[j] / gj - nix, ey = -gy_[j] / gj - niy, ez = -gz_[j] / gj - niz;
-      const double x[3] = {dx, dy, dz}, e[3] = {ex, ey, ez};
-      for (int a = 0; a < 3; ++a)
-        for (int q = 0; q < 3; ++q) b[a][q] += w * e[a] * x[q];
-      m.xx += w * dx * dx;
-      m.yy += w * dy * dy;
-      m.zz += w * dz * dz;
-      m.xy += w * dx * dy;
-      m.xz += w * dx * dz;
-      m.yz += w * dy * dz;
-      plain += w * (ex * dx + ey * dy + ez * dz);
-      r2w += w * r2;
-    });
+    for_each_pair<decltype(periodic)::value>(
+        ps, nl, i, R, [&](std::uint32_t j, double dx, double dy, double dz, double r2, double) {
+          if (!band_[j]) return;
+          const double w = kernel(std::sqrt(r2), R);
+          const double gj = std::sqrt(gx_[j] * gx_[j] + gy_[j] * gy_[j] + gz_[j] * gz_[j]);
+          const double ex = -gx_[j] / gj - nix, ey = -gy_[j] / gj - niy, ez = -gz_[j] / gj - niz;
+          const double x[3] = {dx, dy, dz}, e[3] = {ex, ey, ez};
+          for (int a = 0; a < 3; ++a)
+            for (int q = 0; q < 3; ++q) b[a][q] += w * e[a] * x[q];
+          m.xx += w * dx * dx;
+          m.yy += w * dy * dy;
+          m.zz += w * dz * dz;
+          m.xy += w * dx * dy;
+          m.xz += w * dx * dz;
+          m.yz += w * dy * dz;
+          plain += w * (ex * dx + ey * dy + ez * dz);
+          r2w += w * r2;
+        });
     double kappa = 0.0;
     Sym3 inv;
     if (invert(m, d, r2w, inv)) {

@@ -63,11 +63,10 @@ class SurfaceTension {
  public:
   // `sigma` per material [N/m]. Computes the acceleration f_i/rho_i of every
   // fluid particle (zero elsewhere) on the positions in `ps`.
-  void compute(const ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props, const MpsConstants& c,
-               std::span<const double> sigma);
+  void compute(const ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props,
+               const MpsConstants& c, std::span<const double> sigma);
   // Adds dt times the last computed acceleration to the fluid velocities.
   void add_to_velocities(ParticleSet& ps, double dt) const;
-
 
   const std::vector<double>& curvature() const { return kappa_; }  // [1/m]; 0 off the surface band
   const std::vector<double>& ax() const { return ax_; }

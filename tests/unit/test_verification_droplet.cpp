@@ -77,9 +77,9 @@ struct DropletResult {
 };
 
 DropletResult static_droplet(const char* file, double l0, double t_start, double t_end) {
-  const Scenario sc = load_scenario_file(std::string(MPSOIL_SOURCE_DIR "/examples/") + file,
-                                         {fmt::format("simulation.particle_spacing={}", l0),
-                                          fmt::format("simulation.end_time={}", t_end)});
+  const Scenario sc = load_scenario_file(
+      std::string(MPSOIL_SOURCE_DIR "/examples/") + file,
+      {fmt::format("simulation.particle_spacing={}", l0), fmt::format("simulation.end_time={}", t_end)});
   Simulation sim(sc, {});
   double sum = 0.0;
   std::size_t samples = 0;
@@ -121,20 +121,22 @@ void check_droplet(const char* name, const char* file, int d, std::vector<double
   const bool passed = std::abs(fine.error) <= tol && falls;
   mpsoil::testing::record_verification(
       name,
-      {{"title", fmt::format("Static droplet, {}-D: Laplace pressure jump (surface tension, consistent scheme)", d)},
+      {{"title",
+        fmt::format("Static droplet, {}-D: Laplace pressure jump (surface tension, consistent scheme)", d)},
        {"quantity", "mean pressure within R/2 of the centre, time-averaged"},
-       {"measured", fmt::format("{:.4g} Pa at R = {:.3g} l0 ({:+.2f} %; {:+.2f} % at R = {:.3g} l0)", fine.pressure,
-                                fine.radius / fine.l0, 100 * fine.error, 100 * runs.front().error,
-                                runs.front().radius / runs.front().l0)},
+       {"measured", fmt::format("{:.4g} Pa at R = {:.3g} l0 ({:+.2f} %; {:+.2f} % at R = {:.3g} l0)",
+                                fine.pressure, fine.radius / fine.l0, 100 * fine.error,
+                                100 * runs.front().error, runs.front().radius / runs.front().l0)},
        {"exact", fmt::format("sigma kappa = {} sigma / R = {:.4g} Pa", d - 1, fine.exact)},
        {"error", fmt::format("{:+.2f} %", 100 * fine.error)},
        {"tolerance", "10 % at the finer resolution, and smaller than at the coarser"},
        {"passed", passed},
-       {"notes", fmt::format("examples/{} (sigma = {} N/m, rho = 1000 kg/m^3, eta = 0.1 Pa s, no gravity) with "
-                             "l0 overridden; pressure averaged over the steps with {} s <= t <= {} s. R from the "
-                             "particle count (N l0^d). The error is first order in l0/R: the smoothed surface band "
-                             "is a few l0 deep and its normalisation is that of a flat surface.",
-                             file, kSigma, t_start, t_end)},
+       {"notes",
+        fmt::format("examples/{} (sigma = {} N/m, rho = 1000 kg/m^3, eta = 0.1 Pa s, no gravity) with "
+                    "l0 overridden; pressure averaged over the steps with {} s <= t <= {} s. R from the "
+                    "particle count (N l0^d). The error is first order in l0/R: the smoothed surface band "
+                    "is a few l0 deep and its normalisation is that of a flat surface.",
+                    file, kSigma, t_start, t_end)},
        {"table", table}});
   EXPECT_LE(std::abs(fine.error), tol);
   EXPECT_TRUE(falls) << "error " << runs.front().error << " at the coarse resolution, " << runs.back().error
@@ -153,9 +155,9 @@ TEST(VerificationDroplet, LaplacePressure3D) {
 
 TEST(VerificationDroplet, SquareRelaxesToACircle) {
   const double l0 = 0.001, t_end = 0.4;
-  const Scenario sc = load_scenario_file(MPSOIL_SOURCE_DIR "/examples/square_droplet_2d.toml",
-                                         {fmt::format("simulation.particle_spacing={}", l0),
-                                          fmt::format("simulation.end_time={}", t_end)});
+  const Scenario sc = load_scenario_file(
+      MPSOIL_SOURCE_DIR "/examples/square_droplet_2d.toml",
+      {fmt::format("simulation.particle_spacing={}", l0), fmt::format("simulation.end_time={}", t_end)});
   Simulation sim(sc, {});
   const double start = shape_of(sim.state().particles, l0).four_fold;
   nlohmann::json table = nlohmann::json::array();
@@ -181,10 +183,11 @@ TEST(VerificationDroplet, SquareRelaxesToACircle) {
        {"error", fmt::format("{:.1f} % of the start", 100 * std::abs(end / start))},
        {"tolerance", "10 % of the start"},
        {"passed", passed},
-       {"notes", fmt::format("examples/square_droplet_2d.toml at l0 = {} m (R = 10 l0). Observed beyond this test: "
-                             "at this coarse resolution the round droplet's surface roughens again after about "
-                             "1 s (a particle pushed out of the surface raises the curvature nearby).",
-                             l0)},
+       {"notes",
+        fmt::format("examples/square_droplet_2d.toml at l0 = {} m (R = 10 l0). Observed beyond this test: "
+                    "at this coarse resolution the round droplet's surface roughens again after about "
+                    "1 s (a particle pushed out of the surface raises the curvature nearby).",
+                    l0)},
        {"table", table}});
   EXPECT_LE(std::abs(end), 0.1 * std::abs(start));
 }

@@ -93,17 +93,21 @@ TEST(VerificationTwoLayer, HydrostaticProfileKinksAtTheInterface) {
       "two_layer_hydrostatic_2d",
       {{"title", "Two-layer hydrostatic tank, 2-D: water over a 1600 kg/m^3 liquid"},
        {"quantity", "time-averaged pressure profile (kink at the interface); bottom force"},
-       {"measured", fmt::format("profile error {:.3g} (rows at the interface {:.3g}); F = {:.5g} N/m", profile_error,
-                                kink_error, force)},
-       {"exact", fmt::format("piecewise-linear p(z), p_bottom = {:.5g} Pa; F = {:.5g} N/m", p_bottom, exact_force)},
-       {"error", fmt::format("profile {:.2f} % of p_bottom, force {:+.2f} %", 100 * profile_error, 100 * force_error)},
+       {"measured", fmt::format("profile error {:.3g} (rows at the interface {:.3g}); F = {:.5g} N/m",
+                                profile_error, kink_error, force)},
+       {"exact",
+        fmt::format("piecewise-linear p(z), p_bottom = {:.5g} Pa; F = {:.5g} N/m", p_bottom, exact_force)},
+       {"error",
+        fmt::format("profile {:.2f} % of p_bottom, force {:+.2f} %", 100 * profile_error, 100 * force_error)},
        {"tolerance", "profile 3 % of p_bottom, force 2 %"},
        {"passed", passed},
-       {"notes", fmt::format("examples/two_layer_tank_2d.toml (l0 = {} m, classic scheme, defaults) with end_time = {} s; "
-                             "averages over the {} steps with t >= {} s. Profile: mean pressure of the fluid particles "
-                             "of each lattice row against the exact value at the row centre, relative to the bottom "
-                             "pressure, maximum over all rows; force: the tank's vertical pressure force.",
-                             l0, t_end, samples, t_settle)},
+       {"notes",
+        fmt::format(
+            "examples/two_layer_tank_2d.toml (l0 = {} m, classic scheme, defaults) with end_time = {} s; "
+            "averages over the {} steps with t >= {} s. Profile: mean pressure of the fluid particles "
+            "of each lattice row against the exact value at the row centre, relative to the bottom "
+            "pressure, maximum over all rows; force: the tank's vertical pressure force.",
+            l0, t_end, samples, t_settle)},
        {"table", table},
        {"plots",
         {{{"file", "two_layer_hydrostatic_2d.svg"},
@@ -164,17 +168,20 @@ TEST(VerificationTwoLayer, StableLayersDoNotMix) {
       "two_layer_at_rest_2d",
       {{"title", "Stably layered tank at rest, 2-D: no spurious mixing over 10 s"},
        {"quantity", "particles more than l0 across the interface at 10 s; overlap of the layers"},
-       {"measured", fmt::format("{} of {} crossed; overlap at most {:.3g} l0 (t = {} s: {:.3g} l0, t = {} s: {:.3g} l0)",
-                                crossed, fluid, max_overlap / l0, t_settle, overlap_at_settle / l0, t_end,
-                                final_overlap / l0)},
+       {"measured",
+        fmt::format("{} of {} crossed; overlap at most {:.3g} l0 (t = {} s: {:.3g} l0, t = {} s: {:.3g} l0)",
+                    crossed, fluid, max_overlap / l0, t_settle, overlap_at_settle / l0, t_end,
+                    final_overlap / l0)},
        {"exact", "0 crossed, flat interface (overlap -1 l0 on the lattice)"},
        {"error", fmt::format("{} particles; overlap {:.3g} l0", crossed, max_overlap / l0)},
        {"tolerance", "0 particles; overlap <= 0.5 l0 at every sample"},
        {"passed", passed},
-       {"notes", fmt::format("examples/two_layer_tank_2d.toml (l0 = {} m) run to t = {} s ({} steps). Overlap: the "
-                             "highest heavy particle minus the lowest water particle, sampled every 0.1 s from t = {} s; "
-                             "it is -l0 on the initial lattice and grows with any mixing.",
-                             l0, t_end, sim.state().step, t_settle)}});
+       {"notes",
+        fmt::format(
+            "examples/two_layer_tank_2d.toml (l0 = {} m) run to t = {} s ({} steps). Overlap: the "
+            "highest heavy particle minus the lowest water particle, sampled every 0.1 s from t = {} s; "
+            "it is -l0 on the initial lattice and grows with any mixing.",
+            l0, t_end, sim.state().step, t_settle)}});
   EXPECT_EQ(crossed, 0u);
   EXPECT_LE(max_overlap, 0.5 * l0);
 }
