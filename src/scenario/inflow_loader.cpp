@@ -20,12 +20,6 @@ namespace {
 using params::ParamValues;
 using params::ParseContext;
 
-Vec3 to_vec3(const std::vector<double>& v) {
-  Vec3 r{0.0, 0.0, 0.0};
-  for (std::size_t i = 0; i < v.size() && i < 3; ++i) r[i] = v[i];
-  return r;
-}
-
 std::string point_text(const Vec3& p, int dim) {
   return fmt::format("[{}]", fmt::join(p.begin(), p.begin() + dim, ", "));
 }

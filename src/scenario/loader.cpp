@@ -27,12 +27,6 @@ namespace {
 using params::ParamValues;
 using params::ParseContext;
 
-Vec3 to_vec3(const std::vector<double>& v) {
-  Vec3 r{0.0, 0.0, 0.0};
-  for (std::size_t i = 0; i < v.size() && i < 3; ++i) r[i] = v[i];
-  return r;
-}
-
 const toml::table* sub_table(const toml::table& root, std::string_view key, const std::string& file) {
   const toml::node* n = root.get(key);
   if (!n) return nullptr;

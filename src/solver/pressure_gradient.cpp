@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mps/moment_matrix.hpp"
 #include "mps/pair_loop.hpp"
 #include "solver/particle_properties.hpp"
 #include "solver/pressure_step.hpp"
@@ -13,33 +14,6 @@ namespace {
 // The corrective matrix's determinant, relative to the lattice value
 // (1/d)^d, below which the inverse is not used.
 constexpr double kMinRelativeDeterminant = 0.5;
-
-struct Sym3 {
-  double xx = 0, yy = 0, zz = 0, xy = 0, xz = 0, yz = 0;
-};
-
-// Inverse of the moment matrix in d dimensions; false if it is too
-// one-sided to invert safely.
-bool invert(const Sym3& m, int d, Sym3& inv) {
-  if (d == 2) {
-    const double det = m.xx * m.yy - m.xy * m.xy;
-    if (!(det >= kMinRelativeDeterminant * 0.25)) return false;
-    inv = {m.yy / det, m.xx / det, 0.0, -m.xy / det, 0.0, 0.0};
-    return true;
-  }
-  const double c_xx = m.yy * m.zz - m.yz * m.yz;
-  const double c_xy = m.xz * m.yz - m.xy * m.zz;
-  const double c_xz = m.xy * m.yz - m.xz * m.yy;
-  const double det = m.xx * c_xx + m.xy * c_xy + m.xz * c_xz;
-  if (!(det >= kMinRelativeDeterminant / 27.0)) return false;
-  inv.xx = c_xx / det;
-  inv.xy = c_xy / det;
-  inv.xz = c_xz / det;
-  inv.yy = (m.xx * m.zz - m.xz * m.xz) / det;
-  inv.yz = (m.xy * m.xz - m.xx * m.yz) / det;
-  inv.zz = (m.xx * m.yy - m.xy * m.xy) / det;
-  return true;
-}
 }  // namespace
 
 void pressure_gradient(const ParticleSet& ps, const NeighborList& nl, const MpsConstants& c, GradientForm form,
@@ -82,7 +56,8 @@ void pressure_gradient(const ParticleSet& ps, const NeighborList& nl, const MpsC
       const double s = 1.0 / c.n0_nd;
       m = {m.xx * s, m.yy * s, m.zz * s, m.xy * s, m.xz * s, m.yz * s};
     }
-    if (corrected && invert(m, c.dimension, inv)) {
+    const double min_det = c.dimension == 2 ? kMinRelativeDeterminant * 0.25 : kMinRelativeDeterminant / 27.0;
+    if (corrected && invert_moment(m, c.dimension, min_det, inv)) {
       const double s = 1.0 / c.n0_nd;
       gx[i] = s * (inv.xx * sx + inv.xy * sy + inv.xz * sz);
       gy[i] = s * (inv.xy * sx + inv.yy * sy + inv.yz * sz);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "mps/moment_matrix.hpp"
 #include "mps/pair_loop.hpp"
 
 namespace mpsoil {
@@ -25,33 +26,6 @@ constexpr double kBandShare = 0.1;
 // A curvature above (d-1)/l0 is a surface feature smaller than a particle:
 // noise, not geometry.
 constexpr double kCurvatureLimit = 1.0;
-
-struct Sym3 {
-  double xx = 0, yy = 0, zz = 0, xy = 0, xz = 0, yz = 0;
-};
-
-// Inverse of a symmetric d x d moment matrix; false where it is singular
-// relative to `scale` (a one-sided or collinear neighbourhood).
-bool invert(const Sym3& m, int d, double scale, Sym3& inv) {
-  if (d == 2) {
-    const double det = m.xx * m.yy - m.xy * m.xy;
-    if (!(det > 1e-6 * scale * scale)) return false;
-    inv = {m.yy / det, m.xx / det, 0.0, -m.xy / det, 0.0, 0.0};
-    return true;
-  }
-  const double c_xx = m.yy * m.zz - m.yz * m.yz;
-  const double c_xy = m.xz * m.yz - m.xy * m.zz;
-  const double c_xz = m.xy * m.yz - m.xz * m.yy;
-  const double det = m.xx * c_xx + m.xy * c_xy + m.xz * c_xz;
-  if (!(det > 1e-9 * scale * scale * scale)) return false;
-  inv.xx = c_xx / det;
-  inv.xy = c_xy / det;
-  inv.xz = c_xz / det;
-  inv.yy = (m.xx * m.zz - m.xz * m.xz) / det;
-  inv.yz = (m.xy * m.xz - m.xx * m.yz) / det;
-  inv.zz = (m.xx * m.yy - m.xy * m.xy) / det;
-  return true;
-}
 
 // Depth below the surface [in l0] of a particle whose fluid fraction is C,
 // from the lattice rows (row m lies (m + 1/2) l0 deep); linear between
@@ -181,7 +155,8 @@ void SurfaceTension::compute(const ParticleSet& ps, const NeighborList& nl, cons
         });
     double kappa = 0.0;
     Sym3 inv;
-    if (invert(m, d, r2w, inv)) {
+    // Singular relative to the neighbourhood's own size: a one-sided or thin band.
+    if (invert_moment(m, d, d == 2 ? 1e-6 * r2w * r2w : 1e-9 * r2w * r2w * r2w, inv)) {
       // tr(B M^-1) with B_aq = sum w e_a x_q
       const double mi[3][3] = {{inv.xx, inv.xy, inv.xz}, {inv.xy, inv.yy, inv.yz}, {inv.xz, inv.yz, inv.zz}};
       for (int a = 0; a < d; ++a)
