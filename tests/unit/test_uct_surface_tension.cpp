@@ -2,6 +2,7 @@
 // negligible — the UCT with the ground's sigma = 0.002 N/m gives the same
 // strength as without. Checked on the built-in paper UCT (3 mm, consistent
 // scheme): q_u with [surface_tension] enabled against disabled, within 1 %.
+// (Named Verification*: two whole UCTs, left out of the sanitizer run.)
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -14,7 +15,7 @@
 using namespace mpsoil;
 using namespace mpsoil::uct;
 
-TEST(UctSurfaceTension, PaperClaimStrengthUnchanged) {
+TEST(VerificationUctSurfaceTension, PaperClaimStrengthUnchanged) {
   const UctCase without = load_uct(std::nullopt, {});
   const UctCase with = load_uct(std::nullopt, {"surface_tension.enabled=true"});
   ASSERT_TRUE(with.scenario.surface_tension.enabled);
