@@ -456,21 +456,18 @@ void Simulation::write_frame() {
   // flow_state: 0 Newtonian (and walls), 1 rigid, 2 fluid (yielded);
   // inlet_buffer: k + 1 while held at inlet k, else 0.
   const std::vector<double> buffer(ps.inlet_buffer.begin(), ps.inlet_buffer.end());
-  const PointField extra[] = {{"free_surface", 1, surface},
-                              {"shear_rate", 1, ps.shear_rate},
-                              {"viscosity", 1, viscosity},
-                              {"flow_state", 1, state},
-                              {"inlet_buffer", 1, buffer}};
+  std::vector<PointField> fields = {{"free_surface", 1, surface},
+                                    {"shear_rate", 1, ps.shear_rate},
+                                    {"viscosity", 1, viscosity},
+                                    {"flow_state", 1, state},
+                                    {"inlet_buffer", 1, buffer}};
   if (!sigma_.empty()) {
     // The curvature of the surface-tension force on these positions [1/m]
     // (the next step computes the same again).
     surface_tension_.compute(ps, nl_, props_, consts_, sigma_);
-    std::vector<PointField> fields(std::begin(extra), std::end(extra));
     fields.push_back({"curvature", 1, surface_tension_.curvature()});
-    frames_->write(ps, state_.time, fields);
-  } else {
-    frames_->write(ps, state_.time, extra);
   }
+  frames_->write(ps, state_.time, fields);
   state_.frames_written = frames_->frame_count();
   while (state_.next_frame_time <= state_.time + 1e-12 * std::max(1.0, sc_.end_time))
     state_.next_frame_time += sc_.frame_interval;

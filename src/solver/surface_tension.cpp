@@ -100,6 +100,9 @@ void SurfaceTension::compute(const ParticleSet& ps, const NeighborList& nl, cons
   ay_.assign(n, 0.0);
   az_.assign(n, 0.0);
   band_.assign(n, 0);
+  nx_.assign(n, 0.0);
+  ny_.assign(n, 0.0);
+  nz_.assign(n, 0.0);
   depth_.assign(n, 0.0);
   const double inv_c0 = 1.0 / lattice_.c0;
   const double band_limit = kBandShare * lattice_.g_top / l0;
@@ -121,7 +124,13 @@ void SurfaceTension::compute(const ParticleSet& ps, const NeighborList& nl, cons
     gy_[i] = sy * inv_c0;
     gz_[i] = sz * inv_c0;
     depth_[i] = depth_of(sw * inv_c0, lattice_.c_row) * l0;
-    band_[i] = std::sqrt(gx_[i] * gx_[i] + gy_[i] * gy_[i] + gz_[i] * gz_[i]) > band_limit ? 1 : 0;
+    const double g = std::sqrt(gx_[i] * gx_[i] + gy_[i] * gy_[i] + gz_[i] * gz_[i]);
+    band_[i] = g > band_limit ? 1 : 0;
+    if (band_[i]) {
+      nx_[i] = -gx_[i] / g;
+      ny_[i] = -gy_[i] / g;
+      nz_[i] = -gz_[i] / g;
+    }
   });
 
   // 2. Curvature: the corrected divergence of the outward normal over the
@@ -130,8 +139,7 @@ void SurfaceTension::compute(const ParticleSet& ps, const NeighborList& nl, cons
   const double s_inv = 1.0 / lattice_.s;
   for_each_row(n, nl, [&](std::size_t i, auto periodic) {
     if (!band_[i]) return;
-    const double gi = std::sqrt(gx_[i] * gx_[i] + gy_[i] * gy_[i] + gz_[i] * gz_[i]);
-    const double nix = -gx_[i] / gi, niy = -gy_[i] / gi, niz = -gz_[i] / gi;
+    const double nix = nx_[i], niy = ny_[i], niz = nz_[i];
     Sym3 m;
     double b[3][3] = {};
     double plain = 0.0, r2w = 0.0;
@@ -139,8 +147,7 @@ void SurfaceTension::compute(const ParticleSet& ps, const NeighborList& nl, cons
         ps, nl, i, R, [&](std::uint32_t j, double dx, double dy, double dz, double r2, double) {
           if (!band_[j]) return;
           const double w = kernel(std::sqrt(r2), R);
-          const double gj = std::sqrt(gx_[j] * gx_[j] + gy_[j] * gy_[j] + gz_[j] * gz_[j]);
-          const double ex = -gx_[j] / gj - nix, ey = -gy_[j] / gj - niy, ez = -gz_[j] / gj - niz;
+          const double ex = nx_[j] - nix, ey = ny_[j] - niy, ez = nz_[j] - niz;
           const double x[3] = {dx, dy, dz}, e[3] = {ex, ey, ez};
           for (int a = 0; a < 3; ++a)
             for (int q = 0; q < 3; ++q) b[a][q] += w * e[a] * x[q];

@@ -77,7 +77,8 @@ class SurfaceTension {
   SurfaceLatticeConstants lattice_{};
   double lattice_l0_ = 0.0, lattice_r_ = 0.0;
   int lattice_dim_ = 0;
-  std::vector<double> gx_, gy_, gz_, depth_, kappa_, ax_, ay_, az_;
+  std::vector<double> gx_, gy_, gz_, nx_, ny_, nz_, depth_, kappa_, ax_, ay_,
+      az_;  // n: outward unit normal (band)
   std::vector<unsigned char> band_;
 };
 
