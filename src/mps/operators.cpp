@@ -57,7 +57,7 @@ inline void for_weighted(const ParticleSet& ps, const NeighborList& nl, std::siz
   const double xi = px[i], yi = py[i], zi = pz[i];
   const double r2max = R * R;
   const MinimumImage& image = nl.image();
-  const std::span<const std::uint32_t> nb = nl.neighbors(i);
+  const std::span<const std::uint32_t> nb = nl.neighbors_within(i, R);
   const std::size_t m = nb.size();
   std::size_t k = 0;
 #if defined(__SSE2__)

@@ -36,7 +36,7 @@ inline void for_each_pair(const ParticleSet& ps, const NeighborList& nl, std::si
   const double xi = px[i], yi = py[i], zi = pz[i];
   const double r2max = R * R;
   const MinimumImage& image = nl.image();
-  for (const std::uint32_t j : nl.neighbors(i)) {
+  for (const std::uint32_t j : nl.neighbors_within(i, R)) {
     double dx = px[j] - xi;
     double dy = py[j] - yi;
     double dz = pz[j] - zi;

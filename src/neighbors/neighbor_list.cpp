@@ -1,13 +1,12 @@
 #include "neighbors/neighbor_list.hpp"
 
+#include <fmt/format.h>
 #include <omp.h>
 
 #include <algorithm>
 #include <array>
 #include <exception>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -19,67 +18,92 @@ namespace {
 
 constexpr std::size_t kParallelThreshold = 4096;
 
-// Appends the slots k in [b, e) with r2 < r2max to out[w...] (sorted grid,
-// no periodic axis: slot = particle index, positions contiguous). The accept
-// test is branchless: the index is always stored and the write position only
+// Where a scan writes: the full row at full[w], and with Near also the
+// entries within the near radius at near[wn]. The caller made room for
+// every candidate in both.
+struct RowOut {
+  std::uint32_t* full;
+  std::size_t w;
+  std::uint32_t* near;
+  std::size_t wn;
+};
+
+// Appends the slots k in [b, e) with r2 < r2max to the full row (sorted
+// grid, no periodic axis: slot = particle index, positions contiguous), and
+// with Near those with r2 < r2near to the near row. The accept test is
+// branchless: the index is always stored and the write position only
 // advances for a neighbour, because about one candidate in eight is
 // accepted and a branch on that would mispredict constantly. Two candidates
 // per step with SSE2 (part of every x86-64): packed IEEE operations in the
 // same order give bit-identical r2 to the scalar expression, so the cut-off
-// decision is the same as in CellGrid::for_each_neighbor.
-inline std::size_t scan_contiguous(const double* px, const double* py, const double* pz, double xi, double yi,
-                                   double zi, double r2max, std::uint32_t b, std::uint32_t e, std::uint32_t* out,
-                                   std::size_t w) {
+// decision is the same as in CellGrid::for_each_neighbor and for_each_pair.
+template <bool Near>
+inline void scan_contiguous(const double* px, const double* py, const double* pz, double xi, double yi,
+                            double zi, double r2max, double r2near, std::uint32_t b, std::uint32_t e,
+                            RowOut& o) {
   std::uint32_t k = b;
+  std::size_t w = o.w, wn = o.wn;
 #if defined(__SSE2__)
   const __m128d vx = _mm_set1_pd(xi), vy = _mm_set1_pd(yi), vz = _mm_set1_pd(zi), vr2 = _mm_set1_pd(r2max);
+  const __m128d vn2 = _mm_set1_pd(r2near);
   for (; k + 2 <= e; k += 2) {
     const __m128d dx = _mm_sub_pd(_mm_loadu_pd(px + k), vx);
     const __m128d dy = _mm_sub_pd(_mm_loadu_pd(py + k), vy);
     const __m128d dz = _mm_sub_pd(_mm_loadu_pd(pz + k), vz);
     const __m128d r2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
     const auto m = static_cast<unsigned>(_mm_movemask_pd(_mm_cmplt_pd(r2, vr2)));
-    out[w] = k;
+    o.full[w] = k;
     w += m & 1u;
-    out[w] = k + 1;
+    o.full[w] = k + 1;
     w += m >> 1;
+    if constexpr (Near) {
+      const auto mn = static_cast<unsigned>(_mm_movemask_pd(_mm_cmplt_pd(r2, vn2)));
+      o.near[wn] = k;
+      wn += mn & 1u;
+      o.near[wn] = k + 1;
+      wn += mn >> 1;
+    }
   }
 #endif
   for (; k < e; ++k) {
     const double dx = px[k] - xi, dy = py[k] - yi, dz = pz[k] - zi;
     const double r2 = dx * dx + dy * dy + dz * dz;
-    out[w] = k;
+    o.full[w] = k;
     w += static_cast<std::size_t>(r2 < r2max);
+    if constexpr (Near) {
+      o.near[wn] = k;
+      wn += static_cast<std::size_t>(r2 < r2near);
+    }
   }
-  return w;
+  o.w = w;
+  o.wn = wn;
 }
 
-// Scans the candidate slots of particle i and appends its neighbours to
-// `out` at `used` (the caller made room for every candidate).
-template <bool Sorted, bool Periodic>
-void scan_rows(const ParticleSet& ps, const CellGrid& grid, double r2max, std::size_t i, const NeighborRanges& nr,
-               std::uint32_t* out, std::size_t& used) {
+// Scans the candidate slots of particle i and appends its neighbours.
+template <bool Sorted, bool Periodic, bool Near>
+void scan_rows(const ParticleSet& ps, const CellGrid& grid, double r2max, double r2near, std::size_t i,
+               const NeighborRanges& nr, RowOut& o) {
   const double* px = ps.x.data();
   const double* py = ps.y.data();
   const double* pz = ps.z.data();
   const double xi = px[i], yi = py[i], zi = pz[i];
   const auto self = static_cast<std::uint32_t>(i);
-  std::size_t w = used;
   if constexpr (Sorted && !Periodic) {
     // The fast path. Particle i sits in one of the ranges (its own cell);
     // splitting that range around it removes the self test from the loop.
     for (int r = 0; r < nr.count; ++r) {
       const SlotRange s = nr.range[static_cast<std::size_t>(r)];
       if (s.begin <= self && self < s.end) {
-        w = scan_contiguous(px, py, pz, xi, yi, zi, r2max, s.begin, self, out, w);
-        w = scan_contiguous(px, py, pz, xi, yi, zi, r2max, self + 1, s.end, out, w);
+        scan_contiguous<Near>(px, py, pz, xi, yi, zi, r2max, r2near, s.begin, self, o);
+        scan_contiguous<Near>(px, py, pz, xi, yi, zi, r2max, r2near, self + 1, s.end, o);
       } else {
-        w = scan_contiguous(px, py, pz, xi, yi, zi, r2max, s.begin, s.end, out, w);
+        scan_contiguous<Near>(px, py, pz, xi, yi, zi, r2max, r2near, s.begin, s.end, o);
       }
     }
   } else {
     const std::uint32_t* order = grid.order().data();
     const MinimumImage& image = grid.image();
+    std::size_t w = o.w, wn = o.wn;
     for (int r = 0; r < nr.count; ++r) {
       const SlotRange s = nr.range[static_cast<std::size_t>(r)];
       for (std::uint32_t k = s.begin; k < s.end; ++k) {
@@ -90,12 +114,17 @@ void scan_rows(const ParticleSet& ps, const CellGrid& grid, double r2max, std::s
         if constexpr (Periodic) image.apply(dx, dy, dz);
         // Same expression, same order as CellGrid::for_each_neighbor.
         const double r2 = dx * dx + dy * dy + dz * dz;
-        out[w] = j;
+        o.full[w] = j;
         w += static_cast<std::size_t>((r2 < r2max) & (j != self));
+        if constexpr (Near) {
+          o.near[wn] = j;
+          wn += static_cast<std::size_t>((r2 < r2near) & (j != self));
+        }
       }
     }
+    o.w = w;
+    o.wn = wn;
   }
-  used = w;
 }
 
 // Grows a segment so that it can take `need` entries. The new size is
@@ -105,12 +134,13 @@ void scan_rows(const ParticleSet& ps, const CellGrid& grid, double r2max, std::s
 // step bounds the number of copies when the projection is too low (the first
 // rows of a chunk may lie on a free surface). Later builds of a similar set
 // reuse the block and never reallocate.
-void grow_block(std::unique_ptr<std::uint32_t[]>& data, std::size_t& capacity, std::size_t used, std::size_t need,
-                std::size_t rows_done, std::size_t rows_total) {
+void grow_block(std::unique_ptr<std::uint32_t[]>& data, std::size_t& capacity, std::size_t used,
+                std::size_t need, std::size_t rows_done, std::size_t rows_total) {
   std::size_t cap = std::max(need, capacity + capacity / 8 + 1024);
   if (rows_done > 0) {
     const double per_row = static_cast<double>(used) / static_cast<double>(rows_done);
-    const auto projected = static_cast<std::size_t>(1.02 * per_row * static_cast<double>(rows_total)) + need - used;
+    const auto projected =
+        static_cast<std::size_t>(1.02 * per_row * static_cast<double>(rows_total)) + need - used;
     cap = std::max(cap, projected);
   }
   std::unique_ptr<std::uint32_t[]> fresh(new std::uint32_t[cap]);
@@ -119,10 +149,21 @@ void grow_block(std::unique_ptr<std::uint32_t[]>& data, std::size_t& capacity, s
   capacity = cap;
 }
 
-template <bool Sorted, bool Periodic>
-void scan_chunk(const ParticleSet& ps, const CellGrid& grid, double r2max, std::size_t b, std::size_t e,
-                std::uint64_t* offsets, std::unique_ptr<std::uint32_t[]>& data, std::size_t& capacity,
-                std::size_t& used) {
+// One thread's rows [b, e): the full segment and, with Near, the near one.
+struct ChunkOut {
+  std::uint64_t* offsets;
+  std::uint64_t* near_offsets;
+  std::unique_ptr<std::uint32_t[]>* data;
+  std::size_t* capacity;
+  std::size_t used = 0;
+  std::unique_ptr<std::uint32_t[]>* near_data;
+  std::size_t* near_capacity;
+  std::size_t near_used = 0;
+};
+
+template <bool Sorted, bool Periodic, bool Near>
+void scan_chunk(const ParticleSet& ps, const CellGrid& grid, double r2max, double r2near, std::size_t b,
+                std::size_t e, ChunkOut& c) {
   const double* px = ps.x.data();
   const double* py = ps.y.data();
   const double* pz = ps.z.data();
@@ -132,31 +173,80 @@ void scan_chunk(const ParticleSet& ps, const CellGrid& grid, double r2max, std::
   NeighborRanges nr;
   std::size_t candidates = 0;
   for (std::size_t i = b; i < e; ++i) {
-    const std::array<int, 3> c = grid.cell_coords(px[i], py[i], pz[i]);
-    if (c != cell) {
-      cell = c;
-      nr = grid.neighbor_ranges(c);
+    const std::array<int, 3> cc = grid.cell_coords(px[i], py[i], pz[i]);
+    if (cc != cell) {
+      cell = cc;
+      nr = grid.neighbor_ranges(cc);
       candidates = 0;
       for (int r = 0; r < nr.count; ++r) {
         candidates += nr.range[static_cast<std::size_t>(r)].end - nr.range[static_cast<std::size_t>(r)].begin;
       }
     }
-    if (used + candidates > capacity) grow_block(data, capacity, used, used + candidates, i - b, e - b);
-    const std::size_t before = used;
-    scan_rows<Sorted, Periodic>(ps, grid, r2max, i, nr, data.get(), used);
-    offsets[i + 1] = used - before;  // row length for now; made global below
+    if (c.used + candidates > *c.capacity)
+      grow_block(*c.data, *c.capacity, c.used, c.used + candidates, i - b, e - b);
+    if constexpr (Near) {
+      if (c.near_used + candidates > *c.near_capacity)
+        grow_block(*c.near_data, *c.near_capacity, c.near_used, c.near_used + candidates, i - b, e - b);
+    }
+    RowOut o{c.data->get(), c.used, Near ? c.near_data->get() : nullptr, c.near_used};
+    scan_rows<Sorted, Periodic, Near>(ps, grid, r2max, r2near, i, nr, o);
+    c.offsets[i + 1] = o.w - c.used;  // row lengths for now; made global below
+    c.used = o.w;
+    if constexpr (Near) {
+      c.near_offsets[i + 1] = o.wn - c.near_used;
+      c.near_used = o.wn;
+    }
+  }
+}
+
+template <bool Near>
+void scan_chunk(const ParticleSet& ps, const CellGrid& grid, double r2max, double r2near, std::size_t b,
+                std::size_t e, ChunkOut& c) {
+  const bool periodic = grid.image().any;
+  if (grid.sorted()) {
+    if (periodic) {
+      scan_chunk<true, true, Near>(ps, grid, r2max, r2near, b, e, c);
+    } else {
+      scan_chunk<true, false, Near>(ps, grid, r2max, r2near, b, e, c);
+    }
+  } else if (periodic) {
+    scan_chunk<false, true, Near>(ps, grid, r2max, r2near, b, e, c);
+  } else {
+    scan_chunk<false, false, Near>(ps, grid, r2max, r2near, b, e, c);
   }
 }
 
 }  // namespace
 
-std::size_t NeighborList::memory_bytes() const {
-  std::size_t bytes = offsets_.capacity() * sizeof(std::uint64_t) + segments_.capacity() * sizeof(Segment);
-  for (const Segment& s : segments_) bytes += s.capacity * sizeof(std::uint32_t);
+std::size_t NeighborList::Table::memory_bytes() const {
+  std::size_t bytes = offsets.capacity() * sizeof(std::uint64_t) + segments.capacity() * sizeof(Segment);
+  for (const Segment& s : segments) bytes += s.capacity * sizeof(std::uint32_t);
   return bytes;
 }
 
-void NeighborList::build(const ParticleSet& ps, const CellGrid& grid, double radius) {
+std::size_t NeighborList::memory_bytes() const { return full_.memory_bytes() + near_.memory_bytes(); }
+
+void NeighborList::Table::finish_offsets(std::size_t b, std::size_t e, int t, int nt) {
+#pragma omp barrier
+#pragma omp single
+  {
+    std::uint64_t base = 0;
+    for (int u = 0; u < nt; ++u) {
+      Segment& s = segments[static_cast<std::size_t>(u)];
+      const std::uint64_t count = s.base;
+      s.base = base;
+      base += count;
+    }
+  }
+  // implicit barrier: turn row lengths into global offsets, per segment.
+  std::uint64_t running = segments[static_cast<std::size_t>(t)].base;
+  for (std::size_t i = b; i < e; ++i) {
+    running += offsets[i + 1];
+    offsets[i + 1] = running;
+  }
+}
+
+void NeighborList::build(const ParticleSet& ps, const CellGrid& grid, double radius, double near_radius) {
   const std::size_t n = ps.size();
   if (grid.size() != n || grid.dimension() != ps.dimension()) {
     throw std::invalid_argument(fmt::format(
@@ -164,15 +254,27 @@ void NeighborList::build(const ParticleSet& ps, const CellGrid& grid, double rad
         grid.size(), grid.dimension(), n, ps.dimension()));
   }
   grid.check_radius(radius);
+  if (near_radius != 0.0 && !(near_radius > 0.0 && near_radius <= radius)) {
+    throw std::invalid_argument(fmt::format(
+        "NeighborList: near radius {} is not in (0, {}], the list's radius", near_radius, radius));
+  }
+  const bool near = near_radius > 0.0;
   dim_ = ps.dimension();
   radius_ = radius;
+  near_radius_ = 0.0;
   image_ = grid.image();
-  offsets_.resize(n + 1);
-  offsets_[0] = 0;
+  full_.offsets.resize(n + 1);
+  full_.offsets[0] = 0;
+  if (near) {
+    near_.offsets.resize(n + 1);
+    near_.offsets[0] = 0;
+  }
   const double r2max = radius * radius;
+  const double r2near = near_radius * near_radius;
 
   const int nt_max = n > kParallelThreshold ? omp_get_max_threads() : 1;
-  segments_.resize(static_cast<std::size_t>(nt_max));
+  full_.segments.resize(static_cast<std::size_t>(nt_max));
+  if (near) near_.segments.resize(static_cast<std::size_t>(nt_max));
   int nt_used = nt_max;
   std::exception_ptr error;
 #pragma omp parallel num_threads(nt_max)
@@ -184,63 +286,51 @@ void NeighborList::build(const ParticleSet& ps, const CellGrid& grid, double rad
     // implicit barrier
     const std::size_t b = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
     const std::size_t e = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
-    Segment& seg = segments_[static_cast<std::size_t>(t)];
+    Segment& seg = full_.segments[static_cast<std::size_t>(t)];
     seg.first = b;
-    std::size_t used = 0;
-    const bool periodic = grid.image().any;
+    Segment* nseg = near ? &near_.segments[static_cast<std::size_t>(t)] : nullptr;
+    if (nseg) nseg->first = b;
+    ChunkOut out{
+        full_.offsets.data(),         near ? near_.offsets.data() : nullptr, &seg.data, &seg.capacity, 0,
+        nseg ? &nseg->data : nullptr, nseg ? &nseg->capacity : nullptr,      0};
     // An exception must not leave a parallel region (that terminates the
     // program): an allocation failure is carried out and rethrown below,
     // after every thread has passed the barriers.
     try {
-      if (grid.sorted()) {
-        if (periodic) {
-          scan_chunk<true, true>(ps, grid, r2max, b, e, offsets_.data(), seg.data, seg.capacity, used);
-        } else {
-          scan_chunk<true, false>(ps, grid, r2max, b, e, offsets_.data(), seg.data, seg.capacity, used);
-        }
-      } else if (periodic) {
-        scan_chunk<false, true>(ps, grid, r2max, b, e, offsets_.data(), seg.data, seg.capacity, used);
+      if (near) {
+        scan_chunk<true>(ps, grid, r2max, r2near, b, e, out);
       } else {
-        scan_chunk<false, false>(ps, grid, r2max, b, e, offsets_.data(), seg.data, seg.capacity, used);
+        scan_chunk<false>(ps, grid, r2max, r2near, b, e, out);
       }
     } catch (...) {
 #pragma omp critical(mpsoil_neighbor_list_error)
       if (!error) error = std::current_exception();
-      used = 0;
-      std::fill(offsets_.begin() + static_cast<std::ptrdiff_t>(b) + 1,
-                offsets_.begin() + static_cast<std::ptrdiff_t>(e) + 1, std::uint64_t{0});
-    }
-    // seg.base holds the segment's entry count until the scan below turns
-    // the counts into global offsets.
-    seg.base = used;
-#pragma omp barrier
-#pragma omp single
-    {
-      std::uint64_t base = 0;
-      for (int u = 0; u < nt; ++u) {
-        Segment& s = segments_[static_cast<std::size_t>(u)];
-        const std::uint64_t count = s.base;
-        s.base = base;
-        base += count;
+      out.used = out.near_used = 0;
+      for (std::vector<std::uint64_t>* offsets : {&full_.offsets, &near_.offsets}) {
+        if (offsets->size() != n + 1) continue;
+        std::fill(offsets->begin() + static_cast<std::ptrdiff_t>(b) + 1,
+                  offsets->begin() + static_cast<std::ptrdiff_t>(e) + 1, std::uint64_t{0});
       }
     }
-    // implicit barrier: turn row lengths into global offsets, per segment.
-    std::uint64_t running = seg.base;
-    for (std::size_t i = b; i < e; ++i) {
-      running += offsets_[i + 1];
-      offsets_[i + 1] = running;
-    }
+    // seg.base holds the segment's entry count until finish_offsets turns
+    // the counts into global offsets.
+    seg.base = out.used;
+    if (nseg) nseg->base = out.near_used;
+    full_.finish_offsets(b, e, t, nt);
+    if (near) near_.finish_offsets(b, e, t, nt);
   }
   // The runtime may have given fewer threads than asked for; segment_of
   // assumes exactly one segment per chunk.
-  segments_.resize(static_cast<std::size_t>(nt_used));
+  full_.segments.resize(static_cast<std::size_t>(nt_used));
+  if (near) near_.segments.resize(static_cast<std::size_t>(nt_used));
   if (error) {
     // Leave a valid, empty list rather than a half-built one.
-    offsets_.assign(1, 0);
-    segments_.clear();
+    full_.offsets.assign(1, 0);
+    full_.segments.clear();
     radius_ = 0.0;
     std::rethrow_exception(error);
   }
+  near_radius_ = near_radius;
 }
 
 }  // namespace mpsoil

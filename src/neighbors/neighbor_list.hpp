@@ -15,6 +15,16 @@
 // contiguous range of particles. Writing the rows where they are produced
 // avoids both a second counting pass and a copy into one array (which would
 // need the list's memory twice); neighbors(i) hides the split.
+//
+// A second, near table (build's near_radius) holds the part of every row
+// within a smaller radius, in the same order, written by the same scan (the
+// distance is at hand there; a separate pass over the list cost as much as
+// it saved). The classic step's list is built for
+// the Laplacian (4 l0 in 2-D, ~50 neighbours) while the number density,
+// gradient, shifting and collision only reach 2.1 l0 (~13): filtering the
+// full row there visits four times the pairs they use. neighbors_within(i, R)
+// picks the near row whenever R fits in it; because it is the full row with
+// the far entries taken out, a sum over it is bit for bit the same.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -32,17 +42,32 @@ class NeighborList {
   // Lists, for every particle, the particles within `radius` (strict, see
   // above). `grid` must have been built from `ps` as it is now, with
   // radius <= grid.max_radius(); throws std::invalid_argument otherwise.
-  void build(const ParticleSet& ps, const CellGrid& grid, double radius);
+  // With near_radius in (0, radius], the same scan also fills the near
+  // table: for every particle the entries of its row with r_ij^2 <
+  // near_radius^2 (the expression of for_each_pair), in row order.
+  void build(const ParticleSet& ps, const CellGrid& grid, double radius, double near_radius = 0.0);
 
   // Indices of the neighbours of particle i.
-  std::span<const std::uint32_t> neighbors(std::size_t i) const {
-    const Segment& s = segments_[segment_of(i)];
-    return {s.data.get() + (offsets_[i] - s.base), static_cast<std::size_t>(offsets_[i + 1] - offsets_[i])};
-  }
-  std::size_t count(std::size_t i) const { return static_cast<std::size_t>(offsets_[i + 1] - offsets_[i]); }
+  std::span<const std::uint32_t> neighbors(std::size_t i) const { return full_.row(i); }
+  std::size_t count(std::size_t i) const { return full_.count(i); }
 
-  std::size_t size() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }  // particles
-  std::size_t total() const { return offsets_.empty() ? 0 : static_cast<std::size_t>(offsets_.back()); }  // entries
+  // The neighbours an operator of radius R needs: the near row when the near
+  // table exists and R <= near_radius(), else the full row. Both hold every
+  // j with r_ij < R, in the same order.
+  std::span<const std::uint32_t> neighbors_within(std::size_t i, double R) const {
+    return R <= near_radius_ ? near_.row(i) : full_.row(i);
+  }
+  // Drops the near table (neighbors_within then gives full rows). The near
+  // rows hold for the positions they were filtered on, while the full list,
+  // built to the largest radius, still holds every pair within a smaller R
+  // after small moves: call this when the particles move between the build
+  // and the next operator.
+  void drop_near() { near_radius_ = 0.0; }
+  double near_radius() const { return near_radius_; }  // 0 without a near table
+  std::size_t near_total() const { return near_radius_ > 0.0 ? near_.total() : 0; }
+
+  std::size_t size() const { return full_.size(); }    // particles
+  std::size_t total() const { return full_.total(); }  // entries
   double radius() const { return radius_; }
   int dimension() const { return dim_; }
   // Minimum-image convention of the grid the list was built from; operators
@@ -58,23 +83,42 @@ class NeighborList {
   struct Segment {
     std::unique_ptr<std::uint32_t[]> data;
     std::size_t capacity = 0;
-    std::uint64_t base = 0;       // global offset of the first entry
-    std::size_t first = 0;        // first particle of the segment
+    std::uint64_t base = 0;  // global offset of the first entry
+    std::size_t first = 0;   // first particle of the segment
   };
 
-  std::size_t segment_of(std::size_t i) const {
-    // Segments split the particles evenly, so i * S / n is at most one or
-    // two segments off (empty segments exist when n < S).
-    std::size_t t = i * segments_.size() / size();
-    while (t + 1 < segments_.size() && i >= segments_[t + 1].first) ++t;
-    return t;
-  }
+  // Rows in compressed form, spread over the segments.
+  struct Table {
+    std::vector<std::uint64_t> offsets;  // n + 1 global row offsets
+    std::vector<Segment> segments;
+
+    std::size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
+    std::size_t total() const { return offsets.empty() ? 0 : static_cast<std::size_t>(offsets.back()); }
+    std::size_t count(std::size_t i) const { return static_cast<std::size_t>(offsets[i + 1] - offsets[i]); }
+    std::span<const std::uint32_t> row(std::size_t i) const {
+      const Segment& s = segments[segment_of(i)];
+      return {s.data.get() + (offsets[i] - s.base), count(i)};
+    }
+    std::size_t segment_of(std::size_t i) const {
+      // Segments split the particles evenly, so i * S / n is at most one or
+      // two segments off (empty segments exist when n < S).
+      std::size_t t = i * segments.size() / size();
+      while (t + 1 < segments.size() && i >= segments[t + 1].first) ++t;
+      return t;
+    }
+    std::size_t memory_bytes() const;
+    // Turns the per-thread entry counts held in seg.base into global bases
+    // and the row lengths in offsets[b+1 .. e] into global offsets; called
+    // by every thread of the build's parallel region.
+    void finish_offsets(std::size_t b, std::size_t e, int t, int nt);
+  };
 
   int dim_ = 3;
   double radius_ = 0.0;
+  double near_radius_ = 0.0;
   MinimumImage image_;
-  std::vector<std::uint64_t> offsets_;  // n + 1 global row offsets
-  std::vector<Segment> segments_;
+  Table full_;
+  Table near_;
 };
 
 }  // namespace mpsoil

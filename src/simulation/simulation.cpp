@@ -117,7 +117,14 @@ Simulation::Simulation(const Scenario& scenario, SimulationOptions options)
 
 void Simulation::rebuild_neighbors(bool sort) {
   grid_.build(state_.particles, consts_.r_max, &domain_, sort);
-  nl_.build(state_.particles, grid_, consts_.r_max);
+  // Most passes of a step reach r_nd only (number density, gradient,
+  // surface detection), about half the list's radius in 2-D. The near rows
+  // cost two more compares and stores per candidate of the scan: in 2-D
+  // (~140 candidates a particle) that is less than they save, 2-D dam break
+  // 3.36 -> 3.27 s; in 3-D (~800 candidates at 3.1 l0) more, 11.5 -> 12.0 s
+  // (docs/PERFORMANCE.md).
+  const bool near = sc_.dimension == 2 && consts_.r_nd < consts_.r_max;
+  nl_.build(state_.particles, grid_, consts_.r_max, near ? consts_.r_nd : 0.0);
   refresh_properties();
 }
 
@@ -223,6 +230,7 @@ double Simulation::choose_dt() const {
 
 void Simulation::advance_fluid(double dt) {
   ParticleSet& ps = state_.particles;
+  nl_.drop_near();  // its rows hold for the positions before the move
   const bool three_d = sc_.dimension == 3;
   for (std::size_t i = 0; i < ps.size(); ++i) {
     if (ps.role[i] != ParticleRole::Fluid) continue;
@@ -233,6 +241,7 @@ void Simulation::advance_fluid(double dt) {
 }
 
 void Simulation::move_walls(double dt) {
+  nl_.drop_near();
   advance_moving_walls(sc_, state_.particles, state_.time, dt, state_.body_displacement);
 }
 
@@ -373,6 +382,9 @@ void Simulation::step_classic(double dt) {
   // 4. Correction, then the collision term.
   t0 = Clock::now();
   pressure_.correct(ps, nl_, props_, consts_, sc_.pressure, dt);
+  // The correction moved the particles: the near rows no longer hold every
+  // pair within r_nd, the full rows still do.
+  nl_.drop_near();
   if (sc_.collision.enabled) report_.collisions = collision_.apply(ps, nl_, props_, consts_, sc_.collision, dt);
   if (sc_.shifting.enabled) shifting_.apply(ps, nl_, consts_, sc_.shifting, pressure_.surface());
   wrap_periodic();

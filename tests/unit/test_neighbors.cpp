@@ -127,6 +127,32 @@ std::size_t total(const Rows& rows) {
   return t;
 }
 
+// The near table at `near` holds, row by row and in list order, exactly the
+// full row's entries within `near`; neighbors_within picks it for radii up
+// to `near` only.
+void check_near_table(const ParticleSet& ps, const CellGrid& grid, NeighborList& nl, double radius, double near) {
+  nl.build(ps, grid, radius, near);
+  ASSERT_EQ(nl.near_radius(), near);
+  const Rows expected_near = brute_force(ps, near, nl.image());
+  std::size_t entries = 0;
+  for (std::size_t i = 0; i < nl.size(); ++i) {
+    std::vector<std::uint32_t> filtered;
+    for (const std::uint32_t j : nl.neighbors(i)) {
+      double dx = ps.x[j] - ps.x[i], dy = ps.y[j] - ps.y[i], dz = ps.z[j] - ps.z[i];
+      nl.image().apply(dx, dy, dz);
+      if (dx * dx + dy * dy + dz * dz < near * near) filtered.push_back(j);
+    }
+    const auto nb = nl.neighbors_within(i, near);
+    ASSERT_EQ(std::vector<std::uint32_t>(nb.begin(), nb.end()), filtered) << "near row " << i;
+    std::sort(filtered.begin(), filtered.end());
+    ASSERT_EQ(filtered, expected_near[i]) << "near row " << i << " against brute force";
+    ASSERT_EQ(nl.neighbors_within(i, 0.5 * near).data(), nb.data());
+    ASSERT_EQ(nl.neighbors_within(i, 1.01 * near).size(), nl.count(i));
+    entries += nb.size();
+  }
+  EXPECT_EQ(nl.near_total(), entries);
+}
+
 // Builds grid and list on `ps` (which is reordered) and checks both against
 // brute force computed on the original order, by id.
 void check_against_brute_force(ParticleSet ps, double cell, double radius, const Domain* domain, bool sort,
@@ -146,6 +172,7 @@ void check_against_brute_force(ParticleSet ps, double cell, double radius, const
     ASSERT_EQ(from_list[i], expected[i]) << "neighbour list, particle id " << i;
   }
   if (pairs) *pairs = total(expected);
+  check_near_table(ps, grid, nl, radius, 0.6 * radius);
 }
 
 }  // namespace
@@ -340,7 +367,7 @@ TEST(NeighborSearch, ResultIsIndependentOfThreadCount) {
   const ParticleSet original = random_set(3, 40000, {0, 0, 0}, {1, 1, 1}, 11);
   const int saved = omp_get_max_threads();
   std::vector<std::uint32_t> ref_order;
-  Rows ref_rows;
+  Rows ref_rows, ref_near;
   for (const int threads : {1, 2, 3, 5}) {
     omp_set_num_threads(threads);
     ParticleSet ps = original;
@@ -355,12 +382,20 @@ TEST(NeighborSearch, ResultIsIndependentOfThreadCount) {
       // Sorted grid: rows come in increasing index order.
       ASSERT_TRUE(std::is_sorted(rows[i].begin(), rows[i].end()));
     }
+    nl.build(ps, grid, 0.04, 0.025);
+    Rows near_rows(ps.size());
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const auto nb = nl.neighbors_within(i, 0.025);
+      near_rows[i].assign(nb.begin(), nb.end());
+    }
     if (ref_rows.empty()) {
       ref_order = grid.order();
       ref_rows = rows;
+      ref_near = near_rows;
     } else {
       EXPECT_EQ(grid.order(), ref_order) << threads << " threads";
       EXPECT_EQ(rows, ref_rows) << threads << " threads";
+      EXPECT_EQ(near_rows, ref_near) << threads << " threads";
     }
   }
   omp_set_num_threads(saved);
@@ -428,6 +463,16 @@ TEST(NeighborSearch, RejectsBadInput) {
   NeighborList nl;
   EXPECT_THROW(nl.build(ps, grid, 0.11), std::invalid_argument);
   EXPECT_NO_THROW(nl.build(ps, grid, 0.1));  // radius == cell size is fine
+  EXPECT_THROW(nl.build(ps, grid, 0.1, -0.05), std::invalid_argument);
+  EXPECT_THROW(nl.build(ps, grid, 0.1, 0.11), std::invalid_argument);  // beyond the list's radius
+  EXPECT_NO_THROW(nl.build(ps, grid, 0.1, 0.1));
+  EXPECT_EQ(nl.near_radius(), 0.1);
+  nl.drop_near();
+  EXPECT_EQ(nl.near_radius(), 0.0);
+  nl.build(ps, grid, 0.1, 0.05);
+  nl.build(ps, grid, 0.1);  // a rebuild without a near radius has no near table
+  EXPECT_EQ(nl.near_radius(), 0.0);
+  EXPECT_EQ(nl.neighbors_within(0, 0.05).size(), nl.count(0));
 
   // Periodic axis shorter than two radii: a particle would see two images.
   Domain thin;
