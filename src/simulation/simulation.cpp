@@ -576,6 +576,10 @@ void Simulation::log_row(double wall_seconds) {
   ++state_.log_rows;
 }
 
+bool Simulation::at_resumable_step() const {
+  return sc_.scheme != Scheme::Classic || pressure_.next_solve_is_fresh(pressure_solve_settings());
+}
+
 bool Simulation::checkpoint_due() const {
   if (!opt_.checkpoints) return false;
   const CheckpointPolicy& p = *opt_.checkpoints;
@@ -632,6 +636,10 @@ RunStatus Simulation::run() {
       if (stopped || state_.time >= state_.next_frame_time - eps || state_.time >= sc_.end_time - eps) write_frame();
       progress.update(state_.time, state_.step, report_);
       if (stopped) break;
+      // A checkpoint waits for a step it resumes from bit for bit: at most
+      // pressure.preconditioner_reuse steps (at once where nothing is
+      // carried over).
+      if (!at_resumable_step()) continue;
       if (const int sig = stop_requested()) {
         // Between steps, so the checkpoint is a state the run passes through.
         interrupt_signal_ = sig;

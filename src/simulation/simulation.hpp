@@ -84,6 +84,11 @@ class Simulation {
   // the inlets' layer sizes and particle masses.
   const FlowReport& last_flow() const { return inflow_.last_report(); }
   const Inflow& inflow() const { return inflow_; }
+  // Between two steps where a checkpoint resumes bit for bit: the classic
+  // pressure solve may carry its AMG hierarchy over steps, and a checkpoint
+  // does not hold one, so checkpoints (and stop requests) wait for a step
+  // whose solve sets up afresh, as the resumed run's first solve does.
+  bool at_resumable_step() const;
   // The last checkpoint written by this run (empty if none).
   const std::filesystem::path& last_checkpoint() const { return last_checkpoint_; }
   // The signal that interrupted run() (RunStatus::Interrupted), or 0.

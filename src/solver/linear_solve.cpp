@@ -16,6 +16,16 @@ struct SpdSolver::Impl {
   // Picks the preconditioner and passes the tolerance on; true if the kind
   // changed (the old set-up is then gone).
   bool configure(const linear::CsrMatrix& a, const LinearSolveSettings& s);
+  // Whether solve_remapped must set up afresh, given the kind it uses.
+  bool fresh_due(const LinearSolveSettings& s) const {
+    // A carried-over hierarchy costs iterations as the particles drift from
+    // where its aggregates were formed; rebuild once they grew by half.
+    const bool worn = last_iterations > fresh_iterations + std::max(2, fresh_iterations / 2);
+    // Only AMG has a set-up worth carrying over (the others' remap is a
+    // set-up).
+    const bool carries = pcg.settings().preconditioner == linear::Preconditioner::amg;
+    return !carries || !pcg.is_setup() || reuses >= s.max_setup_reuse || worn;
+  }
 };
 
 bool SpdSolver::Impl::configure(const linear::CsrMatrix& a, const LinearSolveSettings& s) {
@@ -50,13 +60,7 @@ SolveStats SpdSolver::solve_remapped(const linear::CsrMatrix& a, std::span<const
                                      std::span<const linear::Index> old_of_new) {
   Impl& m = *impl_;
   const bool changed = m.configure(a, s);
-  // A carried-over hierarchy costs iterations as the particles drift from
-  // where its aggregates were formed; rebuild once they grew by half.
-  const bool worn = m.last_iterations > m.fresh_iterations + std::max(2, m.fresh_iterations / 2);
-  // Only AMG has a set-up worth carrying over (the others' remap is a
-  // set-up).
-  const bool carries = m.pcg.settings().preconditioner == linear::Preconditioner::amg;
-  bool fresh = !carries || changed || !m.pcg.is_setup() || m.reuses >= s.max_setup_reuse || worn;
+  bool fresh = changed || m.fresh_due(s);
   if (fresh) {
     m.pcg.setup(a);
   } else {
@@ -84,4 +88,7 @@ SolveStats SpdSolver::solve_remapped(const linear::CsrMatrix& a, std::span<const
   m.last_iterations = r.iterations;
   return SolveStats{r.iterations, r.relative_residual, r.converged};
 }
+
+bool SpdSolver::next_solve_is_fresh(const LinearSolveSettings& s) const { return impl_->fresh_due(s); }
+
 }  // namespace mpsoil

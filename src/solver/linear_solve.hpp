@@ -55,6 +55,12 @@ class SpdSolver {
   // for every solve, as by solve().
   SolveStats solve_remapped(const linear::CsrMatrix& a, std::span<const double> b, std::span<double> x,
                             const LinearSolveSettings& settings, std::span<const linear::Index> old_of_new);
+  // True when the next solve_remapped() with these settings starts from a
+  // fresh set-up whatever its matrix: there is none yet, the reuses are
+  // used up, the iterations grew, or the preconditioner is not carried
+  // over. A solver made anew (a resumed run) starts that way too, so a
+  // checkpoint taken at such a point resumes bit for bit.
+  bool next_solve_is_fresh(const LinearSolveSettings& settings) const;
 
  private:
   struct Impl;

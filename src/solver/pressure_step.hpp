@@ -33,6 +33,8 @@ class PressureStep {
   std::size_t surface_count() const { return surface_count_; }
   double assembly_seconds() const { return t_assembly_; }
   double solve_seconds() const { return t_solve_; }
+  // Whether the next solve sets its preconditioner up afresh (SpdSolver).
+  bool next_solve_is_fresh(const LinearSolveSettings& solve) const { return solver_.next_solve_is_fresh(solve); }
 
  private:
   linear::CsrMatrix matrix_;

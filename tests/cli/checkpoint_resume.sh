@@ -111,15 +111,31 @@ else
 fi
 
 # 6. `mpsoil run` of a plain scenario: log.csv (less timings) and frames.
-run=("$src/examples/dam_break_2d.toml" --set simulation.end_time=0.6s --threads 2 --quiet)
+# The pressure solve uses AMG (automatic only from 10,000 unknowns) on enough
+# particles for a coarse level, so that its hierarchy is carried over steps
+# (pressure.preconditioner_reuse, 10 by default) and checkpoints must wait
+# for a fresh set-up to resume bitwise.
+run=("$src/examples/dam_break_2d.toml" --set simulation.end_time=0.3s --set simulation.particle_spacing=3.65mm
+     --set pressure.preconditioner=amg --threads 2 --quiet)
 "$bin" run "${run[@]}" --out run_ref >/dev/null || fail "the reference run failed"
 n=$(rows run_ref/log.csv)
+cols=$(head -1 run_ref/log.csv | tr ',' '\n' | grep -vn '^t_\|^wall_time' | cut -d: -f1 | paste -sd,)
+same_run() {  # same_run DIR: log.csv (less timings), PVD and frames as in run_ref
+  cmp <(cut -d, -f"$cols" run_ref/log.csv) <(cut -d, -f"$cols" "$1/log.csv") || fail "$1: log.csv differs"
+  cmp run_ref/particles.pvd "$1/particles.pvd" || fail "$1: particles.pvd differs"
+  for f in run_ref/frames/*.vtu; do cmp "$f" "$1/frames/$(basename "$f")" || fail "$1: $(basename "$f") differs"; done
+}
 kill_at KILL $(( 50 + RANDOM % (n / 2) )) run_killed/log.csv -- "$bin" run "${run[@]}" --out run_killed --checkpoint-steps 25
 "$bin" run --resume run_killed --quiet >/dev/null || fail "resume of a plain run failed"
-cols=$(head -1 run_ref/log.csv | tr ',' '\n' | grep -vn '^t_\|^wall_time' | cut -d: -f1 | paste -sd,)
-cmp <(cut -d, -f"$cols" run_ref/log.csv) <(cut -d, -f"$cols" run_killed/log.csv) || fail "run: log.csv differs"
-cmp run_ref/particles.pvd run_killed/particles.pvd || fail "run: particles.pvd differs"
-for f in run_ref/frames/*.vtu; do cmp "$f" "run_killed/frames/$(basename "$f")" || fail "run: $(basename "$f") differs"; done
+same_run run_killed
+# SIGTERM: the run goes on to a step whose solve sets up afresh, writes its
+# checkpoint there and exits 143.
+kill_at TERM $(( 20 + RANDOM % (n / 2) )) run_term/log.csv -- "$bin" run "${run[@]}" --out run_term
+rc=$?
+[[ $rc == 143 ]] || fail "run stopped by SIGTERM exited $rc, expected 143"
+ls run_term/checkpoints/*.ckpt >/dev/null 2>&1 || fail "run stopped by SIGTERM left no checkpoint"
+"$bin" run --resume run_term --quiet >/dev/null || fail "resume after SIGTERM failed"
+same_run run_term
 
 # 7. A study killed in the middle of a trial: on --resume the trial continues
 # from its own last checkpoint (not from its start) and the results are those

@@ -5,6 +5,7 @@
 // uninterrupted one, step for step, in both schemes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -228,3 +229,59 @@ TEST_P(ResumedSimulation, ContinuesBitForBit) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Schemes, ResumedSimulation, ::testing::Values("classic", "consistent"));
+
+namespace {
+
+// Particles of two simulations that differ in id, position, velocity or
+// pressure.
+std::size_t differing_particles(const Simulation& p, const Simulation& q) {
+  const ParticleSet &a = p.state().particles, &b = q.state().particles;
+  if (a.size() != b.size()) return std::max(a.size(), b.size());
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a.id[i] != b.id[i] || a.x[i] != b.x[i] || a.y[i] != b.y[i] || a.vx[i] != b.vx[i] ||
+        a.vy[i] != b.vy[i] || a.pressure[i] != b.pressure[i])
+      ++differing;
+  return differing;
+}
+
+}  // namespace
+
+// The classic pressure solve carries its AMG hierarchy over steps, which a
+// checkpoint does not hold. A checkpoint taken where the next solve sets up
+// afresh (at_resumable_step) resumes bit for bit; one taken in between does
+// not (the reason run() waits for such a step before it writes one).
+TEST(ResumedSimulation, CarriedAmgHierarchyResumesFromAFreshSetUp) {
+  const Scenario sc =
+      load_scenario_file(MPSOIL_SOURCE_DIR "/examples/dam_break_2d.toml",
+                         {"simulation.end_time=0.1", "simulation.particle_spacing=3.65mm", "solver.scheme=classic",
+                          "pressure.preconditioner=amg", "pressure.preconditioner_reuse=3"});
+  Simulation whole(sc, {});
+  // A fresh set-up, up to three carried over, a fresh one again.
+  std::vector<bool> resumable;
+  for (int k = 0; k < 6; ++k) {
+    whole.step();
+    resumable.push_back(whole.at_resumable_step());
+  }
+  ASSERT_NE(std::count(resumable.begin(), resumable.end(), false), 0) << "no step carried the hierarchy over";
+  ASSERT_NE(std::count(resumable.begin(), resumable.end(), true), 0) << "no fresh set-up within 6 steps";
+  while (whole.at_resumable_step()) whole.step();
+  // Between two fresh set-ups: a checkpoint here is not resumed bit for bit.
+  const Checkpoint between = decode_checkpoint(encode_checkpoint({}, whole.state(), {}), "memory");
+  Simulation resumed_between(sc, SimulationOptions{.resume_from = &between.state});
+  while (!whole.at_resumable_step()) {
+    whole.step();
+    resumed_between.step();
+  }
+  const Checkpoint at = decode_checkpoint(encode_checkpoint({}, whole.state(), {}), "memory");
+  Simulation resumed(sc, SimulationOptions{.resume_from = &at.state});
+  for (int k = 0; k < 12; ++k) {
+    whole.step();
+    resumed.step();
+    resumed_between.step();
+  }
+  EXPECT_EQ(whole.state().time, resumed.state().time);
+  EXPECT_EQ(differing_particles(whole, resumed), 0u) << "of " << whole.state().particles.size() << " particles";
+  EXPECT_GT(differing_particles(whole, resumed_between), 0u)
+      << "a checkpoint between two fresh set-ups resumed bit for bit: then run() need not wait";
+}
