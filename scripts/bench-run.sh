@@ -4,7 +4,7 @@
 # time split per phase from log.csv.
 #   scripts/bench-run.sh SCENARIO [--threads N] [--set k=v ...]
 #   scripts/bench-run.sh --dam-break-2d [--threads N]   # a = 80 l0: 12,800 water particles
-#   scripts/bench-run.sh --dam-break-3d [--threads N]   # about 1e5 particles
+#   scripts/bench-run.sh --dam-break-3d [--threads N]   # l0 = 6 mm: 104,754 particles
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [[ -x build/release/bin/mpsoil ]] || { echo "build first: cmake --preset release && cmake --build build/release" >&2; exit 2; }
@@ -12,7 +12,7 @@ args=()
 case "${1:-}" in
   --dam-break-2d) shift; args=(examples/dam_break_2d.toml --set simulation.particle_spacing=3.125mm
                                --set simulation.end_time=0.1s --set output.frame_interval=1s) ;;
-  --dam-break-3d) shift; args=(examples/dam_break_3d.toml --set simulation.particle_spacing=4.5mm --set simulation.end_time=0.05s
+  --dam-break-3d) shift; args=(examples/dam_break_3d.toml --set simulation.particle_spacing=6mm --set simulation.end_time=0.05s
                                --set output.frame_interval=1s) ;;
   "") echo "usage: $0 SCENARIO|--dam-break-2d|--dam-break-3d [mpsoil run options]" >&2; exit 2 ;;
 esac
