@@ -56,4 +56,11 @@ void Progress::finish(double time, std::uint64_t step, const std::string& status
   std::fflush(out_);
 }
 
+void Progress::note(const std::string& text) {
+  if (quiet_) return;
+  if (tty_) fmt::print(out_, "\r\x1b[K");
+  fmt::print(out_, "{}\n", text);
+  std::fflush(out_);
+}
+
 }  // namespace mpsoil

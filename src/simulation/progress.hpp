@@ -16,6 +16,9 @@ class Progress {
   Progress(double end_time, bool quiet, std::FILE* out = stderr);
   void update(double time, std::uint64_t step, const StepReport& report);
   void finish(double time, std::uint64_t step, const std::string& status);
+  // A message line of its own (the bar, on a terminal, is redrawn below it
+  // at the next update); nothing when quiet.
+  void note(const std::string& text);
 
  private:
   std::string line(double time, std::uint64_t step, const StepReport& r, double elapsed) const;

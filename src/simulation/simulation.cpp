@@ -628,6 +628,7 @@ RunStatus Simulation::run() {
   }
   checkpoint_step_ = state_.step;
   checkpoint_clock_ = Clock::now();
+  bool stop_noted = false;
   try {
     while (!stopped && state_.time < sc_.end_time - eps) {
       step();
@@ -639,7 +640,16 @@ RunStatus Simulation::run() {
       // A checkpoint waits for a step it resumes from bit for bit: at most
       // pressure.preconditioner_reuse steps (at once where nothing is
       // carried over).
-      if (!at_resumable_step()) continue;
+      if (!at_resumable_step()) {
+        if (stop_requested() && !stop_noted) {
+          stop_noted = true;
+          progress.note(fmt::format(
+              "stop requested: going on for up to {} steps, to the next fresh set-up of the pressure solve's "
+              "AMG hierarchy, where a checkpoint resumes bitwise (a second signal stops at once)",
+              sc_.pressure.preconditioner_reuse));
+        }
+        continue;
+      }
       if (const int sig = stop_requested()) {
         // Between steps, so the checkpoint is a state the run passes through.
         interrupt_signal_ = sig;
