@@ -27,21 +27,19 @@ std::string written(std::FILE* f) {
 }  // namespace
 
 TEST(Progress, NoteIsALineOfItsOwnAndQuietSilencesIt) {
-  std::FILE* f = std::tmpfile();
-  ASSERT_NE(f, nullptr);
-  Progress loud(1.0, false, f);
-  loud.note("stop requested");
-  loud.finish(0.5, 7, "interrupted");
-  EXPECT_EQ(written(f), "stop requested\ninterrupted: t = 0.5 s after 7 steps, wall time 00:00\n");
-  std::fclose(f);
-
-  f = std::tmpfile();
-  ASSERT_NE(f, nullptr);
-  Progress quiet(1.0, true, f);
-  quiet.note("stop requested");
-  quiet.finish(0.5, 7, "interrupted");
-  EXPECT_EQ(written(f), "");
-  std::fclose(f);
+  // What a Progress writes for a note and the closing line.
+  const auto output = [](bool quiet) {
+    std::FILE* f = std::tmpfile();
+    if (!f) return std::string("(no temporary file)");
+    Progress p(1.0, quiet, f);
+    p.note("stop requested");
+    p.finish(0.5, 7, "interrupted");
+    const std::string text = written(f);
+    std::fclose(f);
+    return text;
+  };
+  EXPECT_EQ(output(false), "stop requested\ninterrupted: t = 0.5 s after 7 steps, wall time 00:00\n");
+  EXPECT_EQ(output(true), "");
 }
 
 // A stop request that arrives while the pressure solve carries its AMG
