@@ -306,10 +306,10 @@ void NeighborList::build(const ParticleSet& ps, const CellGrid& grid, double rad
 #pragma omp critical(mpsoil_neighbor_list_error)
       if (!error) error = std::current_exception();
       out.used = out.near_used = 0;
-      for (std::vector<std::uint64_t>* offsets : {&full_.offsets, &near_.offsets}) {
-        if (offsets->size() != n + 1) continue;
-        std::fill(offsets->begin() + static_cast<std::ptrdiff_t>(b) + 1,
-                  offsets->begin() + static_cast<std::ptrdiff_t>(e) + 1, std::uint64_t{0});
+      for (Table* table : {&full_, near ? &near_ : nullptr}) {
+        if (!table) continue;
+        std::fill(table->offsets.begin() + static_cast<std::ptrdiff_t>(b) + 1,
+                  table->offsets.begin() + static_cast<std::ptrdiff_t>(e) + 1, std::uint64_t{0});
       }
     }
     // seg.base holds the segment's entry count until finish_offsets turns

@@ -19,12 +19,14 @@
 // A second, near table (build's near_radius) holds the part of every row
 // within a smaller radius, in the same order, written by the same scan (the
 // distance is at hand there; a separate pass over the list cost as much as
-// it saved). The classic step's list is built for
-// the Laplacian (4 l0 in 2-D, ~50 neighbours) while the number density,
-// gradient, shifting and collision only reach 2.1 l0 (~13): filtering the
-// full row there visits four times the pairs they use. neighbors_within(i, R)
-// picks the near row whenever R fits in it; because it is the full row with
-// the far entries taken out, a sum over it is bit for bit the same.
+// it saved). The classic step's list is built for the Laplacian (4 l0 in
+// 2-D, ~50 neighbours) while the number density, the gradient and the
+// surface detection only reach 2.1 l0 (~13): filtering the full row there
+// visits four times the pairs they use. neighbors_within(i, R) picks the
+// near row whenever R fits in it; because it is the full row with the far
+// entries taken out, a sum over it is bit for bit the same. (Shifting and
+// collision run after the correction moved the particles, when the near
+// rows are dropped.)
 #include <cstddef>
 #include <cstdint>
 #include <memory>

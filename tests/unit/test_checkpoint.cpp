@@ -56,6 +56,19 @@ Scenario dam_break(const std::string& scheme) {
                             {"simulation.end_time=0.1", "solver.scheme=" + scheme});
 }
 
+// Particles of two simulations that differ in id, position, velocity or
+// pressure.
+std::size_t differing_particles(const Simulation& p, const Simulation& q) {
+  const ParticleSet &a = p.state().particles, &b = q.state().particles;
+  if (a.size() != b.size()) return std::max(a.size(), b.size());
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a.id[i] != b.id[i] || a.x[i] != b.x[i] || a.y[i] != b.y[i] || a.vx[i] != b.vx[i] ||
+        a.vy[i] != b.vy[i] || a.pressure[i] != b.pressure[i])
+      ++differing;
+  return differing;
+}
+
 }  // namespace
 
 TEST(Checkpoint, RoundTripIsBitExact) {
@@ -220,32 +233,11 @@ TEST_P(ResumedSimulation, ContinuesBitForBit) {
   ASSERT_EQ(a.size(), b.size());
   EXPECT_EQ(whole.state().time, resumed.state().time);
   EXPECT_EQ(whole.state().dt, resumed.state().dt);
-  std::size_t differing = 0;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (a.id[i] != b.id[i] || a.x[i] != b.x[i] || a.y[i] != b.y[i] || a.vx[i] != b.vx[i] ||
-        a.vy[i] != b.vy[i] || a.pressure[i] != b.pressure[i])
-      ++differing;
-  EXPECT_EQ(differing, 0u) << "of " << a.size() << " particles";
+  EXPECT_EQ(differing_particles(whole, resumed), 0u) << "of " << a.size() << " particles";
 }
 
 INSTANTIATE_TEST_SUITE_P(Schemes, ResumedSimulation, ::testing::Values("classic", "consistent"));
 
-namespace {
-
-// Particles of two simulations that differ in id, position, velocity or
-// pressure.
-std::size_t differing_particles(const Simulation& p, const Simulation& q) {
-  const ParticleSet &a = p.state().particles, &b = q.state().particles;
-  if (a.size() != b.size()) return std::max(a.size(), b.size());
-  std::size_t differing = 0;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (a.id[i] != b.id[i] || a.x[i] != b.x[i] || a.y[i] != b.y[i] || a.vx[i] != b.vx[i] ||
-        a.vy[i] != b.vy[i] || a.pressure[i] != b.pressure[i])
-      ++differing;
-  return differing;
-}
-
-}  // namespace
 
 // The classic pressure solve carries its AMG hierarchy over steps, which a
 // checkpoint does not hold. A checkpoint taken where the next solve sets up
