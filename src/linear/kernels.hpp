@@ -33,6 +33,10 @@ inline std::size_t reduction_chunks(std::size_t n) {
 // a 2-D case solve several times faster this way). The chunking of the
 // reductions does not depend on it, so results are the same either way.
 inline constexpr std::int64_t kParallelMinRows = 8192;
+// A matrix pass with few rows can still be long: the AMG restriction P^T
+// has a coarse level's rows (~2000 in the 2-D dam break) but the
+// prolongator's nonzeros, and ran on one thread while the other waited.
+inline constexpr std::int64_t kParallelMinNonzeros = 16384;
 
 template <class F>
 double chunked_sum(std::size_t n, F&& f) {

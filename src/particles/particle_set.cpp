@@ -46,7 +46,7 @@ void ParticleSet::permute(std::span<const std::uint32_t> order) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(size());
   for_each_field([&](auto& v) {
     std::remove_reference_t<decltype(v)> sorted(v.size());
-#pragma omp parallel for schedule(static) if (n > 65536)
+#pragma omp parallel for schedule(static) if (n > 4096)
     for (std::ptrdiff_t k = 0; k < n; ++k) sorted[static_cast<std::size_t>(k)] = v[order[static_cast<std::size_t>(k)]];
     v.swap(sorted);
   });

@@ -8,6 +8,7 @@
 #include <limits>
 #include <unordered_set>
 
+#include "core/parallel.hpp"
 #include "measure/wall_patches.hpp"
 #include "mps/operators.hpp"
 #include "output/vtu_writer.hpp"
@@ -187,12 +188,8 @@ double Simulation::choose_dt() const {
   const auto& ts = sc_.time_step;
   if (state_.step == 0 && ts.dt_initial > 0) return ts.dt_initial;
   const ParticleSet& ps = state_.particles;
-  double u_max = 0.0;
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    const double u2 = ps.vx[i] * ps.vx[i] + ps.vy[i] * ps.vy[i] + ps.vz[i] * ps.vz[i];
-    u_max = std::max(u_max, u2);
-  }
-  u_max = std::sqrt(u_max);
+  const double u_max = std::sqrt(parallel_max(
+      ps.size(), [&](std::size_t i) { return ps.vx[i] * ps.vx[i] + ps.vy[i] * ps.vy[i] + ps.vz[i] * ps.vz[i]; }));
   double dt = ts.dt_max;
   if (u_max > 0) dt = std::min(dt, ts.courant * consts_.spacing / u_max);
   // The acceleration limit guards the explicit parts of the classic step;
@@ -232,12 +229,12 @@ void Simulation::advance_fluid(double dt) {
   ParticleSet& ps = state_.particles;
   nl_.drop_near();  // its rows hold for the positions before the move
   const bool three_d = sc_.dimension == 3;
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    if (ps.role[i] != ParticleRole::Fluid) continue;
+  parallel_for(ps.size(), [&](std::size_t i) {
+    if (ps.role[i] != ParticleRole::Fluid) return;
     ps.x[i] += dt * ps.vx[i];
     ps.y[i] += dt * ps.vy[i];
     if (three_d) ps.z[i] += dt * ps.vz[i];
-  }
+  });
 }
 
 void Simulation::move_walls(double dt) {
@@ -247,20 +244,24 @@ void Simulation::move_walls(double dt) {
 
 void Simulation::check_state() const {
   const ParticleSet& ps = state_.particles;
-  std::vector<std::uint32_t> bad_value, outside;
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    if (ps.role[i] != ParticleRole::Fluid) continue;
+  // 0: fine, 1: a non-finite value, 2: outside the domain.
+  const auto fault = [&](std::size_t i) {
+    if (ps.role[i] != ParticleRole::Fluid) return 0;
     const double s = ps.x[i] + ps.y[i] + ps.z[i] + ps.vx[i] + ps.vy[i] + ps.vz[i] + ps.pressure[i];
-    if (!std::isfinite(s)) {
-      bad_value.push_back(ps.id[i]);
-      continue;
-    }
+    if (!std::isfinite(s)) return 1;
     const double p[3] = {ps.x[i], ps.y[i], ps.z[i]};
     for (int a = 0; a < sc_.dimension; ++a)
-      if (!domain_.periodic[a] && (p[a] < domain_.lo[a] || p[a] > domain_.hi[a])) {
-        outside.push_back(ps.id[i]);
-        break;
-      }
+      if (!domain_.periodic[a] && (p[a] < domain_.lo[a] || p[a] > domain_.hi[a])) return 2;
+    return 0;
+  };
+  // The check runs every step and almost always passes: a parallel pass
+  // looks, and only a failed one collects the ids, in order.
+  if (parallel_max(ps.size(), [&](std::size_t i) { return double(fault(i)); }) == 0.0) return;
+  std::vector<std::uint32_t> bad_value, outside;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const int f = fault(i);
+    if (f == 1) bad_value.push_back(ps.id[i]);
+    if (f == 2) outside.push_back(ps.id[i]);
   }
   auto ids = [](std::vector<std::uint32_t> v) {
     std::sort(v.begin(), v.end());
@@ -286,9 +287,14 @@ const StepReport& Simulation::step() {
     throw NumericalFault(fmt::format("step {}, t = {:.6g} s: the step size {:.3g} s fell below dt_min = {:.3g} s",
                                      state_.step, state_.time, dt, sc_.time_step.dt_min));
   report_.dt = dt;
-  u0x_ = ps.vx;
-  u0y_ = ps.vy;
-  u0z_ = ps.vz;
+  u0x_.resize(ps.size());
+  u0y_.resize(ps.size());
+  u0z_.resize(ps.size());
+  parallel_for(ps.size(), [&](std::size_t i) {
+    u0x_[i] = ps.vx[i];
+    u0y_[i] = ps.vy[i];
+    u0z_[i] = ps.vz[i];
+  });
   inflow_.begin_step(ps, state_.time, dt);
   if (sc_.scheme == Scheme::Consistent)
     step_consistent(dt);
@@ -298,13 +304,15 @@ const StepReport& Simulation::step() {
   inflow_.hold_positions(ps);
   wrap_periodic();
 
-  double a_max = 0.0, u_max = 0.0;
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    if (ps.role[i] != ParticleRole::Fluid) continue;
+  const double a_max = parallel_max(ps.size(), [&](std::size_t i) {
+    if (ps.role[i] != ParticleRole::Fluid) return 0.0;
     const double dx = ps.vx[i] - u0x_[i], dy = ps.vy[i] - u0y_[i], dz = ps.vz[i] - u0z_[i];
-    a_max = std::max(a_max, dx * dx + dy * dy + dz * dz);
-    u_max = std::max(u_max, ps.vx[i] * ps.vx[i] + ps.vy[i] * ps.vy[i] + ps.vz[i] * ps.vz[i]);
-  }
+    return dx * dx + dy * dy + dz * dz;
+  });
+  const double u_max = parallel_max(ps.size(), [&](std::size_t i) {
+    if (ps.role[i] != ParticleRole::Fluid) return 0.0;
+    return ps.vx[i] * ps.vx[i] + ps.vy[i] * ps.vy[i] + ps.vz[i] * ps.vz[i];
+  });
   state_.last_max_accel = std::sqrt(a_max) / dt;
   report_.max_speed = std::sqrt(u_max);
   state_.time += dt;

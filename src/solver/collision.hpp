@@ -3,6 +3,7 @@
 // closer than the collision distance that approach each other exchange
 // momentum along their line of centres, with a coefficient of restitution.
 // Walls act as infinitely heavy partners.
+#include <cstdint>
 #include <vector>
 
 #include "neighbors/neighbor_list.hpp"
@@ -23,6 +24,7 @@ class CollisionStep {
 
  private:
   std::vector<double> dux_, duy_, duz_;
+  std::vector<std::uint32_t> count_;  // pairs hit per particle
 };
 
 }  // namespace mpsoil

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/parallel.hpp"
 #include "mps/pair_loop.hpp"
 
 namespace mpsoil {
@@ -10,12 +11,16 @@ namespace mpsoil {
 double ParticleShifting::apply(ParticleSet& ps, const NeighborList& nl, const MpsConstants& c,
                                const ShiftingSettings& s, const std::vector<std::uint8_t>& surface) {
   const std::size_t n = ps.size();
-  dx_.assign(n, 0.0);
-  dy_.assign(n, 0.0);
-  dz_.assign(n, 0.0);
+  // Every row writes its shift (zero where there is none): no serial clear.
+  dx_.resize(n);
+  dy_.resize(n);
+  dz_.resize(n);
   const double coef = -s.coefficient * c.spacing * c.spacing * c.grad_coef;
   for_each_row(n, nl, [&](std::size_t i, auto periodic) {
-    if (ps.role[i] != ParticleRole::Fluid || surface[i]) return;
+    if (ps.role[i] != ParticleRole::Fluid || surface[i]) {
+      dx_[i] = dy_[i] = dz_[i] = 0.0;
+      return;
+    }
     constexpr bool P = decltype(periodic)::value;
     double gx = 0, gy = 0, gz = 0;  // sum x w / r^2
     double ax = 0, ay = 0, az = 0;  // sum x w: points into the fluid
@@ -61,15 +66,14 @@ double ParticleShifting::apply(ParticleSet& ps, const NeighborList& nl, const Mp
     dy_[i] = sy;
     dz_[i] = sz;
   });
-  double largest = 0.0;
   const bool three_d = c.dimension == 3;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (ps.role[i] != ParticleRole::Fluid) continue;
+  const double largest = parallel_max(n, [&](std::size_t i) {
+    if (ps.role[i] != ParticleRole::Fluid) return 0.0;
     ps.x[i] += dx_[i];
     ps.y[i] += dy_[i];
     if (three_d) ps.z[i] += dz_[i];
-    largest = std::max(largest, dx_[i] * dx_[i] + dy_[i] * dy_[i] + dz_[i] * dz_[i]);
-  }
+    return dx_[i] * dx_[i] + dy_[i] * dy_[i] + dz_[i] * dz_[i];
+  });
   return std::sqrt(largest);
 }
 

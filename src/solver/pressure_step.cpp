@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "core/parallel.hpp"
 #include "mps/pair_loop.hpp"
 #include "solver/free_surface.hpp"
 #include "solver/pressure_gradient.hpp"
@@ -81,20 +82,27 @@ SolveStats PressureStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
     auto cols = matrix_.row_cols_mut(r);
     auto vals = matrix_.row_vals_mut(r);
     double diag = settings.compressibility * rho / (dt * dt);
-    std::size_t k = 1;
+    // The neighbour rows run nearly in ascending order (particles sorted by
+    // cell), and so do the columns: the diagonal goes where it belongs in
+    // that order, so that sort_rows() finds the row in order and moves
+    // nothing (with the diagonal first, it shifted half of every row).
+    const auto self = static_cast<linear::Index>(r);
+    std::size_t k = 0, diag_at = cols.size();
     for_each_pair<decltype(periodic)::value>(ps, nl, i, c.r_lap, [&](std::uint32_t j, double, double, double, double, double w) {
       if (!has_pressure(ps.role[j])) return;
       const double a =
           uniform ? c.lap_coef * w : c.lap_coef * w * (2.0 * rho / (props.density[i] + props.density[j]));
       diag += a;
       if (row_of_[j] != kNoRow) {
+        if (diag_at == cols.size() && row_of_[j] > self) diag_at = k++;
         cols[k] = row_of_[j];
         vals[k] = -a;
         ++k;
       }
     });
-    cols[0] = static_cast<linear::Index>(r);
-    vals[0] = diag;
+    if (diag_at == cols.size()) diag_at = k;
+    cols[diag_at] = self;
+    vals[diag_at] = diag;
     const double density_term = rho / (dt * dt) * (ps.number_density[i] - c.n0_nd) / c.n0_nd;
     rhs_[r] = mixed ? -rho / dt * divergence_[i] + gamma * density_term : settings.relaxation * density_term;
     sol_[r] = ps.pressure[i];  // warm start from the last step's pressure
@@ -107,10 +115,10 @@ SolveStats PressureStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
   // one): the particles were re-sorted and the free surface moved, but most
   // rows carry on, and so can the preconditioner.
   old_of_new_.resize(rows);
-  for (std::size_t r = 0; r < rows; ++r) {
+  parallel_for(rows, [&](std::size_t r) {
     const std::uint32_t id = ps.id[particle_of_[r]];
     old_of_new_[r] = id < row_of_id_.size() ? row_of_id_[id] : linear::kNewRow;
-  }
+  });
   const SolveStats stats = solver_.solve_remapped(matrix_, rhs_, sol_, solve_settings, old_of_new_);
   for (const linear::Index id : last_ids_) row_of_id_[id] = linear::kNewRow;
   last_ids_.resize(rows);
@@ -122,10 +130,10 @@ SolveStats PressureStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
   }
   t_solve_ = seconds_since(t1);
   const bool clamp = settings.clamp_negative;
-  for (std::size_t r = 0; r < rows; ++r) {
+  parallel_for(rows, [&](std::size_t r) {
     const double p = sol_[r];
     ps.pressure[particle_of_[r]] = (clamp && p < 0.0) ? 0.0 : p;
-  }
+  });
   return stats;
 }
 
@@ -135,8 +143,8 @@ void PressureStep::correct(ParticleSet& ps, const NeighborList& nl, const Partic
   pressure_gradient(ps, nl, c, settings.gradient, settings.correction_threshold, props.uniform_density ? std::span<const double>{} : props.density,
                     dux_, duy_, duz_);
   const bool three_d = c.dimension == 3;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (ps.role[i] != ParticleRole::Fluid) continue;
+  parallel_for(n, [&](std::size_t i) {
+    if (ps.role[i] != ParticleRole::Fluid) return;
     const double s = -dt / props.density[i];
     ps.vx[i] += s * dux_[i];
     ps.vy[i] += s * duy_[i];
@@ -146,7 +154,7 @@ void PressureStep::correct(ParticleSet& ps, const NeighborList& nl, const Partic
       ps.vz[i] += s * duz_[i];
       ps.z[i] += dt * s * duz_[i];
     }
-  }
+  });
 }
 
 }  // namespace mpsoil

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/parallel.hpp"
 #include "mps/pair_loop.hpp"
 
 namespace mpsoil {
@@ -34,9 +35,10 @@ SolveStats ViscosityStep::apply(ParticleSet& ps, const NeighborList& nl, const P
 void ViscosityStep::apply_explicit(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props,
                                    const MpsConstants& c, const Vec3& g, double dt) {
   const std::size_t n = ps.size();
-  ax_.assign(n, 0.0);
-  ay_.assign(n, 0.0);
-  az_.assign(n, 0.0);
+  // Only the fluid rows are written, and only they are read below.
+  ax_.resize(n);
+  ay_.resize(n);
+  az_.resize(n);
   for_each_row(n, nl, [&](std::size_t i, auto periodic) {
     if (ps.role[i] != ParticleRole::Fluid) return;
     double sx = 0, sy = 0, sz = 0;
@@ -55,12 +57,12 @@ void ViscosityStep::apply_explicit(ParticleSet& ps, const NeighborList& nl, cons
     az_[i] = g[2] + f * sz;
   });
   const bool three_d = c.dimension == 3;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (ps.role[i] != ParticleRole::Fluid) continue;
+  parallel_for(n, [&](std::size_t i) {
+    if (ps.role[i] != ParticleRole::Fluid) return;
     ps.vx[i] += dt * ax_[i];
     ps.vy[i] += dt * ay_[i];
     if (three_d) ps.vz[i] += dt * az_[i];
-  }
+  });
 }
 
 SolveStats ViscosityStep::apply_implicit(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props,
