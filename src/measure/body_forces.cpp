@@ -24,25 +24,25 @@ std::vector<BodyForce> measure_body_forces(const ParticleSet& ps, const Neighbor
     auto& mine = partial[static_cast<std::size_t>(ck)];
     const std::size_t b = n * static_cast<std::size_t>(ck) / chunks;
     const std::size_t e = n * static_cast<std::size_t>(ck + 1) / chunks;
-    for (std::size_t i = b; i < e; ++i) {
-      if (ps.role[i] == ParticleRole::Wall) {
-        const Vec3& an = patches[ps.id[i]];
-        BodyForce& f = mine[ps.body[i]];
-        f.pressure = f.pressure - ps.pressure[i] * an;
-        continue;
-      }
-      if (ps.role[i] != ParticleRole::Fluid) continue;
-      const double eta_i = props.viscosity[i];
-      for_each_pair<true>(ps, nl, i, c.r_lap, [&](std::uint32_t j, double dx, double dy, double dz, double, double w) {
-        if (ps.role[j] == ParticleRole::Fluid || !props.no_slip[j]) return;
-        BodyForce& f = mine[ps.body[j]];
-        const double mirror =
-            no_slip_surface.empty() ? 1.0 : mirror_factor(no_slip_surface[ps.id[j]], dx, dy, dz, 0.5 * c.spacing);
-        const double a = c.volume * c.lap_coef * pair_viscosity(eta_i, 0.0, false) * w * mirror;
-        f.viscous[0] += a * (ps.vx[i] - ps.vx[j]);
-        f.viscous[1] += a * (ps.vy[i] - ps.vy[j]);
-        f.viscous[2] += a * (ps.vz[i] - ps.vz[j]);
-      });
+    // Walked from the body's side: its rows are a fraction of the fluid's
+    // (a quarter in the 2-D dam break), and the pairs are the same.
+    for (std::size_t j = b; j < e; ++j) {
+      if (ps.role[j] == ParticleRole::Fluid) continue;
+      BodyForce& f = mine[ps.body[j]];
+      if (ps.role[j] == ParticleRole::Wall) f.pressure = f.pressure - ps.pressure[j] * patches[ps.id[j]];
+      if (!props.no_slip[j]) continue;
+      const WallSurfacePoint* surface = no_slip_surface.empty() ? nullptr : &no_slip_surface[ps.id[j]];
+      for_each_pair<true>(
+          ps, nl, j, c.r_lap, [&](std::uint32_t i, double dx, double dy, double dz, double, double w) {
+            if (ps.role[i] != ParticleRole::Fluid) return;
+            // x_j - x_i, as the viscosity step sees the pair from the fluid.
+            const double mirror = surface ? mirror_factor(*surface, -dx, -dy, -dz, 0.5 * c.spacing) : 1.0;
+            const double a =
+                c.volume * c.lap_coef * pair_viscosity(props.viscosity[i], 0.0, false) * w * mirror;
+            f.viscous[0] += a * (ps.vx[i] - ps.vx[j]);
+            f.viscous[1] += a * (ps.vy[i] - ps.vy[j]);
+            f.viscous[2] += a * (ps.vz[i] - ps.vz[j]);
+          });
     }
   }
   std::vector<BodyForce> total(body_count);
