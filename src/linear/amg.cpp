@@ -300,9 +300,7 @@ void residual_update(const CsrMatrix& a, std::span<const double> d, std::span<do
   const auto n = static_cast<std::int64_t>(a.rows());
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
-    double s = 0.0;
-    for (Offset k = rp[i]; k < rp[i + 1]; ++k) s += va[k] * dp[ci[k]];
-    rr[i] -= s;
+    rr[i] -= row_dot(ci, va, rp[i], rp[i + 1], dp);
   }
 }
 
@@ -317,9 +315,7 @@ void residual(const CsrMatrix& a, std::span<const double> b, std::span<const dou
   const auto n = static_cast<std::int64_t>(a.rows());
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
-    double s = bp[i];
-    for (Offset k = rp[i]; k < rp[i + 1]; ++k) s -= va[k] * xp[ci[k]];
-    rr[i] = s;
+    rr[i] = bp[i] - row_dot(ci, va, rp[i], rp[i + 1], xp);
   }
 }
 
@@ -331,9 +327,7 @@ void prolongate_add(const CsrMatrix& p, std::span<const double> y, std::span<dou
   const auto n = static_cast<std::int64_t>(p.rows());
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
-    double s = 0.0;
-    for (Offset k = rp[i]; k < rp[i + 1]; ++k) s += va[k] * y[ci[k]];
-    x[static_cast<std::size_t>(i)] += s;
+    x[static_cast<std::size_t>(i)] += row_dot(ci, va, rp[i], rp[i + 1], y.data());
   }
 }
 

@@ -95,9 +95,7 @@ void CsrMatrix::spmv(std::span<const double> x, std::span<double> y) const {
   const auto nnz = static_cast<std::int64_t>(val_.size());
 #pragma omp parallel for schedule(static) if (n > kParallelMinRows || nnz > kParallelMinNonzeros)
   for (std::int64_t i = 0; i < n; ++i) {
-    double s = 0.0;
-    for (Offset k = rp[i]; k < rp[i + 1]; ++k) s += va[k] * xp[ci[k]];
-    yp[i] = s;
+    yp[i] = row_dot(ci, va, rp[i], rp[i + 1], xp);
   }
 }
 

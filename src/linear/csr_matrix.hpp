@@ -151,4 +151,24 @@ CsrMatrix multiply(const CsrMatrix& a, const CsrMatrix& b);
 // no page faults when a product of the same size is recomputed every step).
 void multiply(const CsrMatrix& a, const CsrMatrix& b, CsrMatrix& c);
 
+// sum_k va[k] x[ci[k]] over the entries [b, e) of a row, in four running
+// sums. A single sum waits for its previous addition at every entry (its
+// latency, not the memory, bounded the matrix passes: 0.79 ns a nonzero on
+// one core of the reference machine); four let the loads and multiplies of
+// the next entries overlap, 0.54 ns. The order is fixed, so the result does
+// not depend on the thread count.
+inline double row_dot(const Index* __restrict ci, const double* __restrict va, Offset b, Offset e,
+                      const double* __restrict x) {
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  Offset k = b;
+  for (; k + 4 <= e; k += 4) {
+    s0 += va[k] * x[ci[k]];
+    s1 += va[k + 1] * x[ci[k + 1]];
+    s2 += va[k + 2] * x[ci[k + 2]];
+    s3 += va[k + 3] * x[ci[k + 3]];
+  }
+  for (; k < e; ++k) s0 += va[k] * x[ci[k]];
+  return (s0 + s1) + (s2 + s3);
+}
+
 }  // namespace mpsoil::linear

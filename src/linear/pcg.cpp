@@ -23,8 +23,7 @@ double residual_and_norm(const CsrMatrix& a, std::span<const double> b, std::spa
   return chunked_sum(a.rows(), [&](std::size_t lo, std::size_t hi) {
     double s2 = 0.0;
     for (std::size_t i = lo; i < hi; ++i) {
-      double s = bp[i];
-      for (Offset k = rp[i]; k < rp[i + 1]; ++k) s -= va[k] * xp[ci[k]];
+      const double s = bp[i] - row_dot(ci, va, rp[i], rp[i + 1], xp);
       rr[i] = s;
       s2 += s * s;
     }
@@ -43,8 +42,7 @@ double spmv_dot(const CsrMatrix& a, std::span<const double> p, std::span<double>
   return chunked_sum(a.rows(), [&](std::size_t lo, std::size_t hi) {
     double d = 0.0;
     for (std::size_t i = lo; i < hi; ++i) {
-      double s = 0.0;
-      for (Offset k = rp[i]; k < rp[i + 1]; ++k) s += va[k] * pp[ci[k]];
+      const double s = row_dot(ci, va, rp[i], rp[i + 1], pp);
       qp[i] = s;
       d += pp[i] * s;
     }

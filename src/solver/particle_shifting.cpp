@@ -27,9 +27,11 @@ double ParticleShifting::apply(ParticleSet& ps, const NeighborList& nl, const Mp
     double bx = 0, by = 0, bz = 0;  // sum x w over other fluids: points across the interface
     bool near_surface = false, near_interface = false;
     for_each_pair<P>(ps, nl, i, c.r_nd, [&](std::uint32_t j, double rx, double ry, double rz, double r2, double w) {
-      gx += rx * w / r2;
-      gy += ry * w / r2;
-      gz += rz * w / r2;
+      // One division a pair, not three: the divider's throughput bounds this loop.
+      const double f = w / r2;
+      gx += rx * f;
+      gy += ry * f;
+      gz += rz * f;
       ax += rx * w;
       ay += ry * w;
       az += rz * w;

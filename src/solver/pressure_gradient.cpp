@@ -15,7 +15,7 @@ namespace mpsoil {
 namespace {
 struct Pair {
   std::uint32_t j;
-  double dx, dy, dz, r2, w;
+  double dx, dy, dz, w_over_r2;
 };
 }  // namespace
 
@@ -42,13 +42,15 @@ void pressure_gradient(const ParticleSet& ps, const NeighborList& nl, const MpsC
                      [&](std::uint32_t j, double dx, double dy, double dz, double r2, double w) {
                        if (!has_pressure(ps.role[j])) return;
                        p_min = std::min(p_min, ps.pressure[j]);
-                       pairs.push_back({j, dx, dy, dz, r2, w});
+                       // One division a pair, shared by both sums.
+                       const double f = w / r2;
+                       pairs.push_back({j, dx, dy, dz, f});
                        if (!corrected) return;
-                       m.add_outer(w / r2, dx, dy, dz);
+                       m.add_outer(f, dx, dy, dz);
                      });
     double sx = 0, sy = 0, sz = 0;
     for (const Pair& q : pairs) {
-      double f = (ps.pressure[q.j] - p_min) / q.r2 * q.w;
+      double f = (ps.pressure[q.j] - p_min) * q.w_over_r2;
       if (weighted) f *= pair_density_ratio(density[i], density[q.j]);
       sx += f * q.dx;
       sy += f * q.dy;
