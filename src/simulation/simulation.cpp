@@ -345,6 +345,7 @@ LinearSolveSettings Simulation::pressure_solve_settings() const {
   LinearSolveSettings s = solve_settings(sc_.pressure.tolerance, sc_.pressure.max_iterations,
                                          sc_.pressure.preconditioner, kPressureAmgMinRows);
   s.max_setup_reuse = sc_.pressure.preconditioner_reuse;
+  if (sc_.dimension == 2) s.amg.strength_threshold = kPressureAmgStrength2d;
   return s;
 }
 

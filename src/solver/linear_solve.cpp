@@ -36,6 +36,7 @@ bool SpdSolver::Impl::configure(const linear::CsrMatrix& a, const LinearSolveSet
   ls.tolerance = s.tolerance;
   ls.max_iterations = s.max_iterations;
   ls.preconditioner = kind;
+  ls.options.amg = s.amg;
   pcg.set_settings(ls);
   return changed;
 }

@@ -25,6 +25,8 @@ struct LinearSolveSettings {
   // solve_remapped(): how many solves in a row may carry an earlier set-up
   // over before a fresh one (0: always fresh).
   int max_setup_reuse = 0;
+  // Options of the AMG preconditioner, where it is used.
+  linear::AmgSettings amg{};
 };
 
 // The pressure Poisson matrix is worse conditioned than the viscosity
@@ -32,6 +34,15 @@ struct LinearSolveSettings {
 // AMG), so AMG pays from fewer unknowns on: measured crossover between 5k
 // (Jacobi 15 % faster) and 17k (AMG 1.8x faster), docs/PERFORMANCE.md.
 inline constexpr std::size_t kPressureAmgMinRows = 10000;
+
+// Strength threshold of the AMG for the 2-D pressure matrix. The default
+// (0.25, chosen on the viscosity matrices with soil-state contrasts) makes
+// aggregates of ~13 particles there; 0.35 makes smaller ones and cuts the CG
+// iterations of the 2-D dam break from 10.5 to 9.3 (16,850 particles) and
+// from 10.9 to 9.1 (34k), the solve time by 7 % and 20 %. 0.45 and 0.55
+// gave 9.4 and 10.0. In 3-D it changes little (9.8 -> 9.6 iterations, the
+// same time), so 3-D keeps the default. docs/PERFORMANCE.md.
+inline constexpr double kPressureAmgStrength2d = 0.35;
 
 class SpdSolver {
  public:
