@@ -45,10 +45,11 @@ std::size_t CellGrid::memory_bytes() const {
          sizeof(std::uint32_t);
 }
 
-void CellGrid::build(ParticleSet& ps, double cell_size, const Domain* domain, bool sort_particles) {
+void CellGrid::build(ParticleSet& ps, double cell_size, const Domain* domain, bool sort_particles, int reach) {
   if (!(cell_size > 0.0) || !std::isfinite(cell_size)) {
     throw std::invalid_argument(fmt::format("CellGrid: cell size must be positive and finite, got {}", cell_size));
   }
+  if (reach != 1 && reach != 2) throw std::invalid_argument(fmt::format("CellGrid: reach must be 1 or 2, got {}", reach));
   const std::size_t n = ps.size();
   if (n >= std::numeric_limits<std::uint32_t>::max()) {
     throw std::invalid_argument("CellGrid: more particles than 32-bit indices can address");
@@ -97,6 +98,7 @@ void CellGrid::build(ParticleSet& ps, double cell_size, const Domain* domain, bo
   }
   if (bad != 0) throw RuntimeFailure("CellGrid: a particle has a non-finite position");
   dim_ = dim;
+  reach_ = reach;
   requested_cell_size_ = cell_size;
   sorted_ = false;
   periodic_ = periodic;
@@ -116,8 +118,10 @@ void CellGrid::build(ParticleSet& ps, double cell_size, const Domain* domain, bo
     max_abs = std::max({max_abs, std::abs(bmin[k]), std::abs(bmax[k])});
     if (periodic_[k]) max_abs = std::max({max_abs, std::abs(dom.lo[k]), std::abs(dom.hi[k])});
   }
-  const double margin = 32.0 * DBL_EPSILON * (2.0 * max_abs / cell_size + 2.0);
-  double width = cell_size * (1.0 + margin);
+  // The radius a query covers is reach cell edges.
+  const double edge = cell_size / reach;
+  const double margin = 32.0 * DBL_EPSILON * (2.0 * max_abs / edge + 2.0);
+  double width = edge * (1.0 + margin);
 
   // (Capped so that a cell count always fits the int cell coordinates.)
   const double budget = std::min(std::max(kMinCellBudget, kMaxCellsPerParticle * static_cast<double>(n)),
@@ -145,7 +149,7 @@ void CellGrid::build(ParticleSet& ps, double cell_size, const Domain* domain, bo
   cell_size_ = width;
 
   // The margin is not part of the usable radius; an enlarged edge is.
-  max_radius_ = std::max(cell_size, width / (1.0 + margin));
+  max_radius_ = std::max(cell_size, reach * width / (1.0 + margin));
   for (int a = 0; a < 3; ++a) {
     const auto k = static_cast<std::size_t>(a);
     ncell_[k] = static_cast<int>(count[k]);

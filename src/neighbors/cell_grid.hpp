@@ -35,10 +35,10 @@ struct SlotRange {
   std::uint32_t end = 0;
 };
 
-// The slot ranges a query has to scan: at most 3 (z) x 3 (y) rows, and two
-// runs per row where a periodic x axis wraps.
+// The slot ranges a query has to scan: at most 5 (z) x 5 (y) rows (reach
+// 2), and two runs per row where a periodic x axis wraps.
 struct NeighborRanges {
-  static constexpr int kMax = 18;
+  static constexpr int kMax = 50;
   std::array<SlotRange, kMax> range;
   int count = 0;
 };
@@ -56,7 +56,14 @@ class CellGrid {
   // allocating without bound; cell_size() reports the edge actually used.
   // Throws RuntimeFailure on non-finite positions and std::invalid_argument
   // on a bad cell size or domain.
-  void build(ParticleSet& ps, double cell_size, const Domain* domain = nullptr, bool sort_particles = true);
+  //
+  // With reach 2 the cells are half as wide (edge >= cell_size / 2) and a
+  // query scans the 5^d cells around a particle's: they cover the sphere of
+  // radius cell_size more tightly than 3^d cells of full width, so a
+  // neighbour list build tests fewer candidates (2-D at 3.1 l0: ~60 instead
+  // of ~86 for ~30 neighbours; 3-D: ~470 instead of ~800 for ~125).
+  void build(ParticleSet& ps, double cell_size, const Domain* domain = nullptr, bool sort_particles = true,
+             int reach = 1);
 
   // Calls f(j, dx, dy, dz, r2) for every particle j != i with r2 < radius^2,
   // where (dx, dy, dz) = x_j - x_i (nearest image on periodic axes) and
@@ -123,6 +130,7 @@ class CellGrid {
   }
 
   int dim_ = 3;
+  int reach_ = 1;  // cells a query reaches out on each side
   bool sorted_ = false;
   double requested_cell_size_ = 0.0;
   double cell_size_ = 0.0;   // nominal edge on non-periodic axes
@@ -160,29 +168,38 @@ inline int CellGrid::cell_coord(double u, int axis) const {
 inline NeighborRanges CellGrid::neighbor_ranges(const std::array<int, 3>& cell) const {
   // Distinct cells along one axis, ascending, so that ranges (and therefore
   // neighbour lists) come out in increasing slot order. A periodic axis with
-  // fewer than 3 cells lists each cell once: visiting c-1 and c+1 would be
-  // the same cell twice.
+  // at most 2 reach + 1 cells lists each cell once: the cells on both sides
+  // would be the same cells twice.
   struct AxisCells {
-    std::array<int, 3> c{};
+    std::array<int, 5> c{};
     int n = 0;
   };
-  const auto axis_cells = [this](int c, int axis) {
+  const int reach = reach_;
+  const auto axis_cells = [this, reach](int c, int axis) {
     AxisCells out;
     const auto a = static_cast<std::size_t>(axis);
     const int n = ncell_[a];
-    if (!periodic_[a] || n <= 3) {
-      const int lo = periodic_[a] ? 0 : (c > 0 ? c - 1 : 0);
-      const int hi = periodic_[a] ? n - 1 : (c + 1 < n ? c + 1 : n - 1);
+    if (!periodic_[a] || n <= 2 * reach + 1) {
+      const int lo = periodic_[a] ? 0 : (c - reach > 0 ? c - reach : 0);
+      const int hi = periodic_[a] ? n - 1 : (c + reach < n ? c + reach : n - 1);
       for (int k = lo; k <= hi; ++k) out.c[static_cast<std::size_t>(out.n++)] = k;
-    } else if (c == 0) {
-      out.c = {0, 1, n - 1};
-      out.n = 3;
-    } else if (c == n - 1) {
-      out.c = {0, n - 2, n - 1};
-      out.n = 3;
     } else {
-      out.c = {c - 1, c, c + 1};
-      out.n = 3;
+      // c - reach .. c + reach wrapped, in ascending order: the wrapped
+      // low cells (near n) come after, the wrapped high ones (near 0) first.
+      std::array<int, 5> low{}, mid{}, high{};
+      int nl = 0, nm = 0, nh = 0;
+      for (int k = c - reach; k <= c + reach; ++k) {
+        if (k < 0) {
+          low[static_cast<std::size_t>(nl++)] = k + n;
+        } else if (k >= n) {
+          high[static_cast<std::size_t>(nh++)] = k - n;
+        } else {
+          mid[static_cast<std::size_t>(nm++)] = k;
+        }
+      }
+      for (int k = 0; k < nh; ++k) out.c[static_cast<std::size_t>(out.n++)] = high[static_cast<std::size_t>(k)];
+      for (int k = 0; k < nm; ++k) out.c[static_cast<std::size_t>(out.n++)] = mid[static_cast<std::size_t>(k)];
+      for (int k = 0; k < nl; ++k) out.c[static_cast<std::size_t>(out.n++)] = low[static_cast<std::size_t>(k)];
     }
     return out;
   };
@@ -192,7 +209,7 @@ inline NeighborRanges CellGrid::neighbor_ranges(const std::array<int, 3>& cell) 
   const AxisCells cy = axis_cells(cell[1], 1);
   const AxisCells cz = axis_cells(cell[2], 2);
   // Consecutive x cells of one row are consecutive in slot order: merge them.
-  std::array<std::array<int, 2>, 3> runs{};
+  std::array<std::array<int, 2>, 5> runs{};
   int nruns = 0;
   for (int k = 0; k < cx.n; ++k) {
     const int c = cx.c[static_cast<std::size_t>(k)];

@@ -117,7 +117,11 @@ Simulation::Simulation(const Scenario& scenario, SimulationOptions options)
 }
 
 void Simulation::rebuild_neighbors(bool sort) {
-  grid_.build(state_.particles, consts_.r_max, &domain_, sort);
+  // 3-D: cells of half the radius (reach 2), ~470 candidates a particle
+  // instead of ~800 at 3.1 l0; the 3-D dam break's neighbour phase fell by
+  // 17-19 %. In 2-D (~60 instead of ~86, in shorter runs) the list build
+  // got no faster, 0.66 -> 0.73 s at 2 threads (docs/PERFORMANCE.md).
+  grid_.build(state_.particles, consts_.r_max, &domain_, sort, sc_.dimension == 3 ? 2 : 1);
   // Most passes of a step reach r_nd only (number density, gradient,
   // surface detection), about half the list's radius in 2-D. The near rows
   // cost two more compares and stores per candidate of the scan: in 2-D

@@ -92,7 +92,8 @@ Rows grid_rows(const ParticleSet& ps, const CellGrid& grid, double radius, const
     });
     const std::size_t before = rows[i].size();
     std::sort(rows[i].begin(), rows[i].end());
-    EXPECT_EQ(std::unique(rows[i].begin(), rows[i].end()), rows[i].end()) << "particle " << i << " saw a neighbour twice";
+    EXPECT_EQ(std::unique(rows[i].begin(), rows[i].end()), rows[i].end())
+        << "particle " << i << " saw a neighbour twice";
     EXPECT_EQ(rows[i].size(), before);
   }
   return rows;
@@ -130,7 +131,8 @@ std::size_t total(const Rows& rows) {
 // The near table at `near` holds, row by row and in list order, exactly the
 // full row's entries within `near`; neighbors_within picks it for radii up
 // to `near` only.
-void check_near_table(const ParticleSet& ps, const CellGrid& grid, NeighborList& nl, double radius, double near) {
+void check_near_table(const ParticleSet& ps, const CellGrid& grid, NeighborList& nl, double radius,
+                      double near) {
   nl.build(ps, grid, radius, near);
   ASSERT_EQ(nl.near_radius(), near);
   const Rows expected_near = brute_force(ps, near, nl.image());
@@ -154,13 +156,15 @@ void check_near_table(const ParticleSet& ps, const CellGrid& grid, NeighborList&
 }
 
 // Builds grid and list on `ps` (which is reordered) and checks both against
-// brute force computed on the original order, by id.
-void check_against_brute_force(ParticleSet ps, double cell, double radius, const Domain* domain, bool sort,
-                               std::size_t* pairs = nullptr) {
+// brute force computed on the original order, by id; with cells of the
+// given size (reach 1) and of half of it (reach 2).
+void check_against_brute_force_reach(ParticleSet ps, double cell, double radius, const Domain* domain,
+                                     bool sort, int reach, std::size_t* pairs) {
+  SCOPED_TRACE(::testing::Message() << "reach " << reach);
   const MinimumImage image = domain ? MinimumImage(*domain) : MinimumImage();
   const Rows expected = by_id(ps, brute_force(ps, radius, image));
   CellGrid grid;
-  grid.build(ps, cell, domain, sort);
+  grid.build(ps, cell, domain, sort, reach);
   ASSERT_EQ(grid.size(), ps.size());
   const Rows from_grid = by_id(ps, grid_rows(ps, grid, radius, image));
   NeighborList nl;
@@ -175,6 +179,12 @@ void check_against_brute_force(ParticleSet ps, double cell, double radius, const
   check_near_table(ps, grid, nl, radius, 0.6 * radius);
 }
 
+void check_against_brute_force(const ParticleSet& ps, double cell, double radius, const Domain* domain,
+                               bool sort, std::size_t* pairs = nullptr) {
+  for (const int reach : {1, 2})
+    check_against_brute_force_reach(ps, cell, radius, domain, sort, reach, pairs);
+}
+
 }  // namespace
 
 TEST(NeighborSearch, RandomSets2D3DMatchBruteForce) {
@@ -183,8 +193,8 @@ TEST(NeighborSearch, RandomSets2D3DMatchBruteForce) {
       SCOPED_TRACE(::testing::Message() << "dim " << dim << " sort " << sort);
       const std::size_t n = dim == 2 ? 3000 : 4000;
       std::size_t pairs = 0;
-      check_against_brute_force(random_set(dim, n, {-1.0, 0.5, 2.0}, {1.0, 2.5, 3.0}, 42 + dim), 0.1, 0.1, nullptr,
-                                sort, &pairs);
+      check_against_brute_force(random_set(dim, n, {-1.0, 0.5, 2.0}, {1.0, 2.5, 3.0}, 42 + dim), 0.1, 0.1,
+                                nullptr, sort, &pairs);
       EXPECT_GT(pairs, n);  // the test must actually exercise neighbours
       // Cells wider than the radius are allowed as well.
       check_against_brute_force(random_set(dim, n, {0, 0, 0}, {1, 1, 1}, 7), 0.13, 0.08, nullptr, sort);
@@ -260,7 +270,8 @@ TEST(NeighborSearch, PeriodicAxesMatchMinimumImageBruteForce) {
   };
   for (const int dim : {2, 3}) {
     for (const Case& c : cases) {
-      SCOPED_TRACE(::testing::Message() << "dim " << dim << " hi " << c.hi[0] << "," << c.hi[1] << "," << c.hi[2]);
+      SCOPED_TRACE(::testing::Message()
+                   << "dim " << dim << " hi " << c.hi[0] << "," << c.hi[1] << "," << c.hi[2]);
       Domain d;
       d.lo = {0.0, 0.0, 0.0};
       d.hi = c.hi;
@@ -408,14 +419,16 @@ TEST(NeighborSearch, RebuildReusesStorageAndStaysCorrect) {
   CellGrid grid;
   NeighborList nl;
   for (int step = 0; step < 3; ++step) {
-    for (std::size_t i = 0; i < ps.size(); ++i) ps.x[i] += 1e-3 * std::sin(static_cast<double>(ps.id[i] + step));
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      ps.x[i] += 1e-3 * std::sin(static_cast<double>(ps.id[i] + step));
     grid.build(ps, 0.03);
     nl.build(ps, grid, 0.03);
     const Rows expected = brute_force(ps, 0.03, MinimumImage());
     ASSERT_EQ(nl.total(), total(expected));
     for (std::size_t i = 0; i < ps.size(); i += 37) {
       const auto nb = nl.neighbors(i);
-      ASSERT_EQ(std::vector<std::uint32_t>(nb.begin(), nb.end()), expected[i]) << "step " << step << " particle " << i;
+      ASSERT_EQ(std::vector<std::uint32_t>(nb.begin(), nb.end()), expected[i])
+          << "step " << step << " particle " << i;
     }
   }
   EXPECT_GT(nl.memory_bytes(), nl.total() * sizeof(std::uint32_t));
@@ -453,6 +466,7 @@ TEST(NeighborSearch, RejectsBadInput) {
   EXPECT_THROW(grid.build(ps, 0.0), std::invalid_argument);
   EXPECT_THROW(grid.build(ps, -1.0), std::invalid_argument);
   EXPECT_THROW(grid.build(ps, std::numeric_limits<double>::infinity()), std::invalid_argument);
+  EXPECT_THROW(grid.build(ps, 0.1, nullptr, true, 3), std::invalid_argument);  // reach 1 or 2 only
   Domain bad;
   bad.periodic = {true, false, false};  // hi == lo
   EXPECT_THROW(grid.build(ps, 0.1, &bad), std::invalid_argument);
