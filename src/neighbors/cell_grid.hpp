@@ -1,12 +1,13 @@
 #pragma once
 // Cell-linked list for the fixed-radius neighbour search of the MPS kernels.
 //
-// Space is cut into cubic cells no narrower than the search radius, so every
-// neighbour of a particle lies in its own cell or in one of the 3^d cells
-// around it. build() is a parallel, stable counting sort of the particles by
-// linear cell index (x fastest): afterwards the particles of one cell occupy
-// one contiguous slot range, and so do the three cells of one x-row, so a
-// query walks 3^(d-1) contiguous ranges instead of 3^d cells.
+// Space is cut into cubic cells no narrower than the search radius (or half
+// of it, with reach 2), so every neighbour of a particle lies in its own cell
+// or in the 3^d (5^d) cells around it. build() is a parallel, stable counting
+// sort of the particles by linear cell index (x fastest): afterwards the
+// particles of one cell occupy one contiguous slot range, and so do the
+// cells of one x-row, so a query walks 3^(d-1) (5^(d-1)) contiguous ranges
+// instead of single cells.
 //
 // By default build() also reorders the ParticleSet itself into that order
 // (ps.permute), which puts particles that are close in space close in memory:
@@ -184,22 +185,13 @@ inline NeighborRanges CellGrid::neighbor_ranges(const std::array<int, 3>& cell) 
       const int hi = periodic_[a] ? n - 1 : (c + reach < n ? c + reach : n - 1);
       for (int k = lo; k <= hi; ++k) out.c[static_cast<std::size_t>(out.n++)] = k;
     } else {
-      // c - reach .. c + reach wrapped, in ascending order: the wrapped
-      // low cells (near n) come after, the wrapped high ones (near 0) first.
-      std::array<int, 5> low{}, mid{}, high{};
-      int nl = 0, nm = 0, nh = 0;
+      // c - reach .. c + reach wrapped (distinct, as n > 2 reach + 1), ascending.
       for (int k = c - reach; k <= c + reach; ++k) {
-        if (k < 0) {
-          low[static_cast<std::size_t>(nl++)] = k + n;
-        } else if (k >= n) {
-          high[static_cast<std::size_t>(nh++)] = k - n;
-        } else {
-          mid[static_cast<std::size_t>(nm++)] = k;
-        }
+        int q = out.n++;  // insertion into the ascending list
+        for (; q > 0 && out.c[static_cast<std::size_t>(q - 1)] > (k + n) % n; --q)
+          out.c[static_cast<std::size_t>(q)] = out.c[static_cast<std::size_t>(q - 1)];
+        out.c[static_cast<std::size_t>(q)] = (k + n) % n;
       }
-      for (int k = 0; k < nh; ++k) out.c[static_cast<std::size_t>(out.n++)] = high[static_cast<std::size_t>(k)];
-      for (int k = 0; k < nm; ++k) out.c[static_cast<std::size_t>(out.n++)] = mid[static_cast<std::size_t>(k)];
-      for (int k = 0; k < nl; ++k) out.c[static_cast<std::size_t>(out.n++)] = low[static_cast<std::size_t>(k)];
     }
     return out;
   };
