@@ -23,7 +23,9 @@ namespace mpsoil {
 // gives the exact piecewise-linear Couette profile of two layers), and the
 // fluid's own for a fluid-wall pair.
 inline double pair_viscosity(double eta_i, double eta_j, bool j_is_fluid) {
-  if (!j_is_fluid) return eta_i;
+  // Equal viscosities (one material, one state) are their own mean: no
+  // division in the pair loop.
+  if (!j_is_fluid || eta_i == eta_j) return eta_i;
   const double s = eta_i + eta_j;
   return s > 0.0 ? 2.0 * eta_i * eta_j / s : 0.0;
 }
