@@ -52,25 +52,10 @@ std::vector<std::size_t> make_blocks(std::size_t n, int requested) {
   return start;
 }
 
-// sum_{k in [b, e)} va[k] * x[ci[k]] with four independent partial sums.
-// In a triangular sweep row i+1 needs row i's result, so rows cannot overlap
-// as they do in an spmv, and one running sum makes each row a chain of ~60
-// dependent additions (4 cycles each): measured 3-5x slower than an spmv.
-// Four chains cut that latency by 4; the order is fixed, so the result is
-// still deterministic.
-inline double row_dot(const double* __restrict va, const Index* __restrict ci, const double* __restrict x, Offset b,
-                      Offset e) {
-  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-  Offset k = b;
-  for (; k + 4 <= e; k += 4) {
-    s0 += va[k] * x[ci[k]];
-    s1 += va[k + 1] * x[ci[k + 1]];
-    s2 += va[k + 2] * x[ci[k + 2]];
-    s3 += va[k + 3] * x[ci[k + 3]];
-  }
-  for (; k < e; ++k) s0 += va[k] * x[ci[k]];
-  return (s0 + s1) + (s2 + s3);
-}
+// The triangular sweeps below sum their rows with row_dot (csr_matrix.hpp):
+// in a sweep row i+1 needs row i's result, so rows cannot overlap as they do
+// in an spmv, and one running sum made each row a chain of ~60 dependent
+// additions (measured 3-5x slower than an spmv).
 
 class IdentityOp final : public PreconditionerOp {
  public:
@@ -166,12 +151,12 @@ class SsorOp final : public PreconditionerOp {
       const std::size_t b0 = start_[static_cast<std::size_t>(b)], b1 = start_[static_cast<std::size_t>(b) + 1];
       // Forward: (D/w + L) y = r.
       for (std::size_t i = b0; i < b1; ++i) {
-        z[i] = (r[i] - row_dot(va, ci, z.data(), lo_[i], dg_[i])) * dinv[i];
+        z[i] = (r[i] - row_dot(ci, va, lo_[i], dg_[i], z.data())) * dinv[i];
       }
       // Backward: (D/w + U) z = (D/w) y  =>  z_i = y_i - (w/d_i) sum_{j>i} a_ij z_j.
       for (std::size_t i = b1; i-- > b0;) {
         const Offset k0 = (dg_[i] < hi_[i] && ci[dg_[i]] == i) ? dg_[i] + 1 : dg_[i];
-        z[i] -= row_dot(va, ci, z.data(), k0, hi_[i]) * dinv[i];
+        z[i] -= row_dot(ci, va, k0, hi_[i], z.data()) * dinv[i];
       }
       if (scale != 1.0)
         for (std::size_t i = b0; i < b1; ++i) z[i] *= scale;
@@ -305,12 +290,12 @@ class Ic0Op final : public PreconditionerOp {
       const std::size_t b0 = start_[static_cast<std::size_t>(b)], b1 = start_[static_cast<std::size_t>(b) + 1];
       // L y = r (gather by rows).
       for (std::size_t i = b0; i < b1; ++i) {
-        zp[i] = (rr[i] - row_dot(lv, lc, zp, lp[i], lp[i + 1] - 1)) * dinv[i];
+        zp[i] = (rr[i] - row_dot(lc, lv, lp[i], lp[i + 1] - 1, zp)) * dinv[i];
       }
       // L^T z = y (gather by rows of U = L^T, last row first; the
       // diagonal is the first entry of each row).
       for (std::size_t i = b1; i-- > b0;)
-        zp[i] = (zp[i] - row_dot(uv, uc, zp, up[i] + 1, up[i + 1])) * dinv[i];
+        zp[i] = (zp[i] - row_dot(uc, uv, up[i] + 1, up[i + 1], zp)) * dinv[i];
     }
   }
   std::size_t rows() const override { return inv_diag_.size(); }
