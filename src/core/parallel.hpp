@@ -3,7 +3,7 @@
 // parallel loops. Static contiguous chunks, like the pair loops and the
 // neighbour list build: thread t gets the same particles in every pass, so
 // the positions and velocities it writes stay in its own cache. Run serial,
-// these passes left the second core idle for about 10 % of a 2-D step.
+// each of these passes kept the second core waiting.
 #include <cstddef>
 #include <cstdint>
 

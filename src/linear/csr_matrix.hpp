@@ -152,11 +152,11 @@ CsrMatrix multiply(const CsrMatrix& a, const CsrMatrix& b);
 void multiply(const CsrMatrix& a, const CsrMatrix& b, CsrMatrix& c);
 
 // sum_k va[k] x[ci[k]] over the entries [b, e) of a row, in four running
-// sums. A single sum waits for its previous addition at every entry (its
-// latency, not the memory, bounded the matrix passes: 0.79 ns a nonzero on
-// one core of the reference machine); four let the loads and multiplies of
-// the next entries overlap, 0.54 ns. The order is fixed, so the result does
-// not depend on the thread count.
+// sums. A single sum waits for its previous addition at every entry; four
+// let the loads and multiplies of the next entries overlap (a standalone
+// 2-D pressure-matrix pass on one core of the reference machine: 0.79 ->
+// 0.54 ns a nonzero; in the 2-D dam break the pressure solve gained 5 %).
+// The order is fixed, so the result does not depend on the thread count.
 inline double row_dot(const Index* __restrict ci, const double* __restrict va, Offset b, Offset e,
                       const double* __restrict x) {
   double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "core/parallel.hpp"
 #include "neighbors/neighbor_list.hpp"
 #include "particles/particle_set.hpp"
 
@@ -20,10 +21,10 @@ template <class Row>
 void for_each_row(std::size_t n_rows, const NeighborList& nl, Row&& row) {
   const auto n = static_cast<std::ptrdiff_t>(n_rows);
   if (nl.image().any) {
-#pragma omp parallel for schedule(static) if (n > 4096)
+#pragma omp parallel for schedule(static) if (n_rows > kParallelMinItems)
     for (std::ptrdiff_t i = 0; i < n; ++i) row(static_cast<std::size_t>(i), std::true_type{});
   } else {
-#pragma omp parallel for schedule(static) if (n > 4096)
+#pragma omp parallel for schedule(static) if (n_rows > kParallelMinItems)
     for (std::ptrdiff_t i = 0; i < n; ++i) row(static_cast<std::size_t>(i), std::false_type{});
   }
 }

@@ -187,10 +187,11 @@ inline NeighborRanges CellGrid::neighbor_ranges(const std::array<int, 3>& cell) 
     } else {
       // c - reach .. c + reach wrapped (distinct, as n > 2 reach + 1), ascending.
       for (int k = c - reach; k <= c + reach; ++k) {
+        const int cell_k = (k + n) % n;
         int q = out.n++;  // insertion into the ascending list
-        for (; q > 0 && out.c[static_cast<std::size_t>(q - 1)] > (k + n) % n; --q)
+        for (; q > 0 && out.c[static_cast<std::size_t>(q - 1)] > cell_k; --q)
           out.c[static_cast<std::size_t>(q)] = out.c[static_cast<std::size_t>(q - 1)];
-        out.c[static_cast<std::size_t>(q)] = (k + n) % n;
+        out.c[static_cast<std::size_t>(q)] = cell_k;
       }
     }
     return out;

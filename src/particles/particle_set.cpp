@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "core/parallel.hpp"
+
 namespace mpsoil {
 
 const char* to_string(ParticleRole role) {
@@ -46,7 +48,7 @@ void ParticleSet::permute(std::span<const std::uint32_t> order) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(size());
   for_each_field([&](auto& v) {
     std::remove_reference_t<decltype(v)> sorted(v.size());
-#pragma omp parallel for schedule(static) if (n > 4096)
+#pragma omp parallel for schedule(static) if (order.size() > kParallelMinItems)
     for (std::ptrdiff_t k = 0; k < n; ++k) sorted[static_cast<std::size_t>(k)] = v[order[static_cast<std::size_t>(k)]];
     v.swap(sorted);
   });

@@ -308,15 +308,17 @@ const StepReport& Simulation::step() {
   inflow_.hold_positions(ps);
   wrap_periodic();
 
-  const double a_max = parallel_max(ps.size(), [&](std::size_t i) {
-    if (ps.role[i] != ParticleRole::Fluid) return 0.0;
+  // Largest velocity change and speed of the fluid, in one pass.
+  double a_max = 0.0, u_max = 0.0;
+  const auto n = static_cast<std::int64_t>(ps.size());
+#pragma omp parallel for schedule(static) reduction(max : a_max, u_max) if (ps.size() > kParallelMinItems)
+  for (std::int64_t k = 0; k < n; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    if (ps.role[i] != ParticleRole::Fluid) continue;
     const double dx = ps.vx[i] - u0x_[i], dy = ps.vy[i] - u0y_[i], dz = ps.vz[i] - u0z_[i];
-    return dx * dx + dy * dy + dz * dz;
-  });
-  const double u_max = parallel_max(ps.size(), [&](std::size_t i) {
-    if (ps.role[i] != ParticleRole::Fluid) return 0.0;
-    return ps.vx[i] * ps.vx[i] + ps.vy[i] * ps.vy[i] + ps.vz[i] * ps.vz[i];
-  });
+    a_max = std::max(a_max, dx * dx + dy * dy + dz * dz);
+    u_max = std::max(u_max, ps.vx[i] * ps.vx[i] + ps.vy[i] * ps.vy[i] + ps.vz[i] * ps.vz[i]);
+  }
   state_.last_max_accel = std::sqrt(a_max) / dt;
   report_.max_speed = std::sqrt(u_max);
   state_.time += dt;

@@ -38,7 +38,7 @@ inline constexpr std::size_t kPressureAmgMinRows = 10000;
 // Strength threshold of the AMG for the 2-D pressure matrix. The default
 // (0.25, chosen on the viscosity matrices with soil-state contrasts) makes
 // aggregates of ~13 particles there; 0.35 makes smaller ones and cuts the CG
-// iterations of the 2-D dam break from 10.5 to 9.3 (16,850 particles) and
+// iterations of the 2-D dam break from 10.5 to 9.2 (16,850 particles) and
 // from 10.9 to 9.1 (34k), the solve time by 7 % and 20 %. 0.45 and 0.55
 // gave 9.4 and 10.0. In 3-D it changes little (9.8 -> 9.6 iterations, the
 // same time), so 3-D keeps the default. docs/PERFORMANCE.md.
