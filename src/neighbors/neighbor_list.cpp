@@ -28,19 +28,21 @@ struct RowOut {
   std::size_t wn;
 };
 
-// Appends the slots k in [b, e) with r2 < r2max to the full row (sorted
-// grid, no periodic axis: slot = particle index, positions contiguous), and
-// with Near those with r2 < r2near to the near row. The accept test is
+// Appends the slots k in [b, e) with r2 < r2max to the full row, and with
+// Near those with r2 < r2near to the near row; px, py, pz are in slot order.
+// For a sorted grid they are the set's own arrays (slot = particle index,
+// map null); for an unsorted one they are the copy in slot order and the
+// particle index map[k] is stored. The accept test is
 // branchless: the index is always stored and the write position only
 // advances for a neighbour, because about one candidate in eight is
 // accepted and a branch on that would mispredict constantly. Two candidates
 // per step with SSE2 (part of every x86-64): packed IEEE operations in the
 // same order give bit-identical r2 to the scalar expression, so the cut-off
 // decision is the same as in CellGrid::for_each_neighbor and for_each_pair.
-template <bool Near>
+template <bool Near, bool Mapped>
 inline void scan_contiguous(const double* px, const double* py, const double* pz, double xi, double yi,
                             double zi, double r2max, double r2near, std::uint32_t b, std::uint32_t e,
-                            RowOut& o) {
+                            const std::uint32_t* map, RowOut& o) {
   std::uint32_t k = b;
   std::size_t w = o.w, wn = o.wn;
 #if defined(__SSE2__)
@@ -52,15 +54,16 @@ inline void scan_contiguous(const double* px, const double* py, const double* pz
     const __m128d dz = _mm_sub_pd(_mm_loadu_pd(pz + k), vz);
     const __m128d r2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
     const auto m = static_cast<unsigned>(_mm_movemask_pd(_mm_cmplt_pd(r2, vr2)));
-    o.full[w] = k;
+    const std::uint32_t j0 = Mapped ? map[k] : k, j1 = Mapped ? map[k + 1] : k + 1;
+    o.full[w] = j0;
     w += m & 1u;
-    o.full[w] = k + 1;
+    o.full[w] = j1;
     w += m >> 1;
     if constexpr (Near) {
       const auto mn = static_cast<unsigned>(_mm_movemask_pd(_mm_cmplt_pd(r2, vn2)));
-      o.near[wn] = k;
+      o.near[wn] = j0;
       wn += mn & 1u;
-      o.near[wn] = k + 1;
+      o.near[wn] = j1;
       wn += mn >> 1;
     }
   }
@@ -68,10 +71,11 @@ inline void scan_contiguous(const double* px, const double* py, const double* pz
   for (; k < e; ++k) {
     const double dx = px[k] - xi, dy = py[k] - yi, dz = pz[k] - zi;
     const double r2 = dx * dx + dy * dy + dz * dz;
-    o.full[w] = k;
+    const std::uint32_t j = Mapped ? map[k] : k;
+    o.full[w] = j;
     w += static_cast<std::size_t>(r2 < r2max);
     if constexpr (Near) {
-      o.near[wn] = k;
+      o.near[wn] = j;
       wn += static_cast<std::size_t>(r2 < r2near);
     }
   }
@@ -79,25 +83,43 @@ inline void scan_contiguous(const double* px, const double* py, const double* pz
   o.wn = wn;
 }
 
+// Positions in slot order, for scanning an unsorted grid like a sorted one:
+// built by NeighborList::build (slot_of is the inverse of the grid's order).
+struct SlotCopy {
+  const double* x = nullptr;
+  const double* y = nullptr;
+  const double* z = nullptr;
+  const std::uint32_t* slot_of = nullptr;
+};
+
 // Scans the candidate slots of particle i and appends its neighbours.
 template <bool Sorted, bool Periodic, bool Near>
 void scan_rows(const ParticleSet& ps, const CellGrid& grid, double r2max, double r2near, std::size_t i,
-               const NeighborRanges& nr, RowOut& o) {
+               const NeighborRanges& nr, const SlotCopy& copy, RowOut& o) {
   const double* px = ps.x.data();
   const double* py = ps.y.data();
   const double* pz = ps.z.data();
   const double xi = px[i], yi = py[i], zi = pz[i];
   const auto self = static_cast<std::uint32_t>(i);
-  if constexpr (Sorted && !Periodic) {
-    // The fast path. Particle i sits in one of the ranges (its own cell);
-    // splitting that range around it removes the self test from the loop.
+  if constexpr (!Periodic) {
+    // The fast path: contiguous positions, two candidates per step. Unsorted
+    // (the pressure step's list at x*), the copy in slot order stands in for
+    // the set, and the same slots in the same order give the same rows bit
+    // for bit as walking the order indirectly (an indirect load per candidate).
+    // Particle i sits in one of the ranges (its own cell); splitting that
+    // range around it removes the self test from the loop.
+    const std::uint32_t* map = Sorted ? nullptr : grid.order().data();
+    const std::uint32_t self_slot = Sorted ? self : copy.slot_of[i];
+    const double* sx = Sorted ? px : copy.x;
+    const double* sy = Sorted ? py : copy.y;
+    const double* sz = Sorted ? pz : copy.z;
     for (int r = 0; r < nr.count; ++r) {
       const SlotRange s = nr.range[static_cast<std::size_t>(r)];
-      if (s.begin <= self && self < s.end) {
-        scan_contiguous<Near>(px, py, pz, xi, yi, zi, r2max, r2near, s.begin, self, o);
-        scan_contiguous<Near>(px, py, pz, xi, yi, zi, r2max, r2near, self + 1, s.end, o);
+      if (s.begin <= self_slot && self_slot < s.end) {
+        scan_contiguous<Near, !Sorted>(sx, sy, sz, xi, yi, zi, r2max, r2near, s.begin, self_slot, map, o);
+        scan_contiguous<Near, !Sorted>(sx, sy, sz, xi, yi, zi, r2max, r2near, self_slot + 1, s.end, map, o);
       } else {
-        scan_contiguous<Near>(px, py, pz, xi, yi, zi, r2max, r2near, s.begin, s.end, o);
+        scan_contiguous<Near, !Sorted>(sx, sy, sz, xi, yi, zi, r2max, r2near, s.begin, s.end, map, o);
       }
     }
   } else {
@@ -163,7 +185,7 @@ struct ChunkOut {
 
 template <bool Sorted, bool Periodic, bool Near>
 void scan_chunk(const ParticleSet& ps, const CellGrid& grid, double r2max, double r2near, std::size_t b,
-                std::size_t e, ChunkOut& c) {
+                std::size_t e, const SlotCopy& copy, ChunkOut& c) {
   const double* px = ps.x.data();
   const double* py = ps.y.data();
   const double* pz = ps.z.data();
@@ -189,7 +211,7 @@ void scan_chunk(const ParticleSet& ps, const CellGrid& grid, double r2max, doubl
         grow_block(*c.near_data, *c.near_capacity, c.near_used, c.near_used + candidates, i - b, e - b);
     }
     RowOut o{c.data->get(), c.used, Near ? c.near_data->get() : nullptr, c.near_used};
-    scan_rows<Sorted, Periodic, Near>(ps, grid, r2max, r2near, i, nr, o);
+    scan_rows<Sorted, Periodic, Near>(ps, grid, r2max, r2near, i, nr, copy, o);
     c.offsets[i + 1] = o.w - c.used;  // row lengths for now; made global below
     c.used = o.w;
     if constexpr (Near) {
@@ -201,18 +223,18 @@ void scan_chunk(const ParticleSet& ps, const CellGrid& grid, double r2max, doubl
 
 template <bool Near>
 void scan_chunk(const ParticleSet& ps, const CellGrid& grid, double r2max, double r2near, std::size_t b,
-                std::size_t e, ChunkOut& c) {
+                std::size_t e, const SlotCopy& copy, ChunkOut& c) {
   const bool periodic = grid.image().any;
   if (grid.sorted()) {
     if (periodic) {
-      scan_chunk<true, true, Near>(ps, grid, r2max, r2near, b, e, c);
+      scan_chunk<true, true, Near>(ps, grid, r2max, r2near, b, e, copy, c);
     } else {
-      scan_chunk<true, false, Near>(ps, grid, r2max, r2near, b, e, c);
+      scan_chunk<true, false, Near>(ps, grid, r2max, r2near, b, e, copy, c);
     }
   } else if (periodic) {
-    scan_chunk<false, true, Near>(ps, grid, r2max, r2near, b, e, c);
+    scan_chunk<false, true, Near>(ps, grid, r2max, r2near, b, e, copy, c);
   } else {
-    scan_chunk<false, false, Near>(ps, grid, r2max, r2near, b, e, c);
+    scan_chunk<false, false, Near>(ps, grid, r2max, r2near, b, e, copy, c);
   }
 }
 
@@ -224,7 +246,11 @@ std::size_t NeighborList::Table::memory_bytes() const {
   return bytes;
 }
 
-std::size_t NeighborList::memory_bytes() const { return full_.memory_bytes() + near_.memory_bytes(); }
+std::size_t NeighborList::memory_bytes() const {
+  return full_.memory_bytes() + near_.memory_bytes() +
+         (slot_x_.capacity() + slot_y_.capacity() + slot_z_.capacity()) * sizeof(double) +
+         slot_of_.capacity() * sizeof(std::uint32_t);
+}
 
 void NeighborList::Table::finish_offsets(std::size_t b, std::size_t e, int t, int nt) {
 #pragma omp barrier
@@ -271,6 +297,26 @@ void NeighborList::build(const ParticleSet& ps, const CellGrid& grid, double rad
   }
   const double r2max = radius * radius;
   const double r2near = near_radius * near_radius;
+  SlotCopy copy;
+  if (!grid.sorted() && !image_.any) {
+    // Positions in slot order (see scan_rows): one gather pass here instead
+    // of an indirect load per candidate in the scan.
+    slot_x_.resize(n);
+    slot_y_.resize(n);
+    slot_z_.resize(n);
+    slot_of_.resize(n);
+    const std::uint32_t* order = grid.order().data();
+    const auto nn = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
+    for (std::int64_t k = 0; k < nn; ++k) {
+      const std::uint32_t j = order[k];
+      slot_x_[static_cast<std::size_t>(k)] = ps.x[j];
+      slot_y_[static_cast<std::size_t>(k)] = ps.y[j];
+      slot_z_[static_cast<std::size_t>(k)] = ps.z[j];
+      slot_of_[j] = static_cast<std::uint32_t>(k);
+    }
+    copy = {slot_x_.data(), slot_y_.data(), slot_z_.data(), slot_of_.data()};
+  }
 
   const int nt_max = n > kParallelThreshold ? omp_get_max_threads() : 1;
   full_.segments.resize(static_cast<std::size_t>(nt_max));
@@ -298,9 +344,9 @@ void NeighborList::build(const ParticleSet& ps, const CellGrid& grid, double rad
     // after every thread has passed the barriers.
     try {
       if (near) {
-        scan_chunk<true>(ps, grid, r2max, r2near, b, e, out);
+        scan_chunk<true>(ps, grid, r2max, r2near, b, e, copy, out);
       } else {
-        scan_chunk<false>(ps, grid, r2max, r2near, b, e, out);
+        scan_chunk<false>(ps, grid, r2max, r2near, b, e, copy, out);
       }
     } catch (...) {
 #pragma omp critical(mpsoil_neighbor_list_error)
@@ -330,6 +376,76 @@ void NeighborList::build(const ParticleSet& ps, const CellGrid& grid, double rad
     radius_ = 0.0;
     std::rethrow_exception(error);
   }
+  near_radius_ = near_radius;
+}
+
+void NeighborList::refilter_near(const ParticleSet& ps, double near_radius) {
+  const std::size_t n = size();
+  if (ps.size() != n || ps.dimension() != dim_) {
+    throw std::invalid_argument(fmt::format(
+        "NeighborList: the list holds {} particles in {}-D, the set has {} in {}-D; rebuild the list", n,
+        dim_, ps.size(), ps.dimension()));
+  }
+  if (!(near_radius > 0.0 && near_radius <= radius_)) {
+    throw std::invalid_argument(fmt::format(
+        "NeighborList: near radius {} is not in (0, {}], the list's radius", near_radius, radius_));
+  }
+  near_radius_ = 0.0;
+  near_.offsets.resize(n + 1);
+  near_.offsets[0] = 0;
+  const double r2near = near_radius * near_radius;
+  const double* px = ps.x.data();
+  const double* py = ps.y.data();
+  const double* pz = ps.z.data();
+  const int nt_max = n > kParallelThreshold ? omp_get_max_threads() : 1;
+  near_.segments.resize(static_cast<std::size_t>(nt_max));
+  int nt_used = nt_max;
+  std::exception_ptr error;
+#pragma omp parallel num_threads(nt_max)
+  {
+    const int nt = omp_get_num_threads();
+    const int t = omp_get_thread_num();
+#pragma omp single
+    nt_used = nt;
+    // implicit barrier; the same split of the particles as build's, which
+    // segment_of relies on.
+    const std::size_t b = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
+    const std::size_t e = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
+    Segment& seg = near_.segments[static_cast<std::size_t>(t)];
+    seg.first = b;
+    std::size_t used = 0;
+    try {
+      // The full rows bound the near ones: one allocation at most.
+      const std::size_t need = static_cast<std::size_t>(full_.offsets[e] - full_.offsets[b]);
+      if (need > seg.capacity) grow_block(seg.data, seg.capacity, 0, need, 0, e - b);
+      std::uint32_t* out = seg.data.get();
+      for (std::size_t i = b; i < e; ++i) {
+        const double xi = px[i], yi = py[i], zi = pz[i];
+        std::size_t w = used;
+        for (const std::uint32_t j : full_.row(i)) {
+          double dx = px[j] - xi;
+          double dy = py[j] - yi;
+          double dz = pz[j] - zi;
+          image_.apply(dx, dy, dz);
+          const double r2 = dx * dx + dy * dy + dz * dz;
+          out[w] = j;
+          w += static_cast<std::size_t>(r2 < r2near);
+        }
+        near_.offsets[i + 1] = w - used;
+        used = w;
+      }
+    } catch (...) {
+#pragma omp critical(mpsoil_neighbor_list_error)
+      if (!error) error = std::current_exception();
+      used = 0;
+      std::fill(near_.offsets.begin() + static_cast<std::ptrdiff_t>(b) + 1,
+                near_.offsets.begin() + static_cast<std::ptrdiff_t>(e) + 1, std::uint64_t{0});
+    }
+    seg.base = used;
+    near_.finish_offsets(b, e, t, nt);
+  }
+  near_.segments.resize(static_cast<std::size_t>(nt_used));
+  if (error) std::rethrow_exception(error);
   near_radius_ = near_radius;
 }
 

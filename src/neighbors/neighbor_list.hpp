@@ -65,6 +65,14 @@ class NeighborList {
   // after small moves: call this when the particles move between the build
   // and the next operator.
   void drop_near() { near_radius_ = 0.0; }
+  // Fills the near table anew from the full rows at the set's present
+  // positions: every j of row i with r_ij^2 < near_radius^2 (the expression
+  // of for_each_pair), in row order. For the passes after a move that stays
+  // well inside the full radius (the classic step's collision and shifting
+  // after the correction, ~13 of ~30 entries in 2-D): a sum over the new
+  // near rows is then bit for bit the sum over the full rows filtered at
+  // that radius, and the scan is branchless where theirs is not.
+  void refilter_near(const ParticleSet& ps, double near_radius);
   double near_radius() const { return near_radius_; }  // 0 without a near table
   std::size_t near_total() const { return near_radius_ > 0.0 ? near_.total() : 0; }
 
@@ -121,6 +129,10 @@ class NeighborList {
   MinimumImage image_;
   Table full_;
   Table near_;
+  // An unsorted grid's positions in slot order, and slot of each particle:
+  // scratch of build(), kept so that a time step does not reallocate.
+  std::vector<double> slot_x_, slot_y_, slot_z_;
+  std::vector<std::uint32_t> slot_of_;
 };
 
 }  // namespace mpsoil

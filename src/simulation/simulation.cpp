@@ -401,7 +401,14 @@ void Simulation::step_classic(double dt) {
   // pair within r_nd, the full rows still do.
   nl_.drop_near();
   if (sc_.collision.enabled) report_.collisions = collision_.apply(ps, nl_, props_, consts_, sc_.collision, dt);
-  if (sc_.shifting.enabled) shifting_.apply(ps, nl_, consts_, sc_.shifting, pressure_.surface());
+  if (sc_.shifting.enabled) {
+    // Shifting reaches r_nd only: the near rows filtered anew at the moved
+    // positions give it the same pairs in the same order as the full rows
+    // (bit for bit), without its filter's unpredictable branch.
+    if (consts_.r_nd < consts_.r_max) nl_.refilter_near(ps, consts_.r_nd);
+    shifting_.apply(ps, nl_, consts_, sc_.shifting, pressure_.surface());
+    nl_.drop_near();
+  }
   wrap_periodic();
   // Counted with the rest of the step (it was in no phase, so the phases
   // summed to 80 % of a 2-D dam-break step).

@@ -176,6 +176,19 @@ void check_against_brute_force_reach(ParticleSet ps, double cell, double radius,
     ASSERT_EQ(from_list[i], expected[i]) << "neighbour list, particle id " << i;
   }
   if (pairs) *pairs = total(expected);
+  // Rows come in increasing slot order: for a sorted set that is increasing
+  // index order; for an unsorted one, the copy in slot order that the scan
+  // walks must not change the order of the walk through the grid's order.
+  std::vector<std::uint32_t> slot_of(ps.size());
+  for (std::size_t k = 0; k < ps.size(); ++k) slot_of[grid.order()[k]] = static_cast<std::uint32_t>(k);
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const auto nb = nl.neighbors(i);
+    for (std::size_t k = 1; k < nb.size(); ++k) {
+      const std::uint32_t a = grid.sorted() ? nb[k - 1] : slot_of[nb[k - 1]];
+      const std::uint32_t b = grid.sorted() ? nb[k] : slot_of[nb[k]];
+      ASSERT_LT(a, b) << "row " << i << " is not in slot order at entry " << k;
+    }
+  }
   check_near_table(ps, grid, nl, radius, 0.6 * radius);
 }
 
@@ -412,6 +425,88 @@ TEST(NeighborSearch, ResultIsIndependentOfThreadCount) {
   omp_set_num_threads(saved);
 }
 
+TEST(NeighborSearch, UnsortedBuildIsIndependentOfThreadCount) {
+  // The pressure step's build: a sorted set moved a little, grid not sorted.
+  ParticleSet ps = random_set(2, 30000, {0, 0, 0}, {1, 1, 0}, 21);
+  CellGrid grid;
+  grid.build(ps, 0.012);
+  for (std::size_t i = 0; i < ps.size(); ++i) ps.x[i] += 4e-3 * std::sin(static_cast<double>(7 * ps.id[i]));
+  const int saved = omp_get_max_threads();
+  Rows ref_rows, ref_near;
+  for (const int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    grid.build(ps, 0.012, nullptr, false);
+    ASSERT_FALSE(grid.sorted());
+    NeighborList nl;
+    nl.build(ps, grid, 0.012, 0.006);
+    Rows rows(ps.size()), near_rows(ps.size());
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const auto nb = nl.neighbors(i);
+      rows[i].assign(nb.begin(), nb.end());
+      const auto nn = nl.neighbors_within(i, 0.006);
+      near_rows[i].assign(nn.begin(), nn.end());
+    }
+    if (ref_rows.empty()) {
+      ref_rows = rows;
+      ref_near = near_rows;
+      EXPECT_EQ(list_rows(nl), brute_force(ps, 0.012, MinimumImage()));
+    } else {
+      EXPECT_EQ(rows, ref_rows) << threads << " threads";
+      EXPECT_EQ(near_rows, ref_near) << threads << " threads";
+    }
+  }
+  omp_set_num_threads(saved);
+}
+
+TEST(NeighborSearch, RefilterNearAfterASmallMove) {
+  // The classic step's shifting pass: the list was built at x*, the
+  // correction moved the particles by a little; the refiltered near rows
+  // hold the full rows' entries within the near radius at the new
+  // positions, in row order, and so every pair the brute force finds.
+  for (const int dim : {2, 3}) {
+    SCOPED_TRACE(::testing::Message() << "dim " << dim);
+    const std::size_t n = dim == 2 ? 20000 : 12000;
+    const double radius = dim == 2 ? 0.02 : 0.08, near = 0.5 * radius;
+    for (const bool periodic : {false, true}) {
+      SCOPED_TRACE(::testing::Message() << "periodic " << periodic);
+      ParticleSet ps = random_set(dim, n, {0, 0, 0}, {1, 1, dim == 3 ? 1.0 : 0.0}, 5 + dim);
+      Domain domain;
+      domain.hi = {1.0, 1.0, 1.0};
+      domain.periodic = {periodic, false, false};
+      CellGrid grid;
+      grid.build(ps, radius, &domain);
+      NeighborList nl;
+      nl.build(ps, grid, radius, near);
+      // Moves of up to 0.1 radius: pairs within `near` now were within
+      // 0.7 radius before, so in the full rows.
+      for (std::size_t i = 0; i < ps.size(); ++i) {
+        ps.x[i] += 0.1 * radius * std::sin(static_cast<double>(3 * i));
+        ps.y[i] += 0.1 * radius * std::cos(static_cast<double>(5 * i));
+      }
+      nl.refilter_near(ps, near);
+      ASSERT_EQ(nl.near_radius(), near);
+      const MinimumImage image = nl.image();
+      const Rows expected = brute_force(ps, near, image);
+      std::size_t entries = 0;
+      for (std::size_t i = 0; i < ps.size(); ++i) {
+        std::vector<std::uint32_t> filtered;
+        for (const auto j : nl.neighbors(i)) {
+          double dx = ps.x[j] - ps.x[i], dy = ps.y[j] - ps.y[i], dz = ps.z[j] - ps.z[i];
+          image.apply(dx, dy, dz);
+          if (dx * dx + dy * dy + dz * dz < near * near) filtered.push_back(j);
+        }
+        const auto nb = nl.neighbors_within(i, near);
+        ASSERT_EQ(std::vector<std::uint32_t>(nb.begin(), nb.end()), filtered) << "near row " << i;
+        std::sort(filtered.begin(), filtered.end());
+        ASSERT_EQ(filtered, expected[i]) << "near row " << i << " against brute force";
+        entries += filtered.size();
+      }
+      EXPECT_EQ(nl.near_total(), entries);
+      EXPECT_GT(entries, n);  // the test must exercise neighbours
+    }
+  }
+}
+
 TEST(NeighborSearch, RebuildReusesStorageAndStaysCorrect) {
   // A time-stepping pattern: move, rebuild grid and list. The second build
   // works on an already sorted set and recycled buffers.
@@ -487,6 +582,12 @@ TEST(NeighborSearch, RejectsBadInput) {
   nl.build(ps, grid, 0.1);  // a rebuild without a near radius has no near table
   EXPECT_EQ(nl.near_radius(), 0.0);
   EXPECT_EQ(nl.neighbors_within(0, 0.05).size(), nl.count(0));
+  EXPECT_THROW(nl.refilter_near(ps, 0.11), std::invalid_argument);  // beyond the list's radius
+  EXPECT_THROW(nl.refilter_near(ps, 0.0), std::invalid_argument);
+  EXPECT_NO_THROW(nl.refilter_near(ps, 0.05));
+  EXPECT_EQ(nl.near_radius(), 0.05);
+  ParticleSet fewer = random_set(3, 50, {0, 0, 0}, {1, 1, 1}, 2);
+  EXPECT_THROW(nl.refilter_near(fewer, 0.05), std::invalid_argument);
 
   // Periodic axis shorter than two radii: a particle would see two images.
   Domain thin;
