@@ -128,10 +128,11 @@ void Simulation::rebuild_neighbors(bool sort) {
   // (~140 candidates a particle) that is less than they save, 2-D dam break
   // 3.36 -> 3.27 s; in 3-D (~800 candidates at 3.1 l0) more, 11.5 -> 12.0 s
   // (docs/PERFORMANCE.md).
-  const bool near = sc_.dimension == 2 && consts_.r_nd < consts_.r_max;
-  nl_.build(state_.particles, grid_, consts_.r_max, near ? consts_.r_nd : 0.0);
+  nl_.build(state_.particles, grid_, consts_.r_max, keeps_near_rows() ? consts_.r_nd : 0.0);
   refresh_properties();
 }
+
+bool Simulation::keeps_near_rows() const { return sc_.dimension == 2 && consts_.r_nd < consts_.r_max; }
 
 void Simulation::refresh_properties() {
   update_properties(sc_, state_.particles, state_.particles.shear_rate, props_);
@@ -404,8 +405,11 @@ void Simulation::step_classic(double dt) {
   if (sc_.shifting.enabled) {
     // Shifting reaches r_nd only: the near rows filtered anew at the moved
     // positions give it the same pairs in the same order as the full rows
-    // (bit for bit), without its filter's unpredictable branch.
-    if (consts_.r_nd < consts_.r_max) nl_.refilter_near(ps, consts_.r_nd);
+    // (bit for bit), without its filter's unpredictable branch. 2-D only,
+    // like the near rows of the build: in 3-D (~119 entries a row, ~37
+    // within r_nd) the pass cost more than it saved, 3-D dam break t_other
+    // 0.46 -> 0.71 s.
+    if (keeps_near_rows()) nl_.refilter_near(ps, consts_.r_nd);
     shifting_.apply(ps, nl_, consts_, sc_.shifting, pressure_.surface());
     nl_.drop_near();
   }
