@@ -7,6 +7,7 @@
 #include "app/load_input.hpp"
 #include "app/resume.hpp"
 #include "app/run_setup.hpp"
+#include "core/thread_placement.hpp"
 #include "output/run_info.hpp"
 #include "scenario/loader.hpp"
 #include "simulation/stop_request.hpp"
@@ -35,6 +36,7 @@ int run_command(const RunOptions& opt) {
     prepare_output_dir(out, opt.force);
   const int threads = opt.threads > 0 ? opt.threads : sc.threads;
   if (threads > 0) omp_set_num_threads(threads);
+  place_threads();
   if (!opt.quiet)
     for (const auto& b : sc.bodies)
       if (b.mesh)

@@ -11,6 +11,7 @@
 #include "app/commands.hpp"
 #include "app/resume.hpp"
 #include "app/run_setup.hpp"
+#include "core/thread_placement.hpp"
 #include "lab/uct/uct_run.hpp"
 #include "output/run_info.hpp"
 #include "simulation/stop_request.hpp"
@@ -51,6 +52,7 @@ int uct_command(const RunOptions& opt) {
   if (!rp && opt.resume_or_start) rp = matching_resume_point(out, "uct", c.scenario, input);
   const int threads = opt.threads > 0 ? opt.threads : c.scenario.threads;
   if (threads > 0) omp_set_num_threads(threads);
+  place_threads();
 
   uct::UctRunOptions run_opt{.out_dir = out,
                              .quiet = opt.quiet,

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "core/thread_placement.hpp"
 #include "mpsoil/build_info.hpp"
 #include "output/atomic_file.hpp"
 
@@ -43,6 +44,7 @@ nlohmann::json make_run_info(std::string_view scenario_text, std::string_view sc
   info["start_time_utc"] = utc_now_iso8601();
   info["host"] = host_name();
   info["threads"] = omp_get_max_threads();
+  info["thread_placement"] = thread_placement().reason;
   info["scenario_path"] = std::string(scenario_path);
   info["resolved_parameters"] = resolved_parameters;
   info["scenario_text"] = std::string(scenario_text);
