@@ -7,6 +7,7 @@
 #include <array>
 #include <exception>
 #include <stdexcept>
+#include <utility>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -81,6 +82,51 @@ inline void scan_contiguous(const double* px, const double* py, const double* pz
   }
   o.w = w;
   o.wn = wn;
+}
+
+// The rows [b, e) that thread t of the nt in the current parallel region
+// builds: an even split, which Table::segment_of relies on.
+struct ThreadRows {
+  std::size_t b, e;
+  int t, nt;
+};
+ThreadRows thread_rows(std::size_t n) {
+  const int nt = omp_get_num_threads();
+  const int t = omp_get_thread_num();
+  return {n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt),
+          n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt), t, nt};
+}
+
+// Threads of a table-building pass over n rows.
+int row_threads(std::size_t n) { return n > kParallelThreshold ? omp_get_max_threads() : 1; }
+
+// Runs work(b, e, t) on the rows of each thread of a region of nt_max, then
+// finish(b, e, t, nt, ok) on every thread (it may hold barriers: every
+// thread reaches it, whether or not its work threw). An exception must not
+// leave a parallel region (that terminates the program): the first one is
+// returned, for the caller to rethrow after the region, with the team size
+// the runtime gave (it may be smaller than asked for).
+template <class Work, class Finish>
+std::pair<int, std::exception_ptr> run_row_chunks(std::size_t n, int nt_max, Work&& work, Finish&& finish) {
+  int nt_used = nt_max;
+  std::exception_ptr error;
+#pragma omp parallel num_threads(nt_max)
+  {
+    const auto [b, e, t, nt] = thread_rows(n);
+#pragma omp single
+    nt_used = nt;
+    // implicit barrier
+    bool ok = true;
+    try {
+      work(b, e, t);
+    } catch (...) {
+#pragma omp critical(mpsoil_neighbor_list_error)
+      if (!error) error = std::current_exception();
+      ok = false;
+    }
+    finish(b, e, t, nt, ok);
+  }
+  return {nt_used, error};
 }
 
 // Positions in slot order, for scanning an unsorted grid like a sorted one:
@@ -252,6 +298,12 @@ std::size_t NeighborList::memory_bytes() const {
          slot_of_.capacity() * sizeof(std::uint32_t);
 }
 
+void NeighborList::Table::clear_rows(std::size_t b, std::size_t e, int t) {
+  std::fill(offsets.begin() + static_cast<std::ptrdiff_t>(b) + 1,
+            offsets.begin() + static_cast<std::ptrdiff_t>(e) + 1, std::uint64_t{0});
+  segments[static_cast<std::size_t>(t)].base = 0;
+}
+
 void NeighborList::Table::finish_offsets(std::size_t b, std::size_t e, int t, int nt) {
 #pragma omp barrier
 #pragma omp single
@@ -318,53 +370,37 @@ void NeighborList::build(const ParticleSet& ps, const CellGrid& grid, double rad
     copy = {slot_x_.data(), slot_y_.data(), slot_z_.data(), slot_of_.data()};
   }
 
-  const int nt_max = n > kParallelThreshold ? omp_get_max_threads() : 1;
+  const int nt_max = row_threads(n);
   full_.segments.resize(static_cast<std::size_t>(nt_max));
   if (near) near_.segments.resize(static_cast<std::size_t>(nt_max));
-  int nt_used = nt_max;
-  std::exception_ptr error;
-#pragma omp parallel num_threads(nt_max)
-  {
-    const int nt = omp_get_num_threads();
-    const int t = omp_get_thread_num();
-#pragma omp single
-    nt_used = nt;
-    // implicit barrier
-    const std::size_t b = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
-    const std::size_t e = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
-    Segment& seg = full_.segments[static_cast<std::size_t>(t)];
-    seg.first = b;
-    Segment* nseg = near ? &near_.segments[static_cast<std::size_t>(t)] : nullptr;
-    if (nseg) nseg->first = b;
-    ChunkOut out{
-        full_.offsets.data(),         near ? near_.offsets.data() : nullptr, &seg.data, &seg.capacity, 0,
-        nseg ? &nseg->data : nullptr, nseg ? &nseg->capacity : nullptr,      0};
-    // An exception must not leave a parallel region (that terminates the
-    // program): an allocation failure is carried out and rethrown below,
-    // after every thread has passed the barriers.
-    try {
-      if (near) {
-        scan_chunk<true>(ps, grid, r2max, r2near, b, e, copy, out);
-      } else {
-        scan_chunk<false>(ps, grid, r2max, r2near, b, e, copy, out);
-      }
-    } catch (...) {
-#pragma omp critical(mpsoil_neighbor_list_error)
-      if (!error) error = std::current_exception();
-      out.used = out.near_used = 0;
-      for (Table* table : {&full_, near ? &near_ : nullptr}) {
-        if (!table) continue;
-        std::fill(table->offsets.begin() + static_cast<std::ptrdiff_t>(b) + 1,
-                  table->offsets.begin() + static_cast<std::ptrdiff_t>(e) + 1, std::uint64_t{0});
-      }
-    }
-    // seg.base holds the segment's entry count until finish_offsets turns
-    // the counts into global offsets.
-    seg.base = out.used;
-    if (nseg) nseg->base = out.near_used;
-    full_.finish_offsets(b, e, t, nt);
-    if (near) near_.finish_offsets(b, e, t, nt);
-  }
+  const auto [nt_used, error] = run_row_chunks(
+      n, nt_max,
+      [&](std::size_t b, std::size_t e, int t) {
+        Segment& seg = full_.segments[static_cast<std::size_t>(t)];
+        seg.first = b;
+        Segment* nseg = near ? &near_.segments[static_cast<std::size_t>(t)] : nullptr;
+        if (nseg) nseg->first = b;
+        ChunkOut out{
+            full_.offsets.data(),         near ? near_.offsets.data() : nullptr, &seg.data, &seg.capacity, 0,
+            nseg ? &nseg->data : nullptr, nseg ? &nseg->capacity : nullptr,      0};
+        if (near) {
+          scan_chunk<true>(ps, grid, r2max, r2near, b, e, copy, out);
+        } else {
+          scan_chunk<false>(ps, grid, r2max, r2near, b, e, copy, out);
+        }
+        // seg.base holds the segment's entry count until finish_offsets
+        // turns the counts into global offsets.
+        seg.base = out.used;
+        if (nseg) nseg->base = out.near_used;
+      },
+      [&](std::size_t b, std::size_t e, int t, int nt, bool ok) {
+        if (!ok) {
+          full_.clear_rows(b, e, t);
+          if (near) near_.clear_rows(b, e, t);
+        }
+        full_.finish_offsets(b, e, t, nt);
+        if (near) near_.finish_offsets(b, e, t, nt);
+      });
   // The runtime may have given fewer threads than asked for; segment_of
   // assumes exactly one segment per chunk.
   full_.segments.resize(static_cast<std::size_t>(nt_used));
@@ -397,53 +433,39 @@ void NeighborList::refilter_near(const ParticleSet& ps, double near_radius) {
   const double* px = ps.x.data();
   const double* py = ps.y.data();
   const double* pz = ps.z.data();
-  const int nt_max = n > kParallelThreshold ? omp_get_max_threads() : 1;
+  const int nt_max = row_threads(n);
   near_.segments.resize(static_cast<std::size_t>(nt_max));
-  int nt_used = nt_max;
-  std::exception_ptr error;
-#pragma omp parallel num_threads(nt_max)
-  {
-    const int nt = omp_get_num_threads();
-    const int t = omp_get_thread_num();
-#pragma omp single
-    nt_used = nt;
-    // implicit barrier; the same split of the particles as build's, which
-    // segment_of relies on.
-    const std::size_t b = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
-    const std::size_t e = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
-    Segment& seg = near_.segments[static_cast<std::size_t>(t)];
-    seg.first = b;
-    std::size_t used = 0;
-    try {
-      // The full rows bound the near ones: one allocation at most.
-      const std::size_t need = static_cast<std::size_t>(full_.offsets[e] - full_.offsets[b]);
-      if (need > seg.capacity) grow_block(seg.data, seg.capacity, 0, need, 0, e - b);
-      std::uint32_t* out = seg.data.get();
-      for (std::size_t i = b; i < e; ++i) {
-        const double xi = px[i], yi = py[i], zi = pz[i];
-        std::size_t w = used;
-        for (const std::uint32_t j : full_.row(i)) {
-          double dx = px[j] - xi;
-          double dy = py[j] - yi;
-          double dz = pz[j] - zi;
-          image_.apply(dx, dy, dz);
-          const double r2 = dx * dx + dy * dy + dz * dz;
-          out[w] = j;
-          w += static_cast<std::size_t>(r2 < r2near);
+  const auto [nt_used, error] = run_row_chunks(
+      n, nt_max,
+      [&](std::size_t b, std::size_t e, int t) {
+        Segment& seg = near_.segments[static_cast<std::size_t>(t)];
+        seg.first = b;
+        // The full rows bound the near ones: one allocation at most.
+        const std::size_t need = static_cast<std::size_t>(full_.offsets[e] - full_.offsets[b]);
+        if (need > seg.capacity) grow_block(seg.data, seg.capacity, 0, need, 0, e - b);
+        std::uint32_t* out = seg.data.get();
+        std::size_t used = 0;
+        for (std::size_t i = b; i < e; ++i) {
+          const double xi = px[i], yi = py[i], zi = pz[i];
+          std::size_t w = used;
+          for (const std::uint32_t j : full_.row(i)) {
+            double dx = px[j] - xi;
+            double dy = py[j] - yi;
+            double dz = pz[j] - zi;
+            image_.apply(dx, dy, dz);
+            const double r2 = dx * dx + dy * dy + dz * dz;
+            out[w] = j;
+            w += static_cast<std::size_t>(r2 < r2near);
+          }
+          near_.offsets[i + 1] = w - used;
+          used = w;
         }
-        near_.offsets[i + 1] = w - used;
-        used = w;
-      }
-    } catch (...) {
-#pragma omp critical(mpsoil_neighbor_list_error)
-      if (!error) error = std::current_exception();
-      used = 0;
-      std::fill(near_.offsets.begin() + static_cast<std::ptrdiff_t>(b) + 1,
-                near_.offsets.begin() + static_cast<std::ptrdiff_t>(e) + 1, std::uint64_t{0});
-    }
-    seg.base = used;
-    near_.finish_offsets(b, e, t, nt);
-  }
+        seg.base = used;
+      },
+      [&](std::size_t b, std::size_t e, int t, int nt, bool ok) {
+        if (!ok) near_.clear_rows(b, e, t);
+        near_.finish_offsets(b, e, t, nt);
+      });
   near_.segments.resize(static_cast<std::size_t>(nt_used));
   if (error) std::rethrow_exception(error);
   near_radius_ = near_radius;

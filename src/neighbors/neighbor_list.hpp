@@ -121,6 +121,8 @@ class NeighborList {
     // and the row lengths in offsets[b+1 .. e] into global offsets; called
     // by every thread of the build's parallel region.
     void finish_offsets(std::size_t b, std::size_t e, int t, int nt);
+    // Empties rows [b, e) and segment t, after a failed build of them.
+    void clear_rows(std::size_t b, std::size_t e, int t);
   };
 
   int dim_ = 3;
