@@ -1,13 +1,11 @@
 // `mpsoil run`: set up a scenario, run the incompressible MPS solver to the
 // end time and write frames, the CSV log and run.json.
 #include <fmt/format.h>
-#include <omp.h>
 
 #include "app/commands.hpp"
 #include "app/load_input.hpp"
 #include "app/resume.hpp"
 #include "app/run_setup.hpp"
-#include "core/thread_placement.hpp"
 #include "output/run_info.hpp"
 #include "scenario/loader.hpp"
 #include "simulation/stop_request.hpp"
@@ -34,9 +32,7 @@ int run_command(const RunOptions& opt) {
     accept_resume(*rp, sc);
   else
     prepare_output_dir(out, opt.force);
-  const int threads = opt.threads > 0 ? opt.threads : sc.threads;
-  if (threads > 0) omp_set_num_threads(threads);
-  place_threads();
+  set_up_threads(opt.threads, sc.threads);
   if (!opt.quiet)
     for (const auto& b : sc.bodies)
       if (b.mesh)

@@ -20,4 +20,8 @@ MemoryEstimate estimate_memory(const Scenario& sc, std::size_t n_particles);
 // files mpsoil writes are removed, nothing else in the folder.
 void prepare_output_dir(const std::filesystem::path& dir, bool force);
 
+// The OpenMP threads of a run: `cli_threads` (--threads) if set, else the
+// scenario's `threads`, else every core; then placed (place_threads).
+void set_up_threads(int cli_threads, int scenario_threads);
+
 }  // namespace mpsoil::app

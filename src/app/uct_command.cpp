@@ -2,7 +2,6 @@
 // the built-in paper default; writes uct.csv, summary.json, the plot and
 // frames, and prints q_u, eps_f and E50.
 #include <fmt/format.h>
-#include <omp.h>
 #include <toml++/toml.h>
 
 #include <fstream>
@@ -11,7 +10,6 @@
 #include "app/commands.hpp"
 #include "app/resume.hpp"
 #include "app/run_setup.hpp"
-#include "core/thread_placement.hpp"
 #include "lab/uct/uct_run.hpp"
 #include "output/run_info.hpp"
 #include "simulation/stop_request.hpp"
@@ -50,9 +48,7 @@ int uct_command(const RunOptions& opt) {
   const std::string name = input.path ? input.path->stem().string() : kDefaultUctName;
   const fs::path out = rp ? rp->dir : opt.out_dir ? *opt.out_dir : fs::path("out") / name;
   if (!rp && opt.resume_or_start) rp = matching_resume_point(out, "uct", c.scenario, input);
-  const int threads = opt.threads > 0 ? opt.threads : c.scenario.threads;
-  if (threads > 0) omp_set_num_threads(threads);
-  place_threads();
+  set_up_threads(opt.threads, c.scenario.threads);
 
   uct::UctRunOptions run_opt{.out_dir = out,
                              .quiet = opt.quiet,

@@ -97,6 +97,12 @@ ThreadRows thread_rows(std::size_t n) {
           n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt), t, nt};
 }
 
+void check_near_radius(double near_radius, double radius) {
+  if (!(near_radius > 0.0 && near_radius <= radius))
+    throw std::invalid_argument(fmt::format(
+        "NeighborList: near radius {} is not in (0, {}], the list's radius", near_radius, radius));
+}
+
 // Threads of a table-building pass over n rows.
 int row_threads(std::size_t n) { return n > kParallelThreshold ? omp_get_max_threads() : 1; }
 
@@ -332,10 +338,7 @@ void NeighborList::build(const ParticleSet& ps, const CellGrid& grid, double rad
         grid.size(), grid.dimension(), n, ps.dimension()));
   }
   grid.check_radius(radius);
-  if (near_radius != 0.0 && !(near_radius > 0.0 && near_radius <= radius)) {
-    throw std::invalid_argument(fmt::format(
-        "NeighborList: near radius {} is not in (0, {}], the list's radius", near_radius, radius));
-  }
+  if (near_radius != 0.0) check_near_radius(near_radius, radius);
   const bool near = near_radius > 0.0;
   dim_ = ps.dimension();
   radius_ = radius;
@@ -422,10 +425,7 @@ void NeighborList::refilter_near(const ParticleSet& ps, double near_radius) {
         "NeighborList: the list holds {} particles in {}-D, the set has {} in {}-D; rebuild the list", n,
         dim_, ps.size(), ps.dimension()));
   }
-  if (!(near_radius > 0.0 && near_radius <= radius_)) {
-    throw std::invalid_argument(fmt::format(
-        "NeighborList: near radius {} is not in (0, {}], the list's radius", near_radius, radius_));
-  }
+  check_near_radius(near_radius, radius_);
   near_radius_ = 0.0;
   near_.offsets.resize(n + 1);
   near_.offsets[0] = 0;

@@ -67,9 +67,9 @@ class NeighborList {
   void drop_near() { near_radius_ = 0.0; }
   // Fills the near table anew from the full rows at the set's present
   // positions: every j of row i with r_ij^2 < near_radius^2 (the expression
-  // of for_each_pair), in row order. For the passes after a move that stays
-  // well inside the full radius (the classic step's collision and shifting
-  // after the correction, ~13 of ~30 entries in 2-D): a sum over the new
+  // of for_each_pair), in row order. For a pass after a move that stays
+  // well inside the full radius (the classic step's shifting after the
+  // correction and collision, ~13 of ~30 entries in 2-D): a sum over the new
   // near rows is then bit for bit the sum over the full rows filtered at
   // that radius, and the scan is branchless where theirs is not.
   void refilter_near(const ParticleSet& ps, double near_radius);
