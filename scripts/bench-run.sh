@@ -35,7 +35,8 @@ phases = {p: sum(col(p)) for p in ["t_neighbors", "t_viscosity", "t_pressure_ass
 in_steps = sum(phases.values())
 placement = info.get("thread_placement", "placement not recorded")
 scan = info.get("neighbor_scan", "not recorded")
-print(f"{n} particles, {steps} steps, threads {info['threads']} ({placement}), neighbour scan {scan}: wall time {end - start:.2f} s "
+pairs = info.get("pair_kernel", "not recorded")
+print(f"{n} particles, {steps} steps, threads {info['threads']} ({placement}), neighbour scan {scan}, pair kernel {pairs}: wall time {end - start:.2f} s "
       f"(in steps {in_steps:.2f} s), {n * steps / in_steps:.3g} particle-steps/s in steps, "
       f"{n * steps / (end - start):.3g} with set-up and output; peak RSS {rss_kb / 1024:.0f} MB")
 its = col("pressure_iterations")

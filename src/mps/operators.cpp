@@ -49,6 +49,11 @@ void check_positive(std::string_view op, std::string_view what, double v) {
 // both go to the same divider unit: pairs are taken two at a time with SSE2
 // (packed sqrt/div are correctly rounded like the scalar ones, so the results
 // are identical to the scalar tail's).
+// The solver's passes use for_each_pair (pair_loop.hpp), whose blocks go four
+// pairs at a time with AVX2. The number density keeps this inline loop: its
+// rows are the short near rows (~13 entries in 2-D), where the block's call
+// and stores cost what the wider divide saves (2-D dam break: neighbour phase
+// 0.45 s either way, 0.49 s through the blocks; docs/PERFORMANCE.md).
 template <bool Periodic, class F>
 inline void for_weighted(const ParticleSet& ps, const NeighborList& nl, std::size_t i, double R, F&& f) {
   const double* px = ps.x.data();

@@ -4,12 +4,15 @@
 // periodic axes) and the weight w(r) = R/r - 1 (paper Eq. 3). Operators,
 // matrix assembly and force measurement all use it, so the pair set and
 // the weight are the same everywhere.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <type_traits>
 
 #include "core/parallel.hpp"
+#include "mps/pair_geometry.hpp"
 #include "neighbors/neighbor_list.hpp"
 #include "particles/particle_set.hpp"
 
@@ -29,8 +32,43 @@ void for_each_row(std::size_t n_rows, const NeighborList& nl, Row&& row) {
   }
 }
 
+// The geometry comes a block at a time from the kernel for this CPU
+// (pair_geometry.hpp: square roots and divisions four at a time, bit for bit
+// those of one at a time); f then runs over the block in row order.
+// Always inlined: the operators' sums must stay in registers (out of line,
+// f's accumulators went through memory, a store and a load a pair).
 template <bool Periodic, class F>
-inline void for_each_pair(const ParticleSet& ps, const NeighborList& nl, std::size_t i, double R, F&& f) {
+[[gnu::always_inline]] inline void for_each_pair(const ParticleSet& ps, const NeighborList& nl, std::size_t i,
+                                                 double R, F&& f) {
+  const std::span<const std::uint32_t> row = nl.neighbors_within(i, R);
+  const PairOrigin origin{ps.x.data(),
+                          ps.y.data(),
+                          ps.z.data(),
+                          ps.x[i],
+                          ps.y[i],
+                          ps.z[i],
+                          R,
+                          Periodic ? &nl.image() : nullptr,
+                          ps.dimension() == 2};
+  const PairGeometryKernel geometry = pair_geometry_kernel();
+  const double r2max = R * R;
+  PairBlock b;
+  for (std::size_t start = 0; start < row.size(); start += PairBlock::kSize) {
+    const int m = static_cast<int>(std::min<std::size_t>(PairBlock::kSize, row.size() - start));
+    const std::uint32_t* js = row.data() + start;
+    geometry(origin, js, m, b);
+    for (int k = 0; k < m; ++k) {
+      const double r2 = b.r2[k];
+      if (r2 < r2max && r2 > 0.0) f(js[k], b.dx[k], b.dy[k], b.dz[k], r2, b.w[k]);
+    }
+  }
+}
+
+// The neighbours j of i with 0 < r_ij < R, for passes that need no weight
+// (row sizes, neighbour counts): the filter of for_each_pair without its
+// square root and division.
+template <bool Periodic, class F>
+inline void for_each_neighbor(const ParticleSet& ps, const NeighborList& nl, std::size_t i, double R, F&& f) {
   const double* px = ps.x.data();
   const double* py = ps.y.data();
   const double* pz = ps.z.data();
@@ -43,7 +81,7 @@ inline void for_each_pair(const ParticleSet& ps, const NeighborList& nl, std::si
     double dz = pz[j] - zi;
     if constexpr (Periodic) image.apply(dx, dy, dz);
     const double r2 = dx * dx + dy * dy + dz * dz;
-    if (r2 < r2max && r2 > 0.0) f(j, dx, dy, dz, r2, R / std::sqrt(r2) - 1.0);
+    if (r2 < r2max && r2 > 0.0) f(j);
   }
 }
 

@@ -1,0 +1,159 @@
+// The pair-geometry kernels (src/mps/pair_geometry.hpp): the AVX2 kernel
+// gives bit for bit the values of the portable one, on random positions and
+// periodic images, in blocks of every length; and the pair loop gives the
+// same row sums with either.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstdint>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "mps/pair_geometry.hpp"
+#include "mps/pair_loop.hpp"
+#include "neighbors/cell_grid.hpp"
+#include "neighbors/neighbor_list.hpp"
+#include "particles/particle_set.hpp"
+
+using namespace mpsoil;
+
+namespace {
+
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+void expect_same_block(const PairBlock& a, const PairBlock& b, int m) {
+  for (int k = 0; k < m; ++k) {
+    EXPECT_TRUE(same_bits(a.dx[k], b.dx[k])) << "dx, lane " << k;
+    EXPECT_TRUE(same_bits(a.dy[k], b.dy[k])) << "dy, lane " << k;
+    EXPECT_TRUE(same_bits(a.dz[k], b.dz[k])) << "dz, lane " << k;
+    EXPECT_TRUE(same_bits(a.r2[k], b.r2[k])) << "r2, lane " << k;
+    EXPECT_TRUE(same_bits(a.w[k], b.w[k])) << "w, lane " << k;
+  }
+}
+
+// Guard that restores the kernel choice whatever a test does.
+struct KernelCap {
+  PairKernelKind before;
+  explicit KernelCap(PairKernelKind kind) : before(limit_pair_geometry(kind)) {}
+  ~KernelCap() { limit_pair_geometry(before); }
+};
+
+}  // namespace
+
+TEST(PairGeometry, PortableKernelIsTheScalarExpression) {
+  const double px[3] = {0.0, 0.3, 1.0}, py[3] = {0.0, 0.4, 0.0}, pz[3] = {0.0, 0.0, 0.0};
+  const std::uint32_t js[3] = {1, 2, 0};
+  const PairOrigin o{px, py, pz, 0.0, 0.0, 0.0, 1.0, nullptr, true};
+  PairBlock b;
+  pair_geometry_kernel_of(PairKernelKind::portable)(o, js, 3, b);
+  EXPECT_DOUBLE_EQ(b.r2[0], 0.25);
+  EXPECT_DOUBLE_EQ(b.w[0], 1.0);  // R / r - 1 = 1 / 0.5 - 1
+  EXPECT_DOUBLE_EQ(b.r2[1], 1.0);
+  EXPECT_DOUBLE_EQ(b.w[1], 0.0);
+  EXPECT_EQ(b.r2[2], 0.0);  // the particle itself: the pair loop skips it
+}
+
+TEST(PairGeometry, Avx2KernelMatchesPortableBitForBit) {
+  const PairGeometryKernel wide = pair_geometry_kernel_of(PairKernelKind::avx2);
+  if (wide == nullptr) GTEST_SKIP() << "this build or CPU has no AVX2";
+  const PairGeometryKernel portable = pair_geometry_kernel_of(PairKernelKind::portable);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> pos(-0.7, 1.7);
+  const std::size_t n = 4096;
+  std::vector<double> x(n), y(n), z(n), zero(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = pos(rng);
+    y[i] = pos(rng);
+    z[i] = pos(rng);
+  }
+  Domain domain;
+  domain.hi = {1.0, 1.0, 1.0};
+  domain.periodic = {true, false, true};
+  const MinimumImage image(domain);
+  std::size_t lanes = 0;
+  for (const bool planar : {false, true}) {
+    for (const MinimumImage* im : {static_cast<const MinimumImage*>(nullptr), &image}) {
+      for (int trial = 0; trial < 200; ++trial) {
+        const std::size_t i = rng() % n;
+        const PairOrigin o{x.data(),
+                           y.data(),
+                           planar ? zero.data() : z.data(),
+                           x[i],
+                           y[i],
+                           planar ? 0.0 : z[i],
+                           0.05 + 0.3 * static_cast<double>(trial % 7),
+                           im,
+                           planar};
+        for (int m = 1; m <= PairBlock::kSize; ++m) {
+          std::vector<std::uint32_t> js(static_cast<std::size_t>(m));
+          for (auto& j : js) j = static_cast<std::uint32_t>(rng() % n);
+          js[0] = static_cast<std::uint32_t>(i);  // a coincident pair too
+          PairBlock a, b;
+          wide(o, js.data(), m, a);
+          portable(o, js.data(), m, b);
+          expect_same_block(a, b, m);
+          lanes += static_cast<std::size_t>(m);
+          if (::testing::Test::HasFailure()) return;
+        }
+      }
+    }
+  }
+  EXPECT_GT(lanes, 100000u);
+}
+
+TEST(PairGeometry, PairLoopGivesTheSameSumsWithEitherKernel) {
+  if (pair_geometry_kernel_of(PairKernelKind::avx2) == nullptr)
+    GTEST_SKIP() << "this build or CPU has no AVX2";
+  for (const int dim : {2, 3}) {
+    for (const bool periodic : {false, true}) {
+      SCOPED_TRACE(::testing::Message() << "dim " << dim << ", periodic " << periodic);
+      std::mt19937_64 rng(3 + static_cast<unsigned>(dim));
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      ParticleSet ps(dim);
+      const std::size_t n = dim == 2 ? 6000 : 5000;
+      for (std::size_t i = 0; i < n; ++i)
+        ps.add(Vec3{u(rng), u(rng), dim == 3 ? u(rng) : 0.0}, ParticleRole::Fluid, 0, 0);
+      const double radius = dim == 2 ? 0.05 : 0.12;
+      Domain domain;
+      domain.hi = {1.0, 1.0, 1.0};
+      domain.periodic = {periodic, false, false};
+      CellGrid grid;
+      grid.build(ps, radius, &domain);
+      NeighborList nl;
+      nl.build(ps, grid, radius, 0.5 * radius);
+      // Row sums of the kinds the operators take, at the full radius and
+      // at the near one (the near rows), in the row order of the list.
+      auto sums = [&](PairKernelKind kind) {
+        const KernelCap cap(kind);
+        EXPECT_EQ(pair_geometry_kind(), kind);
+        std::vector<double> out;
+        std::size_t pairs = 0;
+        for (const double R : {radius, 0.5 * radius, 0.8 * radius}) {
+          for (std::size_t i = 0; i < n; ++i) {
+            double sw = 0, sx = 0, sy = 0, sz = 0;
+            auto add = [&](std::uint32_t j, double dx, double dy, double dz, double r2, double w) {
+              sw += w * static_cast<double>(j % 3 + 1);
+              sx += w * dx / r2;
+              sy += w * dy / r2;
+              sz += w * dz / r2;
+              ++pairs;
+            };
+            if (periodic)
+              for_each_pair<true>(ps, nl, i, R, add);
+            else
+              for_each_pair<false>(ps, nl, i, R, add);
+            out.insert(out.end(), {sw, sx, sy, sz});
+          }
+        }
+        EXPECT_GT(pairs, 100000u);
+        return out;
+      };
+      const std::vector<double> wide = sums(PairKernelKind::avx2), portable = sums(PairKernelKind::portable);
+      ASSERT_EQ(wide.size(), portable.size());
+      EXPECT_EQ(std::memcmp(wide.data(), portable.data(), wide.size() * sizeof(double)), 0);
+    }
+  }
+}
