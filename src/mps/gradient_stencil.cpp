@@ -68,7 +68,7 @@ void GradientStencil::build(const ParticleSet& ps, const NeighborList& nl, doubl
   offsets_.assign(rows + 1, 0);
   for_each_row(rows, nl, [&](std::size_t r, auto periodic) {
     std::size_t count = 0;
-    for_each_neighbor<decltype(periodic)::value>(ps, nl, row_particle_[r], radius, [&](std::uint32_t) { ++count; });
+    for_each_neighbor<decltype(periodic)::value>(ps, nl, row_particle_[r], radius, [&](std::uint32_t, auto...) { ++count; });
     offsets_[r + 1] = count;
   });
   for (std::size_t r = 0; r < rows; ++r) offsets_[r + 1] += offsets_[r];

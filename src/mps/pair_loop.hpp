@@ -64,9 +64,11 @@ template <bool Periodic, class F>
   }
 }
 
-// The neighbours j of i with 0 < r_ij < R, for passes that need no weight
-// (row sizes, neighbour counts): the filter of for_each_pair without its
-// square root and division.
+// f(j, dx, dy, dz, r2) for the neighbours j of i with 0 < r_ij < R, for
+// passes that need no weight: row sizes and neighbour counts, and the
+// collision term, whose R is a fraction of the row's radius (the blocks of
+// for_each_pair would compute a weight for every entry of the row, where
+// this loop reaches the few pairs within R and nothing more).
 template <bool Periodic, class F>
 inline void for_each_neighbor(const ParticleSet& ps, const NeighborList& nl, std::size_t i, double R, F&& f) {
   const double* px = ps.x.data();
@@ -81,7 +83,7 @@ inline void for_each_neighbor(const ParticleSet& ps, const NeighborList& nl, std
     double dz = pz[j] - zi;
     if constexpr (Periodic) image.apply(dx, dy, dz);
     const double r2 = dx * dx + dy * dy + dz * dz;
-    if (r2 < r2max && r2 > 0.0) f(j);
+    if (r2 < r2max && r2 > 0.0) f(j, dx, dy, dz, r2);
   }
 }
 

@@ -13,16 +13,14 @@ std::size_t CollisionStep::apply(ParticleSet& ps, const NeighborList& nl, const 
   duy_.resize(n);
   duz_.resize(n);
   count_.resize(n);
-  const double d2 = s.distance * s.distance;
   const double e = s.restitution;
   std::vector<std::uint32_t>& count = count_;
   for_each_row(n, nl, [&](std::size_t i, auto periodic) {
     if (ps.role[i] != ParticleRole::Fluid) return;
     double ax = 0, ay = 0, az = 0;
     std::size_t hits = 0;
-    for_each_pair<decltype(periodic)::value>(
-        ps, nl, i, s.distance, [&](std::uint32_t j, double dx, double dy, double dz, double r2, double) {
-          if (r2 >= d2) return;
+    for_each_neighbor<decltype(periodic)::value>(
+        ps, nl, i, s.distance, [&](std::uint32_t j, double dx, double dy, double dz, double r2) {
           // Normal approach speed: positive when the pair closes in.
           const double vn =
               ((ps.vx[i] - ps.vx[j]) * dx + (ps.vy[i] - ps.vy[j]) * dy + (ps.vz[i] - ps.vz[j]) * dz) /

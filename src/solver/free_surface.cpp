@@ -26,7 +26,7 @@ std::size_t detect_free_surface(const ParticleSet& ps, const NeighborList& nl, c
       // The neighbour count sees a missing half-space that a compressed
       // number density can hide.
       int count = 0;
-      for_each_neighbor<P>(ps, nl, i, c.r_nd, [&](std::uint32_t) { ++count; });
+      for_each_neighbor<P>(ps, nl, i, c.r_nd, [&](std::uint32_t, auto...) { ++count; });
       s = count < count_limit;
     } else if (mode == SurfaceDetection::Asymmetry && s && ni >= sparse_limit) {
       double ax = 0, ay = 0, az = 0;

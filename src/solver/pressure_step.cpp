@@ -66,7 +66,7 @@ SolveStats PressureStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
   matrix_.begin_assembly(rows, rows);
   for_each_row(rows, nl, [&](std::size_t r, auto periodic) {
     std::size_t count = 1;
-    for_each_neighbor<decltype(periodic)::value>(ps, nl, particle_of_[r], c.r_lap, [&](std::uint32_t j) {
+    for_each_neighbor<decltype(periodic)::value>(ps, nl, particle_of_[r], c.r_lap, [&](std::uint32_t j, auto...) {
       if (row_of_[j] != kNoRow) ++count;
     });
     matrix_.set_row_size(r, count);

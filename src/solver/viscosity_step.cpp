@@ -86,7 +86,7 @@ SolveStats ViscosityStep::apply_implicit(ParticleSet& ps, const NeighborList& nl
   for_each_row(rows, nl, [&](std::size_t r, auto periodic) {
     const std::size_t i = particle_of_[r];
     std::size_t count = 1;
-    for_each_neighbor<decltype(periodic)::value>(ps, nl, i, c.r_lap, [&](std::uint32_t j) {
+    for_each_neighbor<decltype(periodic)::value>(ps, nl, i, c.r_lap, [&](std::uint32_t j, auto...) {
       if (row_of_[j] != kNoRow) ++count;
     });
     matrix_.set_row_size(r, count);
