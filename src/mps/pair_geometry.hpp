@@ -1,23 +1,26 @@
 #pragma once
 // The geometry of a block of pairs (i, j): x_ij = x_j - x_i (minimum image
 // on periodic axes), r_ij^2 and the weight R / r_ij - 1, for up to
-// PairBlock::kSize listed neighbours of one particle at a time. The pair
-// loop (pair_loop.hpp) fills a block and then runs its operator over it.
+// PairBlock::kSize listed neighbours of one particle at a time; the pair
+// loop (pair_loop.hpp) then runs its operator over the block.
 //
-// Why blocks: in the pair loops a square root and a division a pair, one
-// after the other, set the pace (perf on the explicit viscosity, 2-D dam
-// break: the samples sit behind sqrtsd and divsd). Computed four pairs at a
-// time with AVX2, they keep the divider busy a quarter as long a pair.
-// (Eight at a time with AVX-512 was slower on the Zen 5 measured: building
-// the 512-bit vectors from scalar loads costs more than the divider saves;
-// docs/PERFORMANCE.md.) Each lane does
-// the scalar expression's operations in its order (no fused multiply-add),
-// and IEEE square root and division are correctly rounded in every width,
-// so the values are bit for bit those of the scalar code; a unit test
-// compares both kernels.
+// Why: in the pair loops a square root and a division a pair, one after the
+// other, set the pace (perf on the explicit viscosity, 2-D dam break: the
+// samples sit behind sqrtsd and divsd). The AVX2 kernels take them four
+// pairs at a time. Two kinds: `dense` for rows whose entries nearly all lie
+// within R (the full rows at r_lap, the near rows at r_nd), `packed` for a
+// radius well inside the row's (3-D passes at r_nd over rows built to r_lap
+// keep ~30 % of the entries): it tests four pairs at a time, packs the kept
+// ones to the front (a permutation per mask, like the list's row scan) and
+// takes roots and divisions for those only. Packing every row cost more
+// than it saved on the 2-D passes (docs/PERFORMANCE.md). (Eight lanes with AVX-512 were slower on the Zen 5
+// measured: building 512-bit vectors from scalar loads cost more than the divider saved;
+// docs/PERFORMANCE.md.)
 //
-// Lanes whose r^2 is 0 or at least R^2 are filled too (w is then inf or
-// below zero): the caller skips them, as the scalar loop did.
+// Each lane does the scalar expression's operations in its order (no fused
+// multiply-add), IEEE square root and division are correctly rounded in
+// every width, and packing keeps the order: the pairs and their values are
+// bit for bit those of the scalar loop; a unit test compares the kernels.
 #include <cstdint>
 
 #include "neighbors/domain.hpp"
@@ -25,12 +28,15 @@
 namespace mpsoil {
 
 struct PairBlock {
-  static constexpr int kSize = 32;  // a 2-D row at R = 3.1 l0 holds ~29
-  alignas(64) double dx[kSize];
-  alignas(64) double dy[kSize];
-  alignas(64) double dz[kSize];
-  alignas(64) double r2[kSize];
-  alignas(64) double w[kSize];
+  static constexpr int kSize = 64;  // entries of the row per kernel call
+  // Four slots of slack: the packed stores write four lanes at the cursor.
+  static constexpr int kSlots = kSize + 4;
+  alignas(64) std::uint32_t j[kSlots];
+  alignas(64) double dx[kSlots];
+  alignas(64) double dy[kSlots];
+  alignas(64) double dz[kSlots];
+  alignas(64) double r2[kSlots];
+  alignas(64) double w[kSlots];
 };
 
 // Where particle i sits and what the block needs of the particle set.
@@ -44,23 +50,33 @@ struct PairOrigin {
   bool planar;                // 2-D: every z is 0
 };
 
-// Fills b.dx..b.w[0, m) for the neighbours js[0, m), m <= PairBlock::kSize.
-using PairGeometryKernel = void (*)(const PairOrigin& o, const std::uint32_t* js, int m, PairBlock& b);
+// Both kernels take the neighbours js[0, m), m <= PairBlock::kSize.
+// dense fills b.dx .. b.w[0, m) for every one (r^2 may be 0 or beyond R^2,
+// w is then inf or negative: the caller filters, as the scalar loop did);
+// for rows whose entries nearly all lie within R.
+using DensePairKernel = void (*)(const PairOrigin& o, const std::uint32_t* js, int m, PairBlock& b);
+// packed keeps those with 0 < r^2 < R^2, in order, in b.j, b.dx .. b.w[0,
+// kept), and returns kept; for a radius well inside the row's.
+using PackedPairKernel = int (*)(const PairOrigin& o, const std::uint32_t* js, int m, PairBlock& b);
+struct PairKernels {
+  DensePairKernel dense;
+  PackedPairKernel packed;
+};
 
 enum class PairKernelKind { portable, avx2 };
 
-// The kernel for this CPU: AVX2 (four pairs a step) where it has it, else
-// the portable scalar one, capped by limit_pair_geometry(). Read once per
+// The kernels for this CPU: AVX2 (four pairs a step) where it has it, else
+// the portable scalar ones, capped by limit_pair_kernels(). Read once per
 // row.
-PairGeometryKernel pair_geometry_kernel();
-// The widest kind pair_geometry_kernel() uses now.
-PairKernelKind pair_geometry_kind();
+const PairKernels& pair_kernels();
+// The kind pair_kernels() gives now.
+PairKernelKind pair_kernel_kind();
 const char* pair_kernel_name(PairKernelKind kind);
 
-// For tests and comparisons: a given kernel, or nullptr where this build or
-// CPU lacks it; and a cap on the kind pair_geometry_kernel() picks (returns
-// the previous cap).
-PairGeometryKernel pair_geometry_kernel_of(PairKernelKind kind);
-PairKernelKind limit_pair_geometry(PairKernelKind widest);
+// For tests and comparisons: the kernels of a kind, or nullptr where this
+// build or CPU lacks them; and a cap on the kind pair_kernels() gives
+// (returns the kind it gave before).
+const PairKernels* pair_kernels_of(PairKernelKind kind);
+PairKernelKind limit_pair_kernels(PairKernelKind widest);
 
 }  // namespace mpsoil

@@ -32,14 +32,17 @@ void for_each_row(std::size_t n_rows, const NeighborList& nl, Row&& row) {
   }
 }
 
-// The geometry comes a block at a time from the kernel for this CPU
-// (pair_geometry.hpp: square roots and divisions four at a time, bit for bit
-// those of one at a time); f then runs over the block in row order.
+// The pairs come a block at a time from the kernels for this CPU
+// (pair_geometry.hpp: roots and divisions four at a time, bit for bit those
+// of one at a time). Rows built to about R take the dense kernel and a
+// branch per pair here; a radius well inside the row's (3-D r_nd over the
+// full rows) takes the packed one, which hands over only the pairs within R.
 // Always inlined: the operators' sums must stay in registers (out of line,
 // f's accumulators went through memory, a store and a load a pair).
 template <bool Periodic, class F>
 [[gnu::always_inline]] inline void for_each_pair(const ParticleSet& ps, const NeighborList& nl, std::size_t i,
                                                  double R, F&& f) {
+  constexpr double kPackBelow = 0.8;  // R / row radius
   const std::span<const std::uint32_t> row = nl.neighbors_within(i, R);
   const PairOrigin origin{ps.x.data(),
                           ps.y.data(),
@@ -50,13 +53,21 @@ template <bool Periodic, class F>
                           R,
                           Periodic ? &nl.image() : nullptr,
                           ps.dimension() == 2};
-  const PairGeometryKernel geometry = pair_geometry_kernel();
-  const double r2max = R * R;
+  const PairKernels& kernels = pair_kernels();
   PairBlock b;
+  if (R < kPackBelow * nl.row_radius(R)) {
+    for (std::size_t start = 0; start < row.size(); start += PairBlock::kSize) {
+      const int m = static_cast<int>(std::min<std::size_t>(PairBlock::kSize, row.size() - start));
+      const int kept = kernels.packed(origin, row.data() + start, m, b);
+      for (int k = 0; k < kept; ++k) f(b.j[k], b.dx[k], b.dy[k], b.dz[k], b.r2[k], b.w[k]);
+    }
+    return;
+  }
+  const double r2max = R * R;
   for (std::size_t start = 0; start < row.size(); start += PairBlock::kSize) {
     const int m = static_cast<int>(std::min<std::size_t>(PairBlock::kSize, row.size() - start));
     const std::uint32_t* js = row.data() + start;
-    geometry(origin, js, m, b);
+    kernels.dense(origin, js, m, b);
     for (int k = 0; k < m; ++k) {
       const double r2 = b.r2[k];
       if (r2 < r2max && r2 > 0.0) f(js[k], b.dx[k], b.dy[k], b.dz[k], r2, b.w[k]);

@@ -65,6 +65,8 @@ class NeighborList {
   std::span<const std::uint32_t> neighbors_within(std::size_t i, double R) const {
     return R <= near_radius_ ? near_.row(i) : full_.row(i);
   }
+  // The radius the rows of neighbors_within(i, R) were built to.
+  double row_radius(double R) const { return R <= near_radius_ ? near_radius_ : radius_; }
   // Drops the near table (neighbors_within then gives full rows). The near
   // rows hold for the positions they were filtered on, while the full list,
   // built to the largest radius, still holds every pair within a smaller R

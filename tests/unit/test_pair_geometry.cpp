@@ -1,7 +1,7 @@
 // The pair-geometry kernels (src/mps/pair_geometry.hpp): the AVX2 kernel
-// gives bit for bit the values of the portable one, on random positions and
-// periodic images, in blocks of every length; and the pair loop gives the
-// same row sums with either.
+// keeps the same pairs as the portable one, in the same order, with bit for
+// bit the same values, on random positions and periodic images, in blocks
+// of every length; and the pair loop gives the same row sums with either.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -24,42 +24,57 @@ bool same_bits(double a, double b) {
   return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
 }
 
-void expect_same_block(const PairBlock& a, const PairBlock& b, int m) {
-  for (int k = 0; k < m; ++k) {
-    EXPECT_TRUE(same_bits(a.dx[k], b.dx[k])) << "dx, lane " << k;
-    EXPECT_TRUE(same_bits(a.dy[k], b.dy[k])) << "dy, lane " << k;
-    EXPECT_TRUE(same_bits(a.dz[k], b.dz[k])) << "dz, lane " << k;
-    EXPECT_TRUE(same_bits(a.r2[k], b.r2[k])) << "r2, lane " << k;
-    EXPECT_TRUE(same_bits(a.w[k], b.w[k])) << "w, lane " << k;
+void expect_same_block(const PairBlock& a, int kept_a, const PairBlock& b, int kept_b) {
+  ASSERT_EQ(kept_a, kept_b);
+  for (int k = 0; k < kept_a; ++k) {
+    EXPECT_EQ(a.j[k], b.j[k]) << "j, slot " << k;
+    EXPECT_TRUE(same_bits(a.dx[k], b.dx[k])) << "dx, slot " << k;
+    EXPECT_TRUE(same_bits(a.dy[k], b.dy[k])) << "dy, slot " << k;
+    EXPECT_TRUE(same_bits(a.dz[k], b.dz[k])) << "dz, slot " << k;
+    EXPECT_TRUE(same_bits(a.r2[k], b.r2[k])) << "r2, slot " << k;
+    EXPECT_TRUE(same_bits(a.w[k], b.w[k])) << "w, slot " << k;
   }
 }
 
 // Guard that restores the kernel choice whatever a test does.
 struct KernelCap {
   PairKernelKind before;
-  explicit KernelCap(PairKernelKind kind) : before(limit_pair_geometry(kind)) {}
-  ~KernelCap() { limit_pair_geometry(before); }
+  explicit KernelCap(PairKernelKind kind) : before(limit_pair_kernels(kind)) {}
+  ~KernelCap() { limit_pair_kernels(before); }
 };
 
 }  // namespace
 
-TEST(PairGeometry, PortableKernelIsTheScalarExpression) {
-  const double px[3] = {0.0, 0.3, 1.0}, py[3] = {0.0, 0.4, 0.0}, pz[3] = {0.0, 0.0, 0.0};
-  const std::uint32_t js[3] = {1, 2, 0};
+TEST(PairGeometry, KernelsKeepThePairsInsideTheRadiusInRowOrder) {
+  // Neighbours at r = 0.5, 1 (the cut-off: out), 0 (the particle itself:
+  // out), 0.3 and 2 (out).
+  const double px[5] = {0.0, 0.3, 1.0, 0.0, 2.0}, py[5] = {0.0, 0.4, 0.0, 0.3, 0.0}, pz[5] = {};
+  const std::uint32_t js[5] = {1, 2, 0, 3, 4};
   const PairOrigin o{px, py, pz, 0.0, 0.0, 0.0, 1.0, nullptr, true};
-  PairBlock b;
-  pair_geometry_kernel_of(PairKernelKind::portable)(o, js, 3, b);
-  EXPECT_DOUBLE_EQ(b.r2[0], 0.25);
-  EXPECT_DOUBLE_EQ(b.w[0], 1.0);  // R / r - 1 = 1 / 0.5 - 1
-  EXPECT_DOUBLE_EQ(b.r2[1], 1.0);
-  EXPECT_DOUBLE_EQ(b.w[1], 0.0);
-  EXPECT_EQ(b.r2[2], 0.0);  // the particle itself: the pair loop skips it
+  for (const PairKernelKind kind : {PairKernelKind::portable, PairKernelKind::avx2}) {
+    const PairKernels* kernels = pair_kernels_of(kind);
+    if (kernels == nullptr) continue;
+    SCOPED_TRACE(pair_kernel_name(kind));
+    PairBlock d;
+    kernels->dense(o, js, 5, d);
+    EXPECT_DOUBLE_EQ(d.r2[1], 1.0);  // every lane, kept or not
+    EXPECT_EQ(d.r2[2], 0.0);
+    EXPECT_DOUBLE_EQ(d.w[3], 1.0 / 0.3 - 1.0);
+    PairBlock b;
+    ASSERT_EQ(kernels->packed(o, js, 5, b), 2);
+    EXPECT_EQ(b.j[0], 1u);
+    EXPECT_DOUBLE_EQ(b.r2[0], 0.25);
+    EXPECT_DOUBLE_EQ(b.w[0], 1.0);  // R / r - 1 = 1 / 0.5 - 1
+    EXPECT_EQ(b.j[1], 3u);
+    EXPECT_DOUBLE_EQ(b.dy[1], 0.3);
+    EXPECT_DOUBLE_EQ(b.w[1], 1.0 / 0.3 - 1.0);
+  }
 }
 
 TEST(PairGeometry, Avx2KernelMatchesPortableBitForBit) {
-  const PairGeometryKernel wide = pair_geometry_kernel_of(PairKernelKind::avx2);
+  const PairKernels* wide = pair_kernels_of(PairKernelKind::avx2);
   if (wide == nullptr) GTEST_SKIP() << "this build or CPU has no AVX2";
-  const PairGeometryKernel portable = pair_geometry_kernel_of(PairKernelKind::portable);
+  const PairKernels* portable = pair_kernels_of(PairKernelKind::portable);
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> pos(-0.7, 1.7);
   const std::size_t n = 4096;
@@ -73,7 +88,7 @@ TEST(PairGeometry, Avx2KernelMatchesPortableBitForBit) {
   domain.hi = {1.0, 1.0, 1.0};
   domain.periodic = {true, false, true};
   const MinimumImage image(domain);
-  std::size_t lanes = 0;
+  std::size_t lanes = 0, kept = 0;
   for (const bool planar : {false, true}) {
     for (const MinimumImage* im : {static_cast<const MinimumImage*>(nullptr), &image}) {
       for (int trial = 0; trial < 200; ++trial) {
@@ -92,21 +107,28 @@ TEST(PairGeometry, Avx2KernelMatchesPortableBitForBit) {
           for (auto& j : js) j = static_cast<std::uint32_t>(rng() % n);
           js[0] = static_cast<std::uint32_t>(i);  // a coincident pair too
           PairBlock a, b;
-          wide(o, js.data(), m, a);
-          portable(o, js.data(), m, b);
-          expect_same_block(a, b, m);
+          wide->dense(o, js.data(), m, a);
+          portable->dense(o, js.data(), m, b);
+          for (int k = 0; k < m; ++k) a.j[k] = b.j[k] = js[static_cast<std::size_t>(k)];
+          expect_same_block(a, m, b, m);
+          const int kept_a = wide->packed(o, js.data(), m, a);
+          const int kept_b = portable->packed(o, js.data(), m, b);
+          expect_same_block(a, kept_a, b, kept_b);
           lanes += static_cast<std::size_t>(m);
+          kept += static_cast<std::size_t>(kept_b);
           if (::testing::Test::HasFailure()) return;
         }
       }
     }
   }
   EXPECT_GT(lanes, 100000u);
+  // Both kept and dropped pairs were compared: the radii keep some of them.
+  EXPECT_GT(kept, lanes / 20);
+  EXPECT_LT(kept, lanes - lanes / 20);
 }
 
 TEST(PairGeometry, PairLoopGivesTheSameSumsWithEitherKernel) {
-  if (pair_geometry_kernel_of(PairKernelKind::avx2) == nullptr)
-    GTEST_SKIP() << "this build or CPU has no AVX2";
+  if (pair_kernels_of(PairKernelKind::avx2) == nullptr) GTEST_SKIP() << "this build or CPU has no AVX2";
   for (const int dim : {2, 3}) {
     for (const bool periodic : {false, true}) {
       SCOPED_TRACE(::testing::Message() << "dim " << dim << ", periodic " << periodic);
@@ -128,10 +150,11 @@ TEST(PairGeometry, PairLoopGivesTheSameSumsWithEitherKernel) {
       // at the near one (the near rows), in the row order of the list.
       auto sums = [&](PairKernelKind kind) {
         const KernelCap cap(kind);
-        EXPECT_EQ(pair_geometry_kind(), kind);
+        EXPECT_EQ(pair_kernel_kind(), kind);
         std::vector<double> out;
         std::size_t pairs = 0;
-        for (const double R : {radius, 0.5 * radius, 0.8 * radius}) {
+        // Dense blocks (the full radius; the near rows), packed ones (0.6).
+        for (const double R : {radius, 0.5 * radius, 0.8 * radius, 0.6 * radius}) {
           for (std::size_t i = 0; i < n; ++i) {
             double sw = 0, sx = 0, sy = 0, sz = 0;
             auto add = [&](std::uint32_t j, double dx, double dy, double dz, double r2, double w) {
