@@ -123,16 +123,18 @@ void Simulation::rebuild_neighbors(bool sort) {
   // got no faster, 0.66 -> 0.73 s at 2 threads (docs/PERFORMANCE.md).
   grid_.build(state_.particles, consts_.r_max, &domain_, sort, sc_.dimension == 3 ? 2 : 1);
   // Most passes of a step reach r_nd only (number density, gradient,
-  // surface detection), about half the list's radius in 2-D. The near rows
-  // cost two more compares and stores per candidate of the scan: in 2-D
-  // (~140 candidates a particle) that is less than they save, 2-D dam break
-  // 3.36 -> 3.27 s; in 3-D (~800 candidates at 3.1 l0) more, 11.5 -> 12.0 s
-  // (docs/PERFORMANCE.md).
+  // surface detection), about two thirds of the list's radius. The near
+  // rows cost one more compare and compressed store per four candidates of
+  // the scan, less than they save in 2-D (2-D dam break 3.36 -> 3.27 s) and,
+  // since the scan went four candidates at a time, in 3-D too (~37 of ~119
+  // entries a row: 3-D dam break neighbour phase 1.18 -> 0.95 s; before, at
+  // two compares and stores per candidate, 11.5 -> 12.0 s in all;
+  // docs/PERFORMANCE.md).
   nl_.build(state_.particles, grid_, consts_.r_max, keeps_near_rows() ? consts_.r_nd : 0.0);
   refresh_properties();
 }
 
-bool Simulation::keeps_near_rows() const { return sc_.dimension == 2 && consts_.r_nd < consts_.r_max; }
+bool Simulation::keeps_near_rows() const { return consts_.r_nd < consts_.r_max; }
 
 void Simulation::refresh_properties() {
   update_properties(sc_, state_.particles, state_.particles.shear_rate, props_);
@@ -405,11 +407,11 @@ void Simulation::step_classic(double dt) {
   if (sc_.shifting.enabled) {
     // Shifting reaches r_nd only: the near rows filtered anew at the moved
     // positions give it the same pairs in the same order as the full rows
-    // (bit for bit), without its filter's unpredictable branch. 2-D only,
-    // like the near rows of the build: in 3-D (~119 entries a row, ~37
-    // within r_nd) the pass cost more than it saved, 3-D dam break t_other
-    // 0.46 -> 0.71 s.
-    if (keeps_near_rows()) nl_.refilter_near(ps, consts_.r_nd);
+    // (bit for bit), without its filter's unpredictable branch. 2-D only:
+    // in 3-D (~119 entries a row, ~37 within r_nd) the refilter costs more
+    // than it saves (3-D dam break t_other 0.30 -> 0.39 s; the pair loop's
+    // packed blocks hand shifting only the pairs within r_nd anyway).
+    if (keeps_near_rows() && sc_.dimension == 2) nl_.refilter_near(ps, consts_.r_nd);
     shifting_.apply(ps, nl_, consts_, sc_.shifting, pressure_.surface());
     nl_.drop_near();
   }

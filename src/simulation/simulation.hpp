@@ -99,8 +99,9 @@ class Simulation {
 
  private:
   void rebuild_neighbors(bool sort);
-  // Whether the list keeps near rows (r_nd) beside the full ones: in 2-D,
-  // where they save more than they cost (see rebuild_neighbors).
+  // Whether the list keeps near rows (r_nd) beside the full ones: whenever
+  // r_nd is inside the list's radius (they save more than they cost, see
+  // rebuild_neighbors).
   bool keeps_near_rows() const;
   // Density and viscosity of every particle from its material (and shear
   // rate); walls take the density of the fluid beside them.
