@@ -337,6 +337,7 @@ void NeighborList::build(const ParticleSet& ps, const CellGrid& grid, double rad
     std::rethrow_exception(error);
   }
   near_radius_ = near_radius;
+  near_filtered_ = near_radius;
 }
 
 void NeighborList::refilter_near(const ParticleSet& ps, double near_radius) {
@@ -390,6 +391,7 @@ void NeighborList::refilter_near(const ParticleSet& ps, double near_radius) {
   near_.segments.resize(static_cast<std::size_t>(nt_used));
   if (error) std::rethrow_exception(error);
   near_radius_ = near_radius;
+  near_filtered_ = near_radius;
 }
 
 }  // namespace mpsoil

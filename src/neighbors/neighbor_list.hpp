@@ -66,13 +66,24 @@ class NeighborList {
     return R <= near_radius_ ? near_.row(i) : full_.row(i);
   }
   // The radius the rows of neighbors_within(i, R) were built to.
-  double row_radius(double R) const { return R <= near_radius_ ? near_radius_ : radius_; }
+  double row_radius(double R) const { return R <= near_radius_ ? near_filtered_ : radius_; }
   // Drops the near table (neighbors_within then gives full rows). The near
   // rows hold for the positions they were filtered on, while the full list,
   // built to the largest radius, still holds every pair within a smaller R
   // after small moves: call this when the particles move between the build
   // and the next operator.
   void drop_near() { near_radius_ = 0.0; }
+  // The particles moved by at most `moved` since the near rows were filtered
+  // (the classic step's correction): they still hold every pair now within
+  // near_radius - 2 moved (each pair's distance changed by at most 2 moved),
+  // in row order, so a pass of that radius or less still reads them and
+  // gets the full rows' pairs, bit for bit (the collision term, R = 0.5 l0
+  // against r_nd = 2.1 l0). A margin of 1e-9 of the radius covers the
+  // rounding of the distances. Drops the rows if nothing is left.
+  void shrink_near(double moved) {
+    const double r = near_radius_ - 2.0 * moved - 1e-9 * near_radius_;
+    near_radius_ = r > 0.0 ? r : 0.0;
+  }
   // Fills the near table anew from the full rows at the set's present
   // positions: every j of row i with r_ij^2 < near_radius^2 (the expression
   // of for_each_pair), in row order. For a pass after a move that stays
@@ -135,7 +146,8 @@ class NeighborList {
 
   int dim_ = 3;
   double radius_ = 0.0;
-  double near_radius_ = 0.0;
+  double near_radius_ = 0.0;    // the rows hold every pair within it
+  double near_filtered_ = 0.0;  // the radius they were filtered to
   MinimumImage image_;
   Table full_;
   Table near_;

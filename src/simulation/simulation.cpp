@@ -399,11 +399,14 @@ void Simulation::step_classic(double dt) {
 
   // 4. Correction, then the collision term.
   t0 = Clock::now();
-  pressure_.correct(ps, nl_, props_, consts_, sc_.pressure, dt);
+  const double moved = pressure_.correct(ps, nl_, props_, consts_, sc_.pressure, dt);
   // The correction moved the particles: the near rows no longer hold every
-  // pair within r_nd, the full rows still do.
-  nl_.drop_near();
+  // pair within r_nd, the full rows still do; the near rows still hold every
+  // pair within r_nd - 2 moved, which the collision term's 0.5 l0 is well
+  // inside (it reads ~13 entries a row in 2-D instead of ~30).
+  nl_.shrink_near(moved);
   if (sc_.collision.enabled) report_.collisions = collision_.apply(ps, nl_, props_, consts_, sc_.collision, dt);
+  nl_.drop_near();  // the collision term moved them again
   if (sc_.shifting.enabled) {
     // Shifting reaches r_nd only: the near rows filtered anew at the moved
     // positions give it the same pairs in the same order as the full rows

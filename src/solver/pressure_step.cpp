@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 
 #include "core/parallel.hpp"
 #include "mps/pair_loop.hpp"
@@ -137,24 +139,31 @@ SolveStats PressureStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
   return stats;
 }
 
-void PressureStep::correct(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props,
-                           const MpsConstants& c, const PressureSettings& settings, double dt) {
+double PressureStep::correct(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props,
+                             const MpsConstants& c, const PressureSettings& settings, double dt) {
   const std::size_t n = ps.size();
   pressure_gradient(ps, nl, c, settings.gradient, settings.correction_threshold, props.uniform_density ? std::span<const double>{} : props.density,
                     dux_, duy_, duz_);
   const bool three_d = c.dimension == 3;
-  parallel_for(n, [&](std::size_t i) {
-    if (ps.role[i] != ParticleRole::Fluid) return;
+  double moved2 = 0.0;
+  const auto m = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static) reduction(max : moved2) if (n > kParallelMinItems)
+  for (std::int64_t k = 0; k < m; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    if (ps.role[i] != ParticleRole::Fluid) continue;
     const double s = -dt / props.density[i];
+    const double mx = dt * s * dux_[i], my = dt * s * duy_[i], mz = three_d ? dt * s * duz_[i] : 0.0;
     ps.vx[i] += s * dux_[i];
     ps.vy[i] += s * duy_[i];
-    ps.x[i] += dt * s * dux_[i];
-    ps.y[i] += dt * s * duy_[i];
+    ps.x[i] += mx;
+    ps.y[i] += my;
     if (three_d) {
       ps.vz[i] += s * duz_[i];
-      ps.z[i] += dt * s * duz_[i];
+      ps.z[i] += mz;
     }
-  });
+    moved2 = std::max(moved2, mx * mx + my * my + mz * mz);
+  }
+  return std::sqrt(moved2);
 }
 
 }  // namespace mpsoil

@@ -25,9 +25,10 @@ class PressureStep {
                    const PressureSettings& settings, double dt, const LinearSolveSettings& solve);
 
   // u <- u - (dt/rho) grad p and x <- x + dt * du for fluid particles, with
-  // the gradient of solver/pressure_gradient.hpp.
-  void correct(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props, const MpsConstants& c,
-               const PressureSettings& settings, double dt);
+  // the gradient of solver/pressure_gradient.hpp. Returns the largest
+  // displacement |dt du| (for NeighborList::shrink_near).
+  double correct(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props, const MpsConstants& c,
+                 const PressureSettings& settings, double dt);
 
   const std::vector<std::uint8_t>& surface() const { return surface_; }
   std::size_t surface_count() const { return surface_count_; }

@@ -481,7 +481,8 @@ TEST(NeighborSearch, Avx2AndPortableScansGiveTheSameRows) {
     // A spacing and radii that are powers of two times small integers:
     // many pairs lie exactly at either cut-off, in exact arithmetic.
     const ParticleSet lattice = lattice_set(dim, dim == 2 ? 60 : 16, 0.0625);
-    const ParticleSet moved = random_set(dim, dim == 2 ? 20000 : 12000, {0, 0, 0}, {1, 1, dim == 3 ? 1.0 : 0.0}, 5);
+    const ParticleSet moved =
+        random_set(dim, dim == 2 ? 20000 : 12000, {0, 0, 0}, {1, 1, dim == 3 ? 1.0 : 0.0}, 5);
     for (const ParticleSet* base : {&lattice, &moved}) {
       ParticleSet ps = *base;
       const double radius = base == &lattice ? 3 * 0.0625 : (dim == 2 ? 0.012 : 0.05);
@@ -555,6 +556,54 @@ TEST(NeighborSearch, RefilterNearAfterASmallMove) {
       EXPECT_EQ(nl.near_total(), entries);
       EXPECT_GT(entries, n);  // the test must exercise neighbours
     }
+  }
+}
+
+TEST(NeighborSearch, ShrunkNearRowsHoldEveryPairWithinTheSmallerRadius) {
+  // The classic step's collision term after the correction: the near rows
+  // were filtered before a move of at most D; within near - 2D they still
+  // hold every pair, in the order of the full rows filtered the same way.
+  for (const int dim : {2, 3}) {
+    SCOPED_TRACE(::testing::Message() << "dim " << dim);
+    const std::size_t n = dim == 2 ? 20000 : 12000;
+    const double radius = dim == 2 ? 0.02 : 0.08, near = 0.7 * radius;
+    ParticleSet ps = random_set(dim, n, {0, 0, 0}, {1, 1, dim == 3 ? 1.0 : 0.0}, 9 + dim);
+    CellGrid grid;
+    grid.build(ps, radius);
+    NeighborList nl;
+    nl.build(ps, grid, radius, near);
+    const double moved = 0.2 * near;  // every particle moves by exactly this
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const double a = static_cast<double>(7 * i);
+      ps.x[i] += moved * std::cos(a);
+      ps.y[i] += moved * std::sin(a);
+    }
+    nl.shrink_near(moved);
+    EXPECT_LT(nl.near_radius(), near - 2 * moved);
+    EXPECT_GT(nl.near_radius(), near - 2 * moved - 1e-6 * near);
+    const double R = nl.near_radius();
+    const Rows expected = brute_force(ps, R, MinimumImage());
+    std::size_t entries = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      auto within = [&](std::span<const std::uint32_t> row) {
+        std::vector<std::uint32_t> kept;
+        for (const auto j : row) {
+          const double dx = ps.x[j] - ps.x[i], dy = ps.y[j] - ps.y[i], dz = ps.z[j] - ps.z[i];
+          if (dx * dx + dy * dy + dz * dz < R * R) kept.push_back(j);
+        }
+        return kept;
+      };
+      std::vector<std::uint32_t> from_near = within(nl.neighbors_within(i, R));
+      ASSERT_EQ(from_near, within(nl.neighbors(i))) << "row " << i;
+      std::sort(from_near.begin(), from_near.end());
+      ASSERT_EQ(from_near, expected[i]) << "row " << i << " against brute force";
+      entries += from_near.size();
+    }
+    EXPECT_GT(entries, n);
+    // Beyond the shrunk radius the full rows serve again.
+    EXPECT_EQ(nl.neighbors_within(0, 0.9 * near).data(), nl.neighbors(0).data());
+    nl.shrink_near(near);
+    EXPECT_EQ(nl.near_radius(), 0.0);
   }
 }
 
