@@ -22,6 +22,8 @@
 
 #include "mps/lattice.hpp"
 #include "mps/operators.hpp"
+#include "mps/pair_geometry.hpp"
+#include "mps/pair_loop.hpp"
 #include "neighbors/cell_grid.hpp"
 #include "neighbors/neighbor_list.hpp"
 #include "particles/particle_set.hpp"
@@ -163,7 +165,8 @@ void BM_Laplacian(benchmark::State& state) {
     laplacian(ps, nl, kRadius, lc.n0, lc.lambda, ps.pressure, out);
     benchmark::ClobberMemory();
   }
-  set_counters(state, ps, ps.memory_bytes() + grid.memory_bytes() + nl.memory_bytes() + out.capacity() * 8, &nl);
+  set_counters(state, ps, ps.memory_bytes() + grid.memory_bytes() + nl.memory_bytes() + out.capacity() * 8,
+               &nl);
 }
 
 // What one time step pays before any physics: sort into cells, list, n_i.
@@ -205,10 +208,49 @@ void BM_GridQueryDensity(benchmark::State& state) {
   set_counters(state, ps, ps.memory_bytes() + grid.memory_bytes(), nullptr);
 }
 
+// One pair-loop pass (a gradient-like row sum, w dx / r^2) over the list,
+// with the portable or the AVX2 block kernels (src/mps/pair_geometry.hpp).
+// range(1): 0 portable, 1 AVX2; range(2): R in percent of the list's radius
+// (100: dense blocks; 68, the 3-D r_nd / r_lap: packed blocks, ~30 % of the
+// entries kept; on this lattice R = 1.43 l0 cuts through the shell of the
+// diagonal neighbours at 1.41 l0, so the portable loop's branch is
+// unpredictable there).
+void BM_PairLoop(benchmark::State& state) {
+  const auto kind = static_cast<PairKernelKind>(state.range(1));
+  if (pair_kernels_of(kind) == nullptr) {
+    state.SkipWithError("this CPU has no AVX2");
+    return;
+  }
+  const PairKernelKind before = limit_pair_kernels(kind);
+  ParticleSet ps = lattice(static_cast<std::size_t>(state.range(0)));
+  CellGrid grid;
+  grid.build(ps, kRadius);
+  NeighborList nl;
+  nl.build(ps, grid, kRadius);
+  const double R = kRadius * static_cast<double>(state.range(2)) / 100.0;
+  std::vector<double> out(ps.size());
+  for (auto _ : state) {
+    for_each_row(ps.size(), nl, [&](std::size_t i, auto periodic) {
+      double sum = 0.0;
+      for_each_pair<decltype(periodic)::value>(
+          ps, nl, i, R,
+          [&](std::uint32_t, double dx, double, double, double r2, double w) { sum += w * dx / r2; });
+      out[i] = sum;
+    });
+    benchmark::ClobberMemory();
+  }
+  limit_pair_kernels(before);
+  set_counters(state, ps, ps.memory_bytes() + grid.memory_bytes() + nl.memory_bytes(), &nl);
+  state.counters["entries/s"] = benchmark::Counter(
+      static_cast<double>(nl.total()) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 // With --benchmark_repetitions the script reports the minimum over the
 // repetitions: on a shared machine other processes only ever add time, so the
 // fastest repetition is the best estimate of the kernel's own cost.
-double minimum(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); }
+double minimum(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end());
+}
 
 void sizes(benchmark::internal::Benchmark* b) {
   b->Arg(10'000)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -225,5 +267,10 @@ BENCHMARK(BM_NumberDensity)->Apply(sizes);
 BENCHMARK(BM_Laplacian)->Apply(sizes);
 BENCHMARK(BM_GridListDensity)->Apply(sizes);
 BENCHMARK(BM_GridQueryDensity)->Apply(sizes);
+BENCHMARK(BM_PairLoop)
+    ->ArgsProduct({{100'000}, {0, 1}, {100, 68}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->ComputeStatistics("min", minimum);
 
 BENCHMARK_MAIN();
