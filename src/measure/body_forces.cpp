@@ -35,8 +35,8 @@ std::vector<BodyForce> measure_body_forces(const ParticleSet& ps, const Neighbor
       // the roles skips them before the pair loop's geometry (3-D dam break:
       // the measurement was 3.7 % of a one-core run).
       const auto row = nl.neighbors_within(j, c.r_lap);
-      if (std::none_of(row.begin(), row.end(), [&](std::uint32_t i) { return ps.role[i] == ParticleRole::Fluid; }))
-        continue;
+      const auto is_fluid = [&](std::uint32_t i) { return ps.role[i] == ParticleRole::Fluid; };
+      if (std::none_of(row.begin(), row.end(), is_fluid)) continue;
       const WallSurfacePoint* surface = no_slip_surface.empty() ? nullptr : &no_slip_surface[ps.id[j]];
       for_each_pair<true>(
           ps, nl, j, c.r_lap, [&](std::uint32_t i, double dx, double dy, double dz, double, double w) {
