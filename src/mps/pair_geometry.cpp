@@ -15,41 +15,37 @@ namespace mpsoil {
 
 namespace {
 
-// The expressions of the scalar pair loop, one pair at a time: every lane.
-void portable_dense(const PairOrigin& o, const std::uint32_t* js, int m, PairBlock& b) {
-  for (int k = 0; k < m; ++k) {
-    const std::uint32_t j = js[k];
-    double dx = o.px[j] - o.xi;
-    double dy = o.py[j] - o.yi;
-    double dz = o.pz[j] - o.zi;
-    if (o.image != nullptr) o.image->apply(dx, dy, dz);
-    const double r2 = dx * dx + dy * dy + dz * dz;
-    b.dx[k] = dx;
-    b.dy[k] = dy;
-    b.dz[k] = dz;
-    b.r2[k] = r2;
-    b.w[k] = o.radius / std::sqrt(r2) - 1.0;
-  }
+// The expressions of the scalar pair loop, one pair at a time: puts pair
+// (i, j) in slot `at` of b, all but w; returns r^2.
+inline double scalar_pair(const PairOrigin& o, std::uint32_t j, int at, PairBlock& b) {
+  double dx = o.px[j] - o.xi;
+  double dy = o.py[j] - o.yi;
+  double dz = o.pz[j] - o.zi;
+  if (o.image != nullptr) o.image->apply(dx, dy, dz);
+  const double r2 = dx * dx + dy * dy + dz * dz;
+  b.j[at] = j;
+  b.dx[at] = dx;
+  b.dy[at] = dy;
+  b.dz[at] = dz;
+  b.r2[at] = r2;
+  return r2;
 }
 
-// The same, keeping only the pairs inside the radius.
+inline double scalar_weight(const PairOrigin& o, double r2) { return o.radius / std::sqrt(r2) - 1.0; }
+
+void portable_dense(const PairOrigin& o, const std::uint32_t* js, int m, PairBlock& b) {
+  for (int k = 0; k < m; ++k) b.w[k] = scalar_weight(o, scalar_pair(o, js[k], k, b));
+}
+
+// The same, keeping only the pairs inside the radius (a pair outside is
+// overwritten by the next), with a weight for those only.
 int portable_packed(const PairOrigin& o, const std::uint32_t* js, int m, PairBlock& b) {
   const double r2max = o.radius * o.radius;
   int kept = 0;
   for (int k = 0; k < m; ++k) {
-    const std::uint32_t j = js[k];
-    double dx = o.px[j] - o.xi;
-    double dy = o.py[j] - o.yi;
-    double dz = o.pz[j] - o.zi;
-    if (o.image != nullptr) o.image->apply(dx, dy, dz);
-    const double r2 = dx * dx + dy * dy + dz * dz;
+    const double r2 = scalar_pair(o, js[k], kept, b);
     if (!(r2 < r2max && r2 > 0.0)) continue;
-    b.j[kept] = j;
-    b.dx[kept] = dx;
-    b.dy[kept] = dy;
-    b.dz[kept] = dz;
-    b.r2[kept] = r2;
-    b.w[kept] = o.radius / std::sqrt(r2) - 1.0;
+    b.w[kept] = scalar_weight(o, r2);
     ++kept;
   }
   return kept;
