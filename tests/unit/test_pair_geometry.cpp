@@ -1,12 +1,15 @@
 // The pair-geometry kernels (src/mps/pair_geometry.hpp): the AVX2 kernel
 // keeps the same pairs as the portable one, in the same order, with bit for
 // bit the same values, on random positions and periodic images, in blocks
-// of every length; and the pair loop gives the same row sums with either.
+// of every length; and the pair loop gives the row sums of the scalar loop
+// it replaced with either, in rows of one block and of several.
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -127,7 +130,7 @@ TEST(PairGeometry, Avx2KernelMatchesPortableBitForBit) {
   EXPECT_LT(kept, lanes - lanes / 20);
 }
 
-TEST(PairGeometry, PairLoopGivesTheSameSumsWithEitherKernel) {
+TEST(PairGeometry, PairLoopGivesTheScalarLoopsSumsWithEitherKernel) {
   if (pair_kernels_of(PairKernelKind::avx2) == nullptr) GTEST_SKIP() << "this build or CPU has no AVX2";
   for (const int dim : {2, 3}) {
     for (const bool periodic : {false, true}) {
@@ -138,7 +141,9 @@ TEST(PairGeometry, PairLoopGivesTheSameSumsWithEitherKernel) {
       const std::size_t n = dim == 2 ? 6000 : 5000;
       for (std::size_t i = 0; i < n; ++i)
         ps.add(Vec3{u(rng), u(rng), dim == 3 ? u(rng) : 0.0}, ParticleRole::Fluid, 0, 0);
-      const double radius = dim == 2 ? 0.05 : 0.12;
+      // Rows of ~47 entries in 2-D and ~86 in 3-D: more than a block
+      // (PairBlock::kSize) in 3-D, so a row's blocks follow one another.
+      const double radius = dim == 2 ? 0.05 : 0.16;
       Domain domain;
       domain.hi = {1.0, 1.0, 1.0};
       domain.periodic = {periodic, false, false};
@@ -148,9 +153,10 @@ TEST(PairGeometry, PairLoopGivesTheSameSumsWithEitherKernel) {
       nl.build(ps, grid, radius, 0.5 * radius);
       // Row sums of the kinds the operators take, at the full radius and
       // at the near one (the near rows), in the row order of the list.
-      auto sums = [&](PairKernelKind kind) {
-        const KernelCap cap(kind);
-        EXPECT_EQ(pair_kernel_kind(), kind);
+      // kind = nullopt: the reference, the scalar loop the pair loop replaced
+      // (every full-row entry, filtered and weighted one at a time).
+      auto sums = [&](std::optional<PairKernelKind> kind) {
+        const KernelCap cap(kind.value_or(PairKernelKind::portable));
         std::vector<double> out;
         std::size_t pairs = 0;
         // Dense blocks (the full radius; the near rows), packed ones (0.6).
@@ -164,19 +170,35 @@ TEST(PairGeometry, PairLoopGivesTheSameSumsWithEitherKernel) {
               sz += w * dz / r2;
               ++pairs;
             };
-            if (periodic)
+            if (!kind) {
+              const MinimumImage& image = nl.image();
+              for (const std::uint32_t j : nl.neighbors(i)) {
+                double dx = ps.x[j] - ps.x[i], dy = ps.y[j] - ps.y[i], dz = ps.z[j] - ps.z[i];
+                image.apply(dx, dy, dz);
+                const double r2 = dx * dx + dy * dy + dz * dz;
+                if (r2 < R * R && r2 > 0.0) add(j, dx, dy, dz, r2, R / std::sqrt(r2) - 1.0);
+              }
+            } else if (periodic) {
               for_each_pair<true>(ps, nl, i, R, add);
-            else
+            } else {
               for_each_pair<false>(ps, nl, i, R, add);
+            }
             out.insert(out.end(), {sw, sx, sy, sz});
           }
         }
         EXPECT_GT(pairs, 100000u);
+        if (dim == 3) {
+          EXPECT_GT(nl.total(), static_cast<std::size_t>(PairBlock::kSize) * n);
+        }
         return out;
       };
-      const std::vector<double> wide = sums(PairKernelKind::avx2), portable = sums(PairKernelKind::portable);
-      ASSERT_EQ(wide.size(), portable.size());
-      EXPECT_EQ(std::memcmp(wide.data(), portable.data(), wide.size() * sizeof(double)), 0);
+      const std::vector<double> reference = sums(std::nullopt);
+      for (const PairKernelKind kind : {PairKernelKind::portable, PairKernelKind::avx2}) {
+        SCOPED_TRACE(pair_kernel_name(kind));
+        const std::vector<double> got = sums(kind);
+        ASSERT_EQ(got.size(), reference.size());
+        EXPECT_EQ(std::memcmp(got.data(), reference.data(), got.size() * sizeof(double)), 0);
+      }
     }
   }
 }
