@@ -15,20 +15,11 @@ namespace mpsoil {
 
 namespace {
 
-// The expressions of the scalar pair loop, one pair at a time: puts pair
-// (i, j) in slot `at` of b, all but w; returns r^2.
+// One pair at a time (pair_offset): puts pair (i, j) in slot `at` of b, all
+// but w; returns r^2.
 inline double scalar_pair(const PairOrigin& o, std::uint32_t j, int at, PairBlock& b) {
-  double dx = o.px[j] - o.xi;
-  double dy = o.py[j] - o.yi;
-  double dz = o.pz[j] - o.zi;
-  if (o.image != nullptr) o.image->apply(dx, dy, dz);
-  const double r2 = dx * dx + dy * dy + dz * dz;
   b.j[at] = j;
-  b.dx[at] = dx;
-  b.dy[at] = dy;
-  b.dz[at] = dz;
-  b.r2[at] = r2;
-  return r2;
+  return b.r2[at] = pair_offset(o, j, b.dx[at], b.dy[at], b.dz[at]);
 }
 
 inline double scalar_weight(const PairOrigin& o, double r2) { return o.radius / std::sqrt(r2) - 1.0; }

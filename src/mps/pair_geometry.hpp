@@ -50,6 +50,17 @@ struct PairOrigin {
   bool planar;                // 2-D: every z is 0
 };
 
+// x_ij = x_j - x_i (minimum image where o.image) and r^2 for one pair: the
+// scalar expression that every pair path (and every lane of the AVX2
+// kernels) evaluates, in this order.
+inline double pair_offset(const PairOrigin& o, std::uint32_t j, double& dx, double& dy, double& dz) {
+  dx = o.px[j] - o.xi;
+  dy = o.py[j] - o.yi;
+  dz = o.pz[j] - o.zi;
+  if (o.image != nullptr) o.image->apply(dx, dy, dz);
+  return dx * dx + dy * dy + dz * dz;
+}
+
 // Both kernels take the neighbours js[0, m), m <= PairBlock::kSize.
 // dense fills b.dx .. b.w[0, m) for every one (r^2 may be 0 or beyond R^2,
 // w is then inf or negative: the caller filters, as the scalar loop did);

@@ -32,6 +32,21 @@ void for_each_row(std::size_t n_rows, const NeighborList& nl, Row&& row) {
   }
 }
 
+// What the pair paths need of particle i; no image where !Periodic, so the
+// compiler drops the minimum-image test.
+template <bool Periodic>
+inline PairOrigin pair_origin(const ParticleSet& ps, const NeighborList& nl, std::size_t i, double R) {
+  return PairOrigin{ps.x.data(),
+                    ps.y.data(),
+                    ps.z.data(),
+                    ps.x[i],
+                    ps.y[i],
+                    ps.z[i],
+                    R,
+                    Periodic ? &nl.image() : nullptr,
+                    ps.dimension() == 2};
+}
+
 // The pairs come a block at a time from the kernels for this CPU
 // (pair_geometry.hpp: roots and divisions four at a time, bit for bit those
 // of one at a time). Rows built to about R take the dense kernel and a
@@ -44,15 +59,7 @@ template <bool Periodic, class F>
                                                  double R, F&& f) {
   constexpr double kPackBelow = 0.8;  // R / row radius
   const std::span<const std::uint32_t> row = nl.neighbors_within(i, R);
-  const PairOrigin origin{ps.x.data(),
-                          ps.y.data(),
-                          ps.z.data(),
-                          ps.x[i],
-                          ps.y[i],
-                          ps.z[i],
-                          R,
-                          Periodic ? &nl.image() : nullptr,
-                          ps.dimension() == 2};
+  const PairOrigin origin = pair_origin<Periodic>(ps, nl, i, R);
   const PairKernels& kernels = pair_kernels();
   PairBlock b;
   if (R < kPackBelow * nl.row_radius(R)) {
@@ -82,18 +89,11 @@ template <bool Periodic, class F>
 // this loop reaches the few pairs within R and nothing more).
 template <bool Periodic, class F>
 inline void for_each_neighbor(const ParticleSet& ps, const NeighborList& nl, std::size_t i, double R, F&& f) {
-  const double* px = ps.x.data();
-  const double* py = ps.y.data();
-  const double* pz = ps.z.data();
-  const double xi = px[i], yi = py[i], zi = pz[i];
+  const PairOrigin origin = pair_origin<Periodic>(ps, nl, i, R);
   const double r2max = R * R;
-  const MinimumImage& image = nl.image();
   for (const std::uint32_t j : nl.neighbors_within(i, R)) {
-    double dx = px[j] - xi;
-    double dy = py[j] - yi;
-    double dz = pz[j] - zi;
-    if constexpr (Periodic) image.apply(dx, dy, dz);
-    const double r2 = dx * dx + dy * dy + dz * dz;
+    double dx, dy, dz;
+    const double r2 = pair_offset(origin, j, dx, dy, dz);
     if (r2 < r2max && r2 > 0.0) f(j, dx, dy, dz, r2);
   }
 }

@@ -26,6 +26,7 @@
 
 #include "core/error.hpp"
 #include "mpsoil/build_info.hpp"
+#include "mps/pair_geometry.hpp"
 #include "neighbors/neighbor_list.hpp"
 #include "output/atomic_file.hpp"
 #include "output/csv_writer.hpp"
@@ -750,6 +751,7 @@ TEST(OutputRunInfo, RecordsProvenanceAndVerbatimInput) {
   EXPECT_FALSE(info["host"].get<std::string>().empty());
   EXPECT_GE(info["threads"].get<int>(), 1);
   EXPECT_EQ(info["neighbor_scan"], NeighborList::uses_avx2_scan() ? "avx2" : "sse2");
+  EXPECT_EQ(info["pair_kernel"], pair_kernel_name(pair_kernel_kind()));
   EXPECT_EQ(info["scenario_path"], "cases/dam.toml");
   EXPECT_EQ(info["resolved_parameters"], params);
 
