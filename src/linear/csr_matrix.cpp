@@ -51,22 +51,26 @@ void CsrMatrix::sort_rows() {
   const auto n = static_cast<std::int64_t>(rows_);
   Index* __restrict col = col_.data();
   double* __restrict val = val_.data();
-#pragma omp parallel for schedule(static) if (n > kParallelMinRows)
-  for (std::int64_t i = 0; i < n; ++i) {
-    const Offset b = row_ptr_[i], e = row_ptr_[i + 1];
-    for (Offset k = b + 1; k < e; ++k) {
-      const Index c = col[k];
-      if (col[k - 1] <= c) continue;
-      const double v = val[k];
-      Offset q = k;
-      for (; q > b && col[q - 1] > c; --q) {
-        col[q] = col[q - 1];
-        val[q] = val[q - 1];
+  // Balanced by the times of the last sorts (core/work_split.hpp): the
+  // rows' disorder, and so their cost, is uneven.
+  static WorkSplit split;
+  split_for(split, rows_, n > kParallelMinRows, [&](std::size_t first, std::size_t last) {
+    for (std::size_t i = first; i < last; ++i) {
+      const Offset b = row_ptr_[i], e = row_ptr_[i + 1];
+      for (Offset k = b + 1; k < e; ++k) {
+        const Index c = col[k];
+        if (col[k - 1] <= c) continue;
+        const double v = val[k];
+        Offset q = k;
+        for (; q > b && col[q - 1] > c; --q) {
+          col[q] = col[q - 1];
+          val[q] = val[q - 1];
+        }
+        col[q] = c;
+        val[q] = v;
       }
-      col[q] = c;
-      val[q] = v;
     }
-  }
+  });
 }
 
 void CsrMatrix::check_structure() const {

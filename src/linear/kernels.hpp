@@ -9,11 +9,16 @@
 // left to right, and adds the chunk sums in chunk order. The result is
 // bitwise identical for any thread count, and the chunk buffer lives on the
 // stack, so nothing is allocated per call.
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <span>
+
+#include "core/work_split.hpp"
 
 namespace mpsoil::linear {
 
@@ -50,14 +55,42 @@ inline constexpr std::int64_t kParallelMinNonzeros = 16384;
 // Both split the iterations the same way (static), and the reductions use
 // the same chunks, so a solve gives bitwise the same result either way.
 
+// The ranges of a team's loops: a region that sets one on each of its
+// threads (PcgSolver::solve) has every team loop split by `split` instead of
+// evenly, and each thread adds the time and the items of its ranges to
+// seconds[t] and items[t], from which the split learns after the region
+// (core/work_split.hpp). The split moves items between threads, never
+// changes what is computed for one, and the reductions go by fixed chunks,
+// so the results stay the same.
+struct TeamSplit {
+  const WorkSplit* split = nullptr;
+  double* seconds = nullptr;
+  double* items = nullptr;
+};
+// The calling thread's TeamSplit, or null (even static ranges).
+inline thread_local TeamSplit* team_split_of_thread = nullptr;
+
 // for i in [0, n): f(i). `parallel` is the if-clause of the own region
 // (Team = false); a team always shares the loop.
 template <bool Team, class F>
 inline void team_for(std::int64_t n, bool parallel, F&& f) {
   if constexpr (Team) {
     (void)parallel;
+    if (TeamSplit* ts = team_split_of_thread) {
+      const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+      const auto un = static_cast<std::size_t>(n);
+      const auto b = static_cast<std::int64_t>(ts->split->begin(un, t, nt));
+      const auto e = static_cast<std::int64_t>(ts->split->begin(un, t + 1, nt));
+      const auto t0 = std::chrono::steady_clock::now();
+      for (std::int64_t i = b; i < e; ++i) f(i);
+      const auto ut = static_cast<std::size_t>(t);
+      ts->seconds[ut] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      ts->items[ut] += static_cast<double>(e - b);
+#pragma omp barrier
+    } else {
 #pragma omp for schedule(static)
-    for (std::int64_t i = 0; i < n; ++i) f(i);
+      for (std::int64_t i = 0; i < n; ++i) f(i);
+    }
   } else {
 #pragma omp parallel for schedule(static) if (parallel)
     for (std::int64_t i = 0; i < n; ++i) f(i);

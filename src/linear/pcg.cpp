@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -271,14 +272,30 @@ SolveResult PcgSolver::solve(const CsrMatrix& a, std::span<const double> b, std:
   }
   SolveResult res;
   parts_.resize(2 * kMaxReductionChunks);
+  std::array<double, WorkSplit::kMaxThreads> seconds{}, items{};
+  int team_size = 1;
 #pragma omp parallel
   {
+    const int nt = omp_get_num_threads();
+    // Loops split by the speeds the last solves measured, unless the team
+    // is larger than a WorkSplit handles (then even, as omp for splits).
+    TeamSplit split{&split_, seconds.data(), items.data()};
+    team_split_of_thread = nt <= WorkSplit::kMaxThreads ? &split : nullptr;
     Reductions<true> red;
     red.parts[0] = parts_.data();
     red.parts[1] = parts_.data() + kMaxReductionChunks;
     const SolveResult mine = cg(red, a, *precond_, b, x, r, z, p, q, tol, max_it);
+    team_split_of_thread = nullptr;
     // Every thread holds the same result; one of them hands it out.
-    if (omp_get_thread_num() == 0) res = mine;
+    if (omp_get_thread_num() == 0) {
+      res = mine;
+      team_size = nt;
+    }
+  }
+  if (team_size <= WorkSplit::kMaxThreads) {
+    const auto u = static_cast<std::size_t>(team_size);
+    split_.learn_rates(team_size, std::span<const double>(items.data(), u),
+                       std::span<const double>(seconds.data(), u));
   }
   return res;
 }

@@ -29,6 +29,7 @@
 #include <span>
 #include <vector>
 
+#include "core/work_split.hpp"
 #include "linear/csr_matrix.hpp"
 #include "linear/preconditioner.hpp"
 
@@ -76,6 +77,10 @@ class PcgSolver {
   // The preconditioner of the current setup (throws std::logic_error if none).
   const PreconditionerOp& preconditioner() const;
 
+  // How the loops of a solve in one region go to its threads; exposed for
+  // tests that make it uneven.
+  WorkSplit& work_split() { return split_; }
+
  private:
   static constexpr std::size_t kNoSetup = static_cast<std::size_t>(-1);
   void ensure_workspace(std::size_t n);
@@ -85,6 +90,9 @@ class PcgSolver {
   std::size_t setup_rows_ = kNoSetup;
   std::vector<double> r_, z_, p_, q_;
   std::vector<double> parts_;  // chunk sums of the reductions of a solve in one region
+  // How the loops of a solve in one region are split among its threads,
+  // learnt from the solves before (core/work_split.hpp).
+  WorkSplit split_;
 };
 
 // One-shot convenience: setup + solve with a temporary solver.

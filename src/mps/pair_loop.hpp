@@ -12,24 +12,28 @@
 #include <type_traits>
 
 #include "core/parallel.hpp"
+#include "core/work_split.hpp"
 #include "mps/pair_geometry.hpp"
 #include "neighbors/neighbor_list.hpp"
 #include "particles/particle_set.hpp"
 
 namespace mpsoil {
 
-// Runs row(i, periodic_tag) for every particle in parallel; the periodic
-// branch is resolved at compile time so the common case has no image test.
+// Runs row(i, periodic_tag) for every row in parallel; the periodic branch
+// is resolved at compile time so the common case has no image test. Each
+// call site (each Row type) keeps its own WorkSplit: a pass over the fluid
+// rows and one over all rows balance differently (core/work_split.hpp).
 template <class Row>
 void for_each_row(std::size_t n_rows, const NeighborList& nl, Row&& row) {
-  const auto n = static_cast<std::ptrdiff_t>(n_rows);
-  if (nl.image().any) {
-#pragma omp parallel for schedule(static) if (n_rows > kParallelMinItems)
-    for (std::ptrdiff_t i = 0; i < n; ++i) row(static_cast<std::size_t>(i), std::true_type{});
-  } else {
-#pragma omp parallel for schedule(static) if (n_rows > kParallelMinItems)
-    for (std::ptrdiff_t i = 0; i < n; ++i) row(static_cast<std::size_t>(i), std::false_type{});
-  }
+  static WorkSplit split;
+  const bool periodic = nl.image().any;
+  split_for(split, n_rows, n_rows > kParallelMinItems, [&](std::size_t b, std::size_t e) {
+    if (periodic) {
+      for (std::size_t i = b; i < e; ++i) row(i, std::true_type{});
+    } else {
+      for (std::size_t i = b; i < e; ++i) row(i, std::false_type{});
+    }
+  });
 }
 
 // What the pair paths need of particle i; no image where !Periodic, so the

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <exception>
 #include <stdexcept>
 #include <utility>
@@ -39,16 +40,15 @@ struct RowOut {
 };
 
 // The rows [b, e) that thread t of the nt in the current parallel region
-// builds: an even split, which Table::segment_of relies on.
+// builds: its range of `split`, which the table's segments then follow.
 struct ThreadRows {
   std::size_t b, e;
   int t, nt;
 };
-ThreadRows thread_rows(std::size_t n) {
+ThreadRows thread_rows(std::size_t n, const WorkSplit& split) {
   const int nt = omp_get_num_threads();
   const int t = omp_get_thread_num();
-  return {n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt),
-          n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt), t, nt};
+  return {split.begin(n, t, nt), split.begin(n, t + 1, nt), t, nt};
 }
 
 void check_near_radius(double near_radius, double radius) {
@@ -66,21 +66,25 @@ int row_threads(std::size_t n) { return n > kParallelThreshold ? omp_get_max_thr
 // leave a parallel region (that terminates the program): the first one is
 // returned, for the caller to rethrow after the region, with the team size
 // the runtime gave (it may be smaller than asked for).
+// The rows go by `split`, which learns from the time each thread's work took.
 template <class Work, class Finish>
-std::pair<int, std::exception_ptr> run_row_chunks(std::size_t n, int nt_max, Work&& work, Finish&& finish) {
+std::pair<int, std::exception_ptr> run_row_chunks(std::size_t n, int nt_max, WorkSplit& split, Work&& work,
+                                                  Finish&& finish) {
   int nt_used = nt_max;
   std::exception_ptr error;
+  std::array<double, WorkSplit::kMaxThreads> seconds{};
 #pragma omp parallel num_threads(nt_max)
   {
     // Not a structured binding: clang 14 cannot refer to one inside the
     // `single` below (an OpenMP construct is a nested context to it).
-    const ThreadRows rows = thread_rows(n);
+    const ThreadRows rows = thread_rows(n, split);
     const std::size_t b = rows.b, e = rows.e;
     const int t = rows.t, nt = rows.nt;
 #pragma omp single
     nt_used = nt;
     // implicit barrier
     bool ok = true;
+    const auto t0 = std::chrono::steady_clock::now();
     try {
       work(b, e, t);
     } catch (...) {
@@ -88,8 +92,13 @@ std::pair<int, std::exception_ptr> run_row_chunks(std::size_t n, int nt_max, Wor
       if (!error) error = std::current_exception();
       ok = false;
     }
+    if (t < WorkSplit::kMaxThreads)
+      seconds[static_cast<std::size_t>(t)] =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     finish(b, e, t, nt, ok);
   }
+  if (!error && nt_used <= WorkSplit::kMaxThreads)
+    split.learn(n, nt_used, std::span<const double>(seconds.data(), static_cast<std::size_t>(nt_used)));
   return {nt_used, error};
 }
 
@@ -298,7 +307,7 @@ void NeighborList::build(const ParticleSet& ps, const CellGrid& grid, double rad
   full_.segments.resize(static_cast<std::size_t>(nt_max));
   if (near) near_.segments.resize(static_cast<std::size_t>(nt_max));
   const auto [nt_used, error] = run_row_chunks(
-      n, nt_max,
+      n, nt_max, build_split_[grid.sorted() ? 0 : 1],
       [&](std::size_t b, std::size_t e, int t) {
         Segment& seg = full_.segments[static_cast<std::size_t>(t)];
         seg.first = b;
@@ -358,7 +367,7 @@ void NeighborList::refilter_near(const ParticleSet& ps, double near_radius) {
   const int nt_max = row_threads(n);
   near_.segments.resize(static_cast<std::size_t>(nt_max));
   const auto [nt_used, error] = run_row_chunks(
-      n, nt_max,
+      n, nt_max, refilter_split_,
       [&](std::size_t b, std::size_t e, int t) {
         Segment& seg = near_.segments[static_cast<std::size_t>(t)];
         seg.first = b;

@@ -27,12 +27,14 @@
 // entries taken out, a sum over it is bit for bit the same. (Shifting and
 // collision run after the correction moved the particles, when the near
 // rows are dropped.)
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
 
+#include "core/work_split.hpp"
 #include "neighbors/cell_grid.hpp"
 #include "neighbors/domain.hpp"
 #include "particles/particle_set.hpp"
@@ -65,6 +67,9 @@ class NeighborList {
   std::span<const std::uint32_t> neighbors_within(std::size_t i, double R) const {
     return R <= near_radius_ ? near_.row(i) : full_.row(i);
   }
+  // How the rows of a build go to threads, for a sorted grid or not
+  // (core/work_split.hpp); exposed for tests that make it uneven.
+  WorkSplit& build_split(bool sorted_grid) { return build_split_[sorted_grid ? 0 : 1]; }
   // The radius the rows of neighbors_within(i, R) were built to.
   double row_radius(double R) const { return R <= near_radius_ ? near_filtered_ : radius_; }
   // Drops the near table (neighbors_within then gives full rows). The near
@@ -129,9 +134,11 @@ class NeighborList {
       return {s.data.get() + (offsets[i] - s.base), count(i)};
     }
     std::size_t segment_of(std::size_t i) const {
-      // Segments split the particles evenly, so i * S / n is at most one or
-      // two segments off (empty segments exist when n < S).
+      // The segments are the threads' ranges of the build (WorkSplit), close
+      // to even, so i * S / n is at most a segment or two off, either way
+      // (empty segments exist when n < S).
       std::size_t t = i * segments.size() / size();
+      while (t > 0 && i < segments[t].first) --t;
       while (t + 1 < segments.size() && i >= segments[t + 1].first) ++t;
       return t;
     }
@@ -155,6 +162,10 @@ class NeighborList {
   // scratch of build(), kept so that a time step does not reallocate.
   std::vector<double> slot_x_, slot_y_, slot_z_;
   std::vector<std::uint32_t> slot_of_;
+  // The threads' rows of a build (sorted grid, unsorted) and of a refilter,
+  // balanced by the times of the last ones (core/work_split.hpp).
+  std::array<WorkSplit, 2> build_split_;
+  WorkSplit refilter_split_;
 };
 
 }  // namespace mpsoil

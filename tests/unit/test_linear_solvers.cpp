@@ -466,8 +466,9 @@ TEST(LinearPcg, DeterministicBitwise) {
 // Above kParallelMinRows unknowns, with more than one thread, a solve with
 // AMG or Jacobi runs in one parallel region (linear/kernels.hpp); on one thread
 // every kernel runs alone. Both must give bitwise the same x, iterations and
-// residual, for any team size, also when the solve stops at its iteration
-// cap (every thread must leave the loop at the same point).
+// residual, for any team size and any split of the team's loops, also when
+// the solve stops at its iteration cap (every thread must leave the loop at
+// the same point).
 TEST(LinearPcg, SolveInOneRegionIsTheKernelByKernelSolve) {
   const int threads = omp_get_max_threads();
   const ml::TestProblem pressure = ml::make_problem(ml::lattice_for(ml::ProblemKind::pressure, 2, 20000));
@@ -481,10 +482,19 @@ TEST(LinearPcg, SolveInOneRegionIsTheKernelByKernelSolve) {
         ml::SolverSettings s;
         s.preconditioner = p;
         s.max_iterations = cap;
-        auto solve = [&](int team) {
+        // skew: the team's loops split unevenly first (a WorkSplit taught
+        // that thread 0 is four times as fast as the others), as a slow
+        // core would make it; the split must not change the result.
+        auto solve = [&](int team, bool skew = false) {
           omp_set_num_threads(team);
           ml::PcgSolver solver(s);
           solver.setup(tp->a);
+          if (skew) {
+            std::vector<double> items(static_cast<std::size_t>(team), 1.0), seconds(items.size(), 1.0);
+            items[0] = 4.0;
+            for (int k = 0; k < 20; ++k) solver.work_split().learn_rates(team, items, seconds);
+            EXPECT_GT(solver.work_split().share(0, team), 1.5 / team);
+          }
           std::vector<double> x(tp->b.size(), 0.0);
           const ml::SolveResult r = solver.solve(tp->a, tp->b, x);
           omp_set_num_threads(threads);
@@ -493,11 +503,14 @@ TEST(LinearPcg, SolveInOneRegionIsTheKernelByKernelSolve) {
         const auto [r1, x1] = solve(1);
         EXPECT_EQ(r1.converged, cap > 3);
         for (const int team : {2, 3}) {
-          const auto [rt, xt] = solve(team);
-          EXPECT_EQ(rt.iterations, r1.iterations) << team << " threads";
-          EXPECT_EQ(rt.converged, r1.converged) << team << " threads";
-          EXPECT_EQ(rt.relative_residual, r1.relative_residual) << team << " threads";
-          EXPECT_EQ(std::memcmp(xt.data(), x1.data(), x1.size() * sizeof(double)), 0) << team << " threads";
+          for (const bool skew : {false, true}) {
+            const auto [rt, xt] = solve(team, skew);
+            EXPECT_EQ(rt.iterations, r1.iterations) << team << " threads, skew " << skew;
+            EXPECT_EQ(rt.converged, r1.converged) << team << " threads, skew " << skew;
+            EXPECT_EQ(rt.relative_residual, r1.relative_residual) << team << " threads, skew " << skew;
+            EXPECT_EQ(std::memcmp(xt.data(), x1.data(), x1.size() * sizeof(double)), 0)
+                << team << " threads, skew " << skew;
+          }
         }
       }
     }

@@ -458,6 +458,43 @@ TEST(NeighborSearch, UnsortedBuildIsIndependentOfThreadCount) {
   omp_set_num_threads(saved);
 }
 
+// The rows of a build go to the threads by a WorkSplit that learns from
+// the build times (core/work_split.hpp); however uneven it gets, every row
+// must be found where it is (Table::segment_of walks either way from its
+// even-split guess), for sorted and unsorted grids, full and near rows.
+TEST(NeighborSearch, RowsStayExactUnderAnUnevenBuildSplit) {
+  const int saved = omp_get_max_threads();
+  ParticleSet ps = random_set(2, 3000, {0, 0, 0}, {1, 1, 0}, 33);
+  CellGrid grid;
+  grid.build(ps, 0.03);
+  const Rows expected = brute_force(ps, 0.03, MinimumImage());
+  const Rows expected_near = brute_force(ps, 0.015, MinimumImage());
+  for (const int threads : {2, 3}) {
+    omp_set_num_threads(threads);
+    for (const bool sorted : {true, false}) {
+      NeighborList nl;
+      for (const double fast : {0.1, 1.0, 8.0}) {
+        // Thread 0 `fast` times as fast as the others.
+        std::vector<double> items(static_cast<std::size_t>(threads), 1.0), seconds(items.size(), 1.0);
+        items[0] = fast;
+        for (int k = 0; k < 20; ++k) nl.build_split(sorted).learn_rates(threads, items, seconds);
+        grid.build(ps, 0.03, nullptr, sorted);
+        nl.build(ps, grid, 0.03, 0.015);
+        SCOPED_TRACE(std::to_string(threads) + " threads, sorted " + std::to_string(sorted) + ", fast " +
+                     std::to_string(fast));
+        ASSERT_EQ(list_rows(nl), expected);
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+          const auto nn = nl.neighbors_within(i, 0.015);
+          std::vector<std::uint32_t> got(nn.begin(), nn.end());
+          std::sort(got.begin(), got.end());
+          ASSERT_EQ(got, expected_near[i]) << "near row " << i;
+        }
+      }
+    }
+  }
+  omp_set_num_threads(saved);
+}
+
 // The AVX2 scan (four candidates a step, compressed stores) against the
 // portable SSE2 one: the same rows in the same order, full and near, for
 // sorted and unsorted grids in 2-D and 3-D, on a lattice (pairs exactly at

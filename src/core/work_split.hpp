@@ -1,0 +1,90 @@
+#pragma once
+// Contiguous per-thread ranges of a parallel loop, sized by how fast each
+// thread got through its range the last times the loop ran.
+//
+// Equal static ranges make every loop wait for its slowest thread. Two
+// things make threads unequal: the cores (on a shared VM one vCPU can run
+// half as fast as the other for minutes, the 2-core machine of
+// docs/PERFORMANCE.md did; hybrid CPUs have fast and slow cores), and the
+// rows (a pass over the fluid rows has nothing to do on the wall rows, which
+// sit together in cell order). A WorkSplit keeps one share per thread and
+// moves it towards the rate (items per second) each thread reached, so the
+// threads finish together, while the ranges stay contiguous and in thread
+// order: thread t keeps nearly the same items from one call to the next, and
+// with them its cache. Dynamic scheduling balances as well but hands the
+// items out anew every time (a 2-D dam-break step took 30 % longer with it).
+//
+// The split changes which thread does an item, never what is computed for
+// it: the loops that use it write per item, and their reductions go by
+// fixed chunks (linear/kernels.hpp), so results stay bitwise those of any
+// other split and thread count.
+//
+// Not thread-safe: begin() may be called concurrently from the threads of
+// one region, learn() only outside it.
+#include <omp.h>
+
+#include <array>
+#include <chrono>
+#include <cstddef>
+#include <span>
+
+namespace mpsoil {
+
+class WorkSplit {
+ public:
+  static constexpr int kMaxThreads = 64;
+
+  // First item of thread t of a team of nt over [0, n): begin(n, 0, nt) = 0,
+  // begin(n, nt, nt) = n, non-decreasing in t. Equal ranges until the split
+  // has learnt for this team size.
+  std::size_t begin(std::size_t n, int t, int nt) const {
+    if (t <= 0) return 0;
+    if (t >= nt) return n;
+    if (nt != team_) return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
+    const auto b = static_cast<std::size_t>(start_[static_cast<std::size_t>(t)] * static_cast<double>(n));
+    return b < n ? b : n;
+  }
+
+  // After a run of the loop over n items by a team of nt: thread t spent
+  // seconds[t] on its range begin(n, t, nt) .. begin(n, t + 1, nt), under
+  // the shares it has now.
+  void learn(std::size_t n, int nt, std::span<const double> seconds);
+  // The same summed over several loops run under the same shares (a solve's
+  // kernels): thread t did items[t] in seconds[t].
+  void learn_rates(int nt, std::span<const double> items, std::span<const double> seconds);
+
+  // Thread t's share of the items (1 / nt until learnt).
+  double share(int t, int nt) const;
+
+ private:
+  int team_ = 0;
+  // start_[t]: fraction of the items before thread t (start_[team_] = 1).
+  std::array<double, kMaxThreads + 1> start_{};
+};
+
+// body(b, e) on every thread of a region, over its WorkSplit range, timed,
+// and the split learns from the times. One thread (no region) where
+// `parallel` is false. body must not throw.
+template <class Body>
+void split_for(WorkSplit& split, std::size_t n, bool parallel, Body&& body) {
+  if (!parallel || omp_get_max_threads() < 2) {
+    body(std::size_t{0}, n);
+    return;
+  }
+  std::array<double, WorkSplit::kMaxThreads> seconds{};
+  int team = 1;
+#pragma omp parallel
+  {
+    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+    if (t == 0) team = nt;
+    const auto t0 = std::chrono::steady_clock::now();
+    body(split.begin(n, t, nt), split.begin(n, t + 1, nt));
+    if (t < WorkSplit::kMaxThreads)
+      seconds[static_cast<std::size_t>(t)] =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  if (team <= WorkSplit::kMaxThreads)
+    split.learn(n, team, std::span<const double>(seconds.data(), static_cast<std::size_t>(team)));
+}
+
+}  // namespace mpsoil
