@@ -47,5 +47,5 @@ fi
 echo "tsan.sh: canary ok (a race is reported, a reduction is not)"
 
 default_filter='NeighborSearch.*:MpsKernel.*:MpsLattice.*:MpsOperators.*:Linear*:GeometryFill.*:MeshInside.*'
-default_filter+=':MeshBodies.*:SolverSmoke.*:WallPatches.*:ParticleSet.*:PairGeometry.*'
+default_filter+=':MeshBodies.*:SolverSmoke.*:WallPatches.*:ParticleSet.*:PairGeometry.*:WorkSplit.*'
 exec nice -n 19 build/tsan/bin/mpsoil_tests --gtest_filter="${TSAN_FILTER:-$default_filter}"
