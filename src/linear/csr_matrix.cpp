@@ -201,13 +201,13 @@ void multiply(const CsrMatrix& a, const CsrMatrix& b, CsrMatrix& c) {
   // growing and copying the buffers (page faults, memmove) cost more than
   // walking A x B a second time.
   c.begin_assembly(m, nc);
-  const auto mm = static_cast<std::int64_t>(m);
-#pragma omp parallel
-  {
+  // Rows by the threads' measured rates (core/work_split.hpp), one split
+  // per pass; a thread's marker and accumulator serve its whole range.
+  static WorkSplit symbolic_split, numeric_split;
+  split_for(symbolic_split, m, true, [&](std::size_t first, std::size_t last) {
     // mark[j] == i: column j already seen in row i.
     std::vector<std::int64_t> mark(nc, -1);
-#pragma omp for schedule(static)
-    for (std::int64_t i = 0; i < mm; ++i) {
+    for (auto i = static_cast<std::int64_t>(first); i < static_cast<std::int64_t>(last); ++i) {
       std::size_t count = 0;
       for (Offset ka = arp[i]; ka < arp[i + 1]; ++ka) {
         const Index k = aci[ka];
@@ -221,17 +221,15 @@ void multiply(const CsrMatrix& a, const CsrMatrix& b, CsrMatrix& c) {
       }
       c.set_row_size(static_cast<std::size_t>(i), count);
     }
-  }
+  });
   c.finish_sizes();
-#pragma omp parallel
-  {
+  split_for(numeric_split, m, true, [&](std::size_t first, std::size_t last) {
     // Dense accumulator over B's columns plus the marker: the hot loop is
     // one multiply-add into acc[j] behind a well-predicted branch. Each
     // C_ij is summed in the order of A's row i, whichever thread owns it.
     std::vector<std::int64_t> mark(nc, -1);
     std::vector<double> acc(nc, 0.0);
-#pragma omp for schedule(static)
-    for (std::int64_t i = 0; i < mm; ++i) {
+    for (auto i = static_cast<std::int64_t>(first); i < static_cast<std::int64_t>(last); ++i) {
       auto rc = c.row_cols_mut(static_cast<std::size_t>(i));
       std::size_t q = 0;
       for (Offset ka = arp[i]; ka < arp[i + 1]; ++ka) {
@@ -251,7 +249,7 @@ void multiply(const CsrMatrix& a, const CsrMatrix& b, CsrMatrix& c) {
       auto rv = c.row_vals_mut(static_cast<std::size_t>(i));
       for (std::size_t p = 0; p < rc.size(); ++p) rv[p] = acc[rc[p]];
     }
-  }
+  });
 }
 
 }  // namespace mpsoil::linear

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "core/parallel.hpp"
+#include "core/work_split.hpp"
 
 namespace mpsoil {
 
@@ -45,11 +46,15 @@ std::size_t ParticleSet::add(const Vec3& p, ParticleRole r, std::uint16_t mat, s
 
 void ParticleSet::permute(std::span<const std::uint32_t> order) {
   if (order.size() != size()) throw std::invalid_argument("ParticleSet::permute: order has the wrong size");
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(size());
+  // The gathers of every field by one split of the threads' measured rates
+  // (core/work_split.hpp).
+  static WorkSplit split;
+  const std::size_t n = size();
   for_each_field([&](auto& v) {
     std::remove_reference_t<decltype(v)> sorted(v.size());
-#pragma omp parallel for schedule(static) if (order.size() > kParallelMinItems)
-    for (std::ptrdiff_t k = 0; k < n; ++k) sorted[static_cast<std::size_t>(k)] = v[order[static_cast<std::size_t>(k)]];
+    split_for(split, n, n > kParallelMinItems, [&](std::size_t b, std::size_t e) {
+      for (std::size_t k = b; k < e; ++k) sorted[k] = v[order[k]];
+    });
     v.swap(sorted);
   });
 }
