@@ -211,6 +211,35 @@ TEST(LinearCsr, TransposeMultiplyAndSymmetry) {
   EXPECT_FALSE(bad.is_symmetric(1e-12));
 }
 
+// Above kParallelMinNonzeros entries the transpose runs as a parallel
+// counting sort; it must give the serial one's arrays exactly (sorted rows,
+// same order) for any team size.
+TEST(LinearCsr, ParallelTransposeIsTheSerialOne) {
+  std::vector<std::vector<double>> d;
+  ml::CsrMatrix a = random_matrix(400, 300, d, 21);  // ~30,000 entries
+  ASSERT_GT(a.nnz(), std::size_t(ml::kParallelMinNonzeros));
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const ml::CsrMatrix serial = a.transpose();
+  for (const int threads : {2, 3, 7}) {
+    omp_set_num_threads(threads);
+    const ml::CsrMatrix t = a.transpose();
+    EXPECT_NO_THROW(t.check_structure());
+    EXPECT_EQ(t.rows(), serial.rows());
+    EXPECT_EQ(t.cols(), serial.cols());
+    EXPECT_TRUE(
+        std::equal(t.row_ptr().begin(), t.row_ptr().end(), serial.row_ptr().begin(), serial.row_ptr().end()))
+        << threads << " threads";
+    EXPECT_TRUE(std::equal(t.col().begin(), t.col().end(), serial.col().begin(), serial.col().end()))
+        << threads << " threads";
+    EXPECT_TRUE(std::equal(t.val().begin(), t.val().end(), serial.val().begin(), serial.val().end()))
+        << threads << " threads";
+  }
+  omp_set_num_threads(saved);
+  for (std::size_t i = 0; i < 400; i += 37)
+    for (std::size_t j = 0; j < 300; j += 11) EXPECT_EQ(serial.at(j, i), d[i][j]);
+}
+
 TEST(LinearCsr, RejectsBadStructure) {
   EXPECT_THROW(ml::CsrMatrix(2, 2, {0, 1}, {0}, {1.0}), std::invalid_argument);
   EXPECT_THROW(ml::CsrMatrix(1, 2, {0, 1}, {5}, {1.0}), std::invalid_argument);
