@@ -62,6 +62,38 @@ class WorkSplit {
   std::array<double, kMaxThreads + 1> start_{};
 };
 
+// What the threads of a region spent on their ranges, for a WorkSplit to
+// learn from after the region: each thread adds to its own slot. A team
+// larger than a WorkSplit handles is measured by nobody and taught nothing
+// (its loops are split evenly).
+class ThreadTimes {
+ public:
+  using Clock = std::chrono::steady_clock;
+  // Thread t worked on `items` items from t0 until now.
+  void add(int t, Clock::time_point t0, double items = 0.0) {
+    if (t < 0 || t >= WorkSplit::kMaxThreads) return;
+    const auto u = static_cast<std::size_t>(t);
+    seconds_[u] += std::chrono::duration<double>(Clock::now() - t0).count();
+    items_[u] += items;
+  }
+  // After a loop over n items by a team of nt (WorkSplit::learn).
+  void teach(WorkSplit& split, std::size_t n, int nt) const {
+    if (nt <= WorkSplit::kMaxThreads) split.learn(n, nt, seconds(nt));
+  }
+  // After several loops under the same shares, from the items added
+  // (WorkSplit::learn_rates).
+  void teach_rates(WorkSplit& split, int nt) const {
+    if (nt <= WorkSplit::kMaxThreads) split.learn_rates(nt, slots(items_, nt), seconds(nt));
+  }
+
+ private:
+  static std::span<const double> slots(const std::array<double, WorkSplit::kMaxThreads>& a, int nt) {
+    return {a.data(), static_cast<std::size_t>(nt < 0 ? 0 : nt)};
+  }
+  std::span<const double> seconds(int nt) const { return slots(seconds_, nt); }
+  std::array<double, WorkSplit::kMaxThreads> seconds_{}, items_{};
+};
+
 // body(b, e) on every thread of a region, over its WorkSplit range, timed,
 // and the split learns from the times. One thread (no region) where
 // `parallel` is false. body must not throw.
@@ -71,20 +103,17 @@ void split_for(WorkSplit& split, std::size_t n, bool parallel, Body&& body) {
     body(std::size_t{0}, n);
     return;
   }
-  std::array<double, WorkSplit::kMaxThreads> seconds{};
+  ThreadTimes times;
   int team = 1;
 #pragma omp parallel
   {
     const int nt = omp_get_num_threads(), t = omp_get_thread_num();
     if (t == 0) team = nt;
-    const auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = ThreadTimes::Clock::now();
     body(split.begin(n, t, nt), split.begin(n, t + 1, nt));
-    if (t < WorkSplit::kMaxThreads)
-      seconds[static_cast<std::size_t>(t)] =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    times.add(t, t0);
   }
-  if (team <= WorkSplit::kMaxThreads)
-    split.learn(n, team, std::span<const double>(seconds.data(), static_cast<std::size_t>(team)));
+  times.teach(split, n, team);
 }
 
 }  // namespace mpsoil

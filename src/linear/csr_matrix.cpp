@@ -162,33 +162,19 @@ void CsrMatrix::transpose(CsrMatrix& out) const {
   if (&out == this) throw std::invalid_argument("CsrMatrix::transpose: output aliases the input");
   out.begin_assembly(cols_, rows_);
   const std::size_t nnz = col_.size();
+  // A stable counting sort by column, in parallel above
+  // kParallelMinNonzeros (the AMG restriction P^T after every remap ran on
+  // one thread while the other waited): each thread counts the columns of
+  // its block of rows, one scan over (column, thread) gives every thread its
+  // write position in each column, and the scatter keeps the row order
+  // within a column, thread 0's rows before thread 1's. So every transposed
+  // row comes out sorted, and the output is the same for any thread count.
   const int threads = nnz > static_cast<std::size_t>(kParallelMinNonzeros) ? omp_get_max_threads() : 1;
-  if (threads < 2) {
-    for (Index c : col_) ++out.row_ptr_[c + 1];
-    out.finish_sizes();
-    std::vector<Offset> next(out.row_ptr_.begin(), out.row_ptr_.end() - 1);
-    // Rows visited in ascending order, so every transposed row comes out sorted.
-    for (std::size_t i = 0; i < rows_; ++i) {
-      for (Offset k = row_ptr_[i]; k < row_ptr_[i + 1]; ++k) {
-        const Offset p = next[col_[k]]++;
-        out.col_[p] = static_cast<Index>(i);
-        out.val_[p] = val_[k];
-      }
-    }
-    return;
-  }
-  // The same as a stable counting sort by column, in parallel (the AMG
-  // restriction P^T after every remap ran on one thread while the other
-  // waited): each thread counts the columns of its block of rows, one scan
-  // over (column, thread) gives every thread its write position in each
-  // column, and the scatter keeps the row order within a column, thread 0's
-  // rows before thread 1's. So the output is the serial one, sorted rows
-  // and all, for any thread count.
   out.col_.resize(nnz);
   out.val_.resize(nnz);
   const std::size_t nc = cols_;
   std::vector<Offset> start(static_cast<std::size_t>(threads) * nc, 0);
-#pragma omp parallel num_threads(threads)
+#pragma omp parallel num_threads(threads) if (threads > 1)
   {
     const auto nt = static_cast<std::size_t>(omp_get_num_threads());
     const auto t = static_cast<std::size_t>(omp_get_thread_num());

@@ -13,7 +13,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -58,14 +57,13 @@ inline constexpr std::int64_t kParallelMinNonzeros = 16384;
 // The ranges of a team's loops: a region that sets one on each of its
 // threads (PcgSolver::solve) has every team loop split by `split` instead of
 // evenly, and each thread adds the time and the items of its ranges to
-// seconds[t] and items[t], from which the split learns after the region
+// `times`, from which the split learns after the region
 // (core/work_split.hpp). The split moves items between threads, never
 // changes what is computed for one, and the reductions go by fixed chunks,
 // so the results stay the same.
 struct TeamSplit {
   const WorkSplit* split = nullptr;
-  double* seconds = nullptr;
-  double* items = nullptr;
+  ThreadTimes* times = nullptr;
 };
 // The calling thread's TeamSplit, or null (even static ranges).
 inline thread_local TeamSplit* team_split_of_thread = nullptr;
@@ -81,11 +79,9 @@ inline void team_for(std::int64_t n, bool parallel, F&& f) {
       const auto un = static_cast<std::size_t>(n);
       const auto b = static_cast<std::int64_t>(ts->split->begin(un, t, nt));
       const auto e = static_cast<std::int64_t>(ts->split->begin(un, t + 1, nt));
-      const auto t0 = std::chrono::steady_clock::now();
+      const auto t0 = ThreadTimes::Clock::now();
       for (std::int64_t i = b; i < e; ++i) f(i);
-      const auto ut = static_cast<std::size_t>(t);
-      ts->seconds[ut] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      ts->items[ut] += static_cast<double>(e - b);
+      ts->times->add(t, t0, static_cast<double>(e - b));
 #pragma omp barrier
     } else {
 #pragma omp for schedule(static)

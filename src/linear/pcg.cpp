@@ -2,7 +2,6 @@
 
 #include <omp.h>
 
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -272,14 +271,14 @@ SolveResult PcgSolver::solve(const CsrMatrix& a, std::span<const double> b, std:
   }
   SolveResult res;
   parts_.resize(2 * kMaxReductionChunks);
-  std::array<double, WorkSplit::kMaxThreads> seconds{}, items{};
+  ThreadTimes times;
   int team_size = 1;
 #pragma omp parallel
   {
     const int nt = omp_get_num_threads();
     // Loops split by the speeds the last solves measured, unless the team
     // is larger than a WorkSplit handles (then even, as omp for splits).
-    TeamSplit split{&split_, seconds.data(), items.data()};
+    TeamSplit split{&split_, &times};
     team_split_of_thread = nt <= WorkSplit::kMaxThreads ? &split : nullptr;
     Reductions<true> red;
     red.parts[0] = parts_.data();
@@ -292,11 +291,7 @@ SolveResult PcgSolver::solve(const CsrMatrix& a, std::span<const double> b, std:
       team_size = nt;
     }
   }
-  if (team_size <= WorkSplit::kMaxThreads) {
-    const auto u = static_cast<std::size_t>(team_size);
-    split_.learn_rates(team_size, std::span<const double>(items.data(), u),
-                       std::span<const double>(seconds.data(), u));
-  }
+  times.teach_rates(split_, team_size);
   return res;
 }
 

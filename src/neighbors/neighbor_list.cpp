@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <chrono>
 #include <exception>
 #include <stdexcept>
 #include <utility>
@@ -72,7 +71,7 @@ std::pair<int, std::exception_ptr> run_row_chunks(std::size_t n, int nt_max, Wor
                                                   Finish&& finish) {
   int nt_used = nt_max;
   std::exception_ptr error;
-  std::array<double, WorkSplit::kMaxThreads> seconds{};
+  ThreadTimes times;
 #pragma omp parallel num_threads(nt_max)
   {
     // Not a structured binding: clang 14 cannot refer to one inside the
@@ -84,7 +83,7 @@ std::pair<int, std::exception_ptr> run_row_chunks(std::size_t n, int nt_max, Wor
     nt_used = nt;
     // implicit barrier
     bool ok = true;
-    const auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = ThreadTimes::Clock::now();
     try {
       work(b, e, t);
     } catch (...) {
@@ -92,13 +91,10 @@ std::pair<int, std::exception_ptr> run_row_chunks(std::size_t n, int nt_max, Wor
       if (!error) error = std::current_exception();
       ok = false;
     }
-    if (t < WorkSplit::kMaxThreads)
-      seconds[static_cast<std::size_t>(t)] =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    times.add(t, t0);
     finish(b, e, t, nt, ok);
   }
-  if (!error && nt_used <= WorkSplit::kMaxThreads)
-    split.learn(n, nt_used, std::span<const double>(seconds.data(), static_cast<std::size_t>(nt_used)));
+  if (!error) times.teach(split, n, nt_used);
   return {nt_used, error};
 }
 
