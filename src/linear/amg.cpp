@@ -159,40 +159,67 @@ double start_value(std::size_t i) {
 // 10 % low, which made the Chebyshev smoother amplify the top modes and the
 // V-cycle indefinite). The estimate is still a lower bound, hence the safety
 // factor where it is used. matvec(x, y) computes y = A x.
+// Work vectors of estimate_lambda_max, kept from call to call.
+struct LanczosWork {
+  std::vector<double> r, z, p, q;
+  std::vector<double> alphas, betas;
+};
+
 template <class MatVec>
-double estimate_lambda_max(std::size_t n, std::span<const double> diag, int iterations, MatVec&& matvec) {
+double estimate_lambda_max(std::size_t n, std::span<const double> diag, int iterations, LanczosWork& w,
+                           MatVec&& matvec) {
   if (n == 0) return 1.0;
   const int k_max = std::clamp(iterations, 1, static_cast<int>(std::min<std::size_t>(n, 200)));
-  std::vector<double> x(n, 0.0), r(n), z(n), p(n), q(n);
-  for (std::size_t i = 0; i < n; ++i) r[i] = start_value(i);
-  auto dot_n = [&](const std::vector<double>& u, const std::vector<double>& v) {
-    return chunked_sum(n, [&](std::size_t b, std::size_t e) {
-      double acc = 0.0;
-      for (std::size_t i = b; i < e; ++i) acc += u[i] * v[i];
-      return acc;
-    });
-  };
-  for (std::size_t i = 0; i < n; ++i) z[i] = r[i] / diag[i];
-  p = z;
-  double rz = dot_n(r, z);
-  std::vector<double> alphas, betas;
+  w.r.resize(n);
+  w.z.resize(n);
+  w.p.resize(n);
+  w.q.resize(n);
+  double* __restrict r = w.r.data();
+  double* __restrict z = w.z.data();
+  double* __restrict p = w.p.data();
+  const double* __restrict q = w.q.data();
+  const double* __restrict d = diag.data();
+  const auto nn = static_cast<std::int64_t>(n);
+  const bool parallel = nn > kParallelMinRows;
+  // The vector passes run on every thread like the matvec (on one they
+  // were a tenth of a fine-level setup with the other thread waiting); the
+  // sums go by the fixed chunks of kernels.hpp, so the estimate does not
+  // depend on the thread count.
+  double rz = chunked_sum(n, [&](std::size_t b, std::size_t e) {
+    double acc = 0.0;
+    for (std::size_t i = b; i < e; ++i) {
+      r[i] = start_value(i);
+      z[i] = r[i] / d[i];
+      p[i] = z[i];
+      acc += r[i] * z[i];
+    }
+    return acc;
+  });
+  w.alphas.clear();
+  w.betas.clear();
   for (int k = 0; k < k_max && rz > 0.0; ++k) {
-    matvec(std::span<const double>(p), std::span<double>(q));
-    const double pq = dot_n(p, q);
+    matvec(std::span<const double>(w.p), std::span<double>(w.q));
+    const double pq = chunked_sum(n, DotChunk{p, q});
     if (!(pq > 0.0)) break;
     const double alpha = rz / pq;
-    for (std::size_t i = 0; i < n; ++i) {
-      r[i] -= alpha * q[i];
-      z[i] = r[i] / diag[i];
-    }
-    const double rz_new = dot_n(r, z);
+    const double rz_new = chunked_sum(n, [&](std::size_t b, std::size_t e) {
+      double acc = 0.0;
+      for (std::size_t i = b; i < e; ++i) {
+        r[i] -= alpha * q[i];
+        z[i] = r[i] / d[i];
+        acc += r[i] * z[i];
+      }
+      return acc;
+    });
     const double beta = rz_new / rz;
-    alphas.push_back(alpha);
-    betas.push_back(beta);
+    w.alphas.push_back(alpha);
+    w.betas.push_back(beta);
     rz = rz_new;
     if (!(rz > 0.0)) break;
-    for (std::size_t i = 0; i < n; ++i) p[i] = z[i] + beta * p[i];
+    team_for<false>(nn, parallel, [&](std::int64_t i) { p[i] = z[i] + beta * p[i]; });
   }
+  const std::vector<double>& alphas = w.alphas;
+  const std::vector<double>& betas = w.betas;
   const auto m = static_cast<Eigen::Index>(alphas.size());
   if (m == 0) return 1.0;
   Eigen::MatrixXd t = Eigen::MatrixXd::Zero(m, m);
@@ -212,7 +239,8 @@ double estimate_lambda_max(std::size_t n, std::span<const double> diag, int iter
 
 // Smoothed prolongator P = (I - w D_f^-1 A_f) P_tent.
 void smoothed_prolongator(const StrongGraph& g, std::span<const double> diag, const std::vector<Index>& agg,
-                          std::size_t n_agg, double damping, int eigen_iterations, CsrMatrix& p) {
+                          std::size_t n_agg, double damping, int eigen_iterations, LanczosWork& lanczos,
+                          CsrMatrix& p) {
   const std::size_t n = diag.size();
   // Diagonal of the filtered matrix: weak entries lumped on the diagonal,
   // so A_f has A's row sums and the filtered smoothing keeps constants.
@@ -221,7 +249,7 @@ void smoothed_prolongator(const StrongGraph& g, std::span<const double> diag, co
     const double v = diag[i] + g.weak_sum[i];
     df[i] = v > 0.0 ? v : diag[i];
   }
-  const double lambda = estimate_lambda_max(n, df, eigen_iterations, [&](std::span<const double> x, std::span<double> y) {
+  const double lambda = estimate_lambda_max(n, df, eigen_iterations, lanczos, [&](std::span<const double> x, std::span<double> y) {
     const auto nn = static_cast<std::int64_t>(n);
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < nn; ++i) {
@@ -346,6 +374,7 @@ using Clock = std::chrono::steady_clock;
 
 struct AmgPreconditioner::Coarse {
   bool dense = false;
+  Eigen::MatrixXd dense_a;  // the coarsest matrix, lower triangle
   Eigen::LLT<Eigen::MatrixXd> llt;
   Eigen::VectorXd v;
 };
@@ -355,6 +384,7 @@ struct AmgPreconditioner::Work {
   std::vector<double> diag;
   CsrMatrix ap;  // A P of the Galerkin product
   std::vector<Index> source;  // remap: the old row each new row copies P from
+  LanczosWork lanczos;
 };
 
 AmgPreconditioner::AmgPreconditioner(AmgSettings settings)
@@ -424,7 +454,7 @@ void AmgPreconditioner::build_smoother(Level& lev) const {
   std::vector<double> diag;
   if (lev.inv_diag.size() == n) diag.swap(lev.inv_diag);
   else positive_diagonal(*lev.a, diag, static_cast<std::size_t>(&lev - levels_.data()));
-  lev.lambda_max = estimate_lambda_max(n, diag, settings_.eigen_iterations,
+  lev.lambda_max = estimate_lambda_max(n, diag, settings_.eigen_iterations, work_->lanczos,
                                        [&](std::span<const double> x, std::span<double> y) { lev.a->spmv(x, y); });
   set_inverse_diagonal(lev, diag);
   if (&lev != levels_.data()) {
@@ -443,15 +473,25 @@ void AmgPreconditioner::build_coarse() {
     coarse_ = std::make_unique<Coarse>();
     return;
   }
-  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  // The factorisation reads the lower triangle only: entry (i, j), i > j,
+  // gets the mean of a_ij and a_ji, which symmetrises the rounding of the
+  // Galerkin product (halving is exact, so this is bitwise the mean of the
+  // two). The dense matrix keeps its storage from setup to setup: a fresh
+  // one is a fresh mapping, paid in page faults, on the critical path of
+  // the solve while the other threads wait.
+  Eigen::MatrixXd& m = coarse_->dense_a;
+  m.setZero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
   for (std::size_t i = 0; i < n; ++i) {
     const auto cols = last.a->row_cols(i);
     const auto vals = last.a->row_vals(i);
-    for (std::size_t k = 0; k < cols.size(); ++k)
-      m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(cols[k])) = vals[k];
+    const auto ei = static_cast<Eigen::Index>(i);
+    for (std::size_t k = 0; k < cols.size(); ++k) {
+      const auto ej = static_cast<Eigen::Index>(cols[k]);
+      if (ej == ei) m(ei, ei) = vals[k];
+      else if (ej < ei) m(ei, ej) += 0.5 * vals[k];
+      else m(ej, ei) += 0.5 * vals[k];
+    }
   }
-  // Symmetrise the rounding of the Galerkin product before factorising.
-  m = (0.5 * (m + m.transpose())).eval();
   coarse_->llt.compute(m);
   if (coarse_->llt.info() != Eigen::Success)
     throw RuntimeFailure(fmt::format("amg: coarsest matrix ({} rows) is not positive definite", n));
@@ -501,7 +541,8 @@ void AmgPreconditioner::setup(const CsrMatrix& a) {
     const std::vector<Index> agg = aggregate(w.g, w.diag, n_agg);
     lap(times_.aggregation);
     if (n_agg == 0 || static_cast<double>(n_agg) > kStallRatio * static_cast<double>(n)) break;
-    smoothed_prolongator(w.g, w.diag, agg, n_agg, settings_.prolongator_damping, settings_.eigen_iterations, lev.p);
+    smoothed_prolongator(w.g, w.diag, agg, n_agg, settings_.prolongator_damping, settings_.eigen_iterations,
+                         w.lanczos, lev.p);
     lev.inv_diag.assign(w.diag.begin(), w.diag.end());  // build_smoother inverts it
     lev.p.transpose(lev.r);
     lap(times_.prolongator);
@@ -523,9 +564,10 @@ void AmgPreconditioner::setup(const CsrMatrix& a) {
 }
 
 std::string AmgPreconditioner::setup_breakdown() const {
-  return fmt::format("strength {:.3f} s, aggregation {:.3f} s, prolongator {:.3f} s, Galerkin {:.3f} s, "
-                     "smoothers+coarse {:.3f} s",
-                     times_.strength, times_.aggregation, times_.prolongator, times_.galerkin, times_.smoother);
+  return fmt::format("strength {:.2f} ms, aggregation {:.2f} ms, prolongator {:.2f} ms, Galerkin {:.2f} ms, "
+                     "smoothers+coarse {:.2f} ms",
+                     1e3 * times_.strength, 1e3 * times_.aggregation, 1e3 * times_.prolongator, 1e3 * times_.galerkin,
+                     1e3 * times_.smoother);
 }
 
 void AmgPreconditioner::update(const CsrMatrix& a) {

@@ -238,7 +238,8 @@ void multiply(const CsrMatrix& a, const CsrMatrix& b, CsrMatrix& c) {
   static WorkSplit symbolic_split, numeric_split;
   split_for(symbolic_split, m, true, [&](std::size_t first, std::size_t last) {
     // mark[j] == i: column j already seen in row i.
-    std::vector<std::int64_t> mark(nc, -1);
+    std::vector<std::int64_t> mark_store(nc, -1);
+    std::int64_t* __restrict mark = mark_store.data();
     for (auto i = static_cast<std::int64_t>(first); i < static_cast<std::int64_t>(last); ++i) {
       std::size_t count = 0;
       for (Offset ka = arp[i]; ka < arp[i + 1]; ++ka) {
@@ -259,10 +260,15 @@ void multiply(const CsrMatrix& a, const CsrMatrix& b, CsrMatrix& c) {
     // Dense accumulator over B's columns plus the marker: the hot loop is
     // one multiply-add into acc[j] behind a well-predicted branch. Each
     // C_ij is summed in the order of A's row i, whichever thread owns it.
-    std::vector<std::int64_t> mark(nc, -1);
-    std::vector<double> acc(nc, 0.0);
+    // Raw restrict pointers: through the vectors and the span, the compiler
+    // kept q and the array bases in memory and reloaded them at every entry.
+    std::vector<std::int64_t> mark_store(nc, -1);
+    std::vector<double> acc_store(nc, 0.0);
+    std::int64_t* __restrict mark = mark_store.data();
+    double* __restrict acc = acc_store.data();
     for (auto i = static_cast<std::int64_t>(first); i < static_cast<std::int64_t>(last); ++i) {
       auto rc = c.row_cols_mut(static_cast<std::size_t>(i));
+      Index* __restrict cols = rc.data();
       std::size_t q = 0;
       for (Offset ka = arp[i]; ka < arp[i + 1]; ++ka) {
         const Index k = aci[ka];
@@ -272,7 +278,7 @@ void multiply(const CsrMatrix& a, const CsrMatrix& b, CsrMatrix& c) {
           if (mark[j] != i) {
             mark[j] = i;
             acc[j] = 0.0;
-            rc[q++] = j;
+            cols[q++] = j;
           }
           acc[j] += av * bva[kb];
         }
