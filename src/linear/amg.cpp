@@ -249,7 +249,7 @@ void smoothed_prolongator(const StrongGraph& g, std::span<const double> diag, co
     const double v = diag[i] + g.weak_sum[i];
     df[i] = v > 0.0 ? v : diag[i];
   }
-  const double lambda = estimate_lambda_max(n, df, eigen_iterations, lanczos, [&](std::span<const double> x, std::span<double> y) {
+  auto filtered_matvec = [&](std::span<const double> x, std::span<double> y) {
     const auto nn = static_cast<std::int64_t>(n);
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < nn; ++i) {
@@ -258,7 +258,8 @@ void smoothed_prolongator(const StrongGraph& g, std::span<const double> diag, co
       for (Offset k = g.rp[ui]; k < g.rp[ui + 1]; ++k) s += g.va[k] * x[g.ci[k]];
       y[ui] = s;
     }
-  });
+  };
+  const double lambda = estimate_lambda_max(n, df, eigen_iterations, lanczos, filtered_matvec);
   const double w = damping / lambda;
 
   p.begin_assembly(n, n_agg);
