@@ -455,8 +455,9 @@ void AmgPreconditioner::build_smoother(Level& lev) const {
   std::vector<double> diag;
   if (lev.inv_diag.size() == n) diag.swap(lev.inv_diag);
   else positive_diagonal(*lev.a, diag, static_cast<std::size_t>(&lev - levels_.data()));
-  lev.lambda_max = estimate_lambda_max(n, diag, settings_.eigen_iterations, work_->lanczos,
-                                       [&](std::span<const double> x, std::span<double> y) { lev.a->spmv(x, y); });
+  lev.lambda_max =
+      estimate_lambda_max(n, diag, settings_.eigen_iterations, work_->lanczos,
+                          [&](std::span<const double> x, std::span<double> y) { lev.a->spmv(x, y); });
   set_inverse_diagonal(lev, diag);
   if (&lev != levels_.data()) {
     lev.x.resize(n);
@@ -488,9 +489,12 @@ void AmgPreconditioner::build_coarse() {
     const auto ei = static_cast<Eigen::Index>(i);
     for (std::size_t k = 0; k < cols.size(); ++k) {
       const auto ej = static_cast<Eigen::Index>(cols[k]);
-      if (ej == ei) m(ei, ei) = vals[k];
-      else if (ej < ei) m(ei, ej) += 0.5 * vals[k];
-      else m(ej, ei) += 0.5 * vals[k];
+      if (ej == ei)
+        m(ei, ei) = vals[k];
+      else if (ej < ei)
+        m(ei, ej) += 0.5 * vals[k];
+      else
+        m(ej, ei) += 0.5 * vals[k];
     }
   }
   coarse_->llt.compute(m);
@@ -565,10 +569,11 @@ void AmgPreconditioner::setup(const CsrMatrix& a) {
 }
 
 std::string AmgPreconditioner::setup_breakdown() const {
-  return fmt::format("strength {:.2f} ms, aggregation {:.2f} ms, prolongator {:.2f} ms, Galerkin {:.2f} ms, "
-                     "smoothers+coarse {:.2f} ms",
-                     1e3 * times_.strength, 1e3 * times_.aggregation, 1e3 * times_.prolongator, 1e3 * times_.galerkin,
-                     1e3 * times_.smoother);
+  return fmt::format(
+      "strength {:.2f} ms, aggregation {:.2f} ms, prolongator {:.2f} ms, Galerkin {:.2f} ms, "
+      "smoothers+coarse {:.2f} ms",
+      1e3 * times_.strength, 1e3 * times_.aggregation, 1e3 * times_.prolongator, 1e3 * times_.galerkin,
+      1e3 * times_.smoother);
 }
 
 void AmgPreconditioner::update(const CsrMatrix& a) {
