@@ -386,6 +386,7 @@ struct AmgPreconditioner::Work {
   CsrMatrix ap;  // A P of the Galerkin product
   std::vector<Index> source;  // remap: the old row each new row copies P from
   LanczosWork lanczos;
+  ProductScratch product;  // the Galerkin products' per-thread rows
 };
 
 AmgPreconditioner::AmgPreconditioner(AmgSettings settings)
@@ -553,8 +554,8 @@ void AmgPreconditioner::setup(const CsrMatrix& a) {
     lap(times_.prolongator);
     if (nl == levels_.size()) levels_.emplace_back();
     Level& next = levels_[nl];
-    multiply(*lev.a, lev.p, w.ap);
-    multiply(lev.r, w.ap, next.a_owned);
+    multiply(*lev.a, lev.p, w.ap, w.product);
+    multiply(lev.r, w.ap, next.a_owned, w.product);
     next.a = &next.a_owned;
     ++nl;
     lap(times_.galerkin);
@@ -583,8 +584,8 @@ void AmgPreconditioner::update(const CsrMatrix& a) {
   }
   levels_[0].a = &a;
   for (std::size_t l = 0; l + 1 < levels_.size(); ++l) {
-    multiply(*levels_[l].a, levels_[l].p, work_->ap);
-    multiply(levels_[l].r, work_->ap, levels_[l + 1].a_owned);
+    multiply(*levels_[l].a, levels_[l].p, work_->ap, work_->product);
+    multiply(levels_[l].r, work_->ap, levels_[l + 1].a_owned, work_->product);
   }
   for (Level& lev : levels_) lev.inv_diag.clear();
   finish_levels();

@@ -42,6 +42,32 @@ void CsrMatrix::finish_sizes() {
   val_.resize(nnz);
 }
 
+void CsrMatrix::shrink_rows(std::span<const Offset> used) {
+  if (used.size() != rows_) throw std::invalid_argument("shrink_rows: one length per row needed");
+  std::size_t first_short = rows_;
+  for (std::size_t i = rows_; i-- > 0;) {
+    const Offset size = row_ptr_[i + 1] - row_ptr_[i];
+    if (used[i] > size) throw std::invalid_argument("shrink_rows: a row grew");
+    if (used[i] < size) first_short = i;
+  }
+  if (first_short == rows_) return;
+  // Rows move towards the front, in row order: a row's new place never
+  // reaches past its old one, so no row is overwritten before it moves.
+  Offset to = row_ptr_[first_short];
+  for (std::size_t i = first_short; i < rows_; ++i) {
+    const Offset from = row_ptr_[i];
+    if (to < from) {
+      std::copy(col_.begin() + from, col_.begin() + from + used[i], col_.begin() + to);
+      std::copy(val_.begin() + from, val_.begin() + from + used[i], val_.begin() + to);
+    }
+    row_ptr_[i] = to;
+    to += used[i];
+  }
+  row_ptr_[rows_] = to;
+  col_.resize(to);
+  val_.resize(to);
+}
+
 void CsrMatrix::sort_rows() {
   // Insertion sort of each row in place: rows are short (10-130 entries) and
   // come in runs already in order (the neighbour list is by cell), where it
@@ -217,6 +243,11 @@ CsrMatrix multiply(const CsrMatrix& a, const CsrMatrix& b) {
 }
 
 void multiply(const CsrMatrix& a, const CsrMatrix& b, CsrMatrix& c) {
+  ProductScratch scratch;
+  multiply(a, b, c, scratch);
+}
+
+void multiply(const CsrMatrix& a, const CsrMatrix& b, CsrMatrix& c, ProductScratch& scratch) {
   if (a.cols() != b.rows()) throw std::invalid_argument("multiply: inner dimensions differ");
   if (&c == &a || &c == &b) throw std::invalid_argument("multiply: output aliases an input");
   const std::size_t m = a.rows();
@@ -228,48 +259,35 @@ void multiply(const CsrMatrix& a, const CsrMatrix& b, CsrMatrix& c) {
   const Index* __restrict bci = b.col().data();
   const double* __restrict bva = b.val().data();
 
-  // Symbolic pass (row lengths) then numeric pass straight into the final
-  // arrays. A one-pass variant with per-thread buffers was measured slower:
-  // growing and copying the buffers (page faults, memmove) cost more than
-  // walking A x B a second time.
+  // One pass: each thread computes its rows into its own part of the
+  // scratch, then the parts are copied into C. The rows are walked once;
+  // a symbolic pass that only counted them first was 40 % of the product
+  // (the Galerkin products were half of an AMG setup on the 2-D dam break).
+  // With the scratch kept by the caller, the parts need no fresh pages.
   c.begin_assembly(m, nc);
-  // Rows by the threads' measured rates (core/work_split.hpp), one split
-  // per pass; a thread's marker and accumulator serve its whole range.
-  static WorkSplit symbolic_split, numeric_split;
-  split_for(symbolic_split, m, true, [&](std::size_t first, std::size_t last) {
-    // mark[j] == i: column j already seen in row i.
-    std::vector<std::int64_t> mark_store(nc, -1);
-    std::int64_t* __restrict mark = mark_store.data();
-    for (auto i = static_cast<std::int64_t>(first); i < static_cast<std::int64_t>(last); ++i) {
-      std::size_t count = 0;
-      for (Offset ka = arp[i]; ka < arp[i + 1]; ++ka) {
-        const Index k = aci[ka];
-        for (Offset kb = brp[k]; kb < brp[k + 1]; ++kb) {
-          const Index j = bci[kb];
-          if (mark[j] != i) {
-            mark[j] = i;
-            ++count;
-          }
-        }
-      }
-      c.set_row_size(static_cast<std::size_t>(i), count);
-    }
-  });
-  c.finish_sizes();
-  split_for(numeric_split, m, true, [&](std::size_t first, std::size_t last) {
-    // Dense accumulator over B's columns plus the marker: the hot loop is
-    // one multiply-add into acc[j] behind a well-predicted branch. Each
-    // C_ij is summed in the order of A's row i, whichever thread owns it.
-    // Raw restrict pointers: through the vectors and the span, the compiler
-    // kept q and the array bases in memory and reloaded them at every entry.
+  scratch.parts.resize(static_cast<std::size_t>(std::max(1, omp_get_max_threads())));
+  for (ProductScratch::Part& part : scratch.parts) part.first = part.last = 0;
+  // Rows by the threads' measured rates (core/work_split.hpp); a thread's
+  // marker and accumulator serve its whole range.
+  static WorkSplit split;
+  split_for(split, m, true, [&](std::size_t first, std::size_t last) {
+    ProductScratch::Part& part = scratch.parts[static_cast<std::size_t>(omp_get_thread_num())];
+    part.first = first;
+    part.last = last;
+    part.cols.clear();
+    part.vals.clear();
+    // Dense accumulator over B's columns plus the marker (mark[j] == i:
+    // column j already seen in row i). Each C_ij is summed in the order of
+    // A's row i, whichever thread owns it. Raw restrict pointers: through
+    // the vectors the compiler kept the array bases in memory and reloaded
+    // them at every entry.
     std::vector<std::int64_t> mark_store(nc, -1);
     std::vector<double> acc_store(nc, 0.0);
     std::int64_t* __restrict mark = mark_store.data();
     double* __restrict acc = acc_store.data();
+    std::vector<Index>& cols = part.cols;
     for (auto i = static_cast<std::int64_t>(first); i < static_cast<std::int64_t>(last); ++i) {
-      auto rc = c.row_cols_mut(static_cast<std::size_t>(i));
-      Index* __restrict cols = rc.data();
-      std::size_t q = 0;
+      const std::size_t row_start = cols.size();
       for (Offset ka = arp[i]; ka < arp[i + 1]; ++ka) {
         const Index k = aci[ka];
         const double av = ava[ka];
@@ -278,16 +296,25 @@ void multiply(const CsrMatrix& a, const CsrMatrix& b, CsrMatrix& c) {
           if (mark[j] != i) {
             mark[j] = i;
             acc[j] = 0.0;
-            cols[q++] = j;
+            cols.push_back(j);
           }
           acc[j] += av * bva[kb];
         }
       }
-      std::sort(rc.begin(), rc.end());
-      auto rv = c.row_vals_mut(static_cast<std::size_t>(i));
-      for (std::size_t p = 0; p < rc.size(); ++p) rv[p] = acc[rc[p]];
+      std::sort(cols.begin() + static_cast<std::ptrdiff_t>(row_start), cols.end());
+      for (std::size_t p = row_start; p < cols.size(); ++p) part.vals.push_back(acc[cols[p]]);
+      c.set_row_size(static_cast<std::size_t>(i), cols.size() - row_start);
     }
   });
+  c.finish_sizes();
+  const auto parts = static_cast<std::int64_t>(scratch.parts.size());
+#pragma omp parallel for schedule(static, 1) if (parts > 1 && c.nnz() > static_cast<std::size_t>(kParallelMinNonzeros))
+  for (std::int64_t t = 0; t < parts; ++t) {
+    const ProductScratch::Part& part = scratch.parts[static_cast<std::size_t>(t)];
+    if (part.first == part.last) continue;
+    std::copy(part.cols.begin(), part.cols.end(), c.row_cols_mut(part.first).begin());
+    std::copy(part.vals.begin(), part.vals.end(), c.row_vals_mut(part.first).begin());
+  }
 }
 
 }  // namespace mpsoil::linear

@@ -85,7 +85,9 @@ class CsrMatrix {
   //    slot must be written.
   // 4. row_cols_mut(i) / row_vals_mut(i): each row's slots, filled by any
   //    thread that owns row i (rows never overlap).
-  // 5. optionally sort_rows() if the fill order was not ascending.
+  // 5. optionally shrink_rows(used) if the sizes of step 2 were upper
+  //    bounds: row i keeps its first used[i] slots.
+  // 6. optionally sort_rows() if the fill order was not ascending.
   // Memory of a previous assembly is reused when the sizes fit, so
   // re-assembling every step does not reallocate.
   void begin_assembly(std::size_t rows, std::size_t cols);
@@ -95,6 +97,9 @@ class CsrMatrix {
   std::span<double> row_vals_mut(std::size_t i) {
     return {val_.data() + row_ptr_[i], val_.data() + row_ptr_[i + 1]};
   }
+  // Row i keeps the first used[i] <= its size of its slots; the rows move
+  // together (nothing moves while every row is full).
+  void shrink_rows(std::span<const Offset> used);
   // Sorts every row by column (parallel over rows). Duplicate columns are
   // kept as they are; check_structure() reports them.
   void sort_rows();
@@ -151,9 +156,22 @@ class CsrMatrix {
 // independent of the thread count: each C_ij is summed in the order of A's
 // row i. Used by the multigrid setup (Galerkin products).
 CsrMatrix multiply(const CsrMatrix& a, const CsrMatrix& b);
+// Where each thread of multiply() puts the rows it computed before they
+// are copied into C; kept by a caller that multiplies again and again (the
+// AMG setup), so that the buffers are not allocated and faulted in anew.
+struct ProductScratch {
+  // A cache line each: the threads grow their parts at every row.
+  struct alignas(64) Part {
+    std::size_t first = 0, last = 0;  // rows of C
+    std::vector<Index> cols;
+    std::vector<double> vals;
+  };
+  std::vector<Part> parts;  // one per thread
+};
 // The same into `c`, reusing its memory when large enough (no allocation and
 // no page faults when a product of the same size is recomputed every step).
 void multiply(const CsrMatrix& a, const CsrMatrix& b, CsrMatrix& c);
+void multiply(const CsrMatrix& a, const CsrMatrix& b, CsrMatrix& c, ProductScratch& scratch);
 
 // sum_k va[k] x[ci[k]] over the entries [b, e) of a row, in four running
 // sums. A single sum waits for its previous addition at every entry; four

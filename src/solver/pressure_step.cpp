@@ -65,15 +65,19 @@ SolveStats PressureStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
   // particles carry no pressure and take no part. Symmetric (s_ij is), and
   // positive definite as long as every connected group touches the surface
   // or has compressibility.
+  // Each row is sized by its list entries that have a row, whatever their
+  // distance: an upper bound that costs no distance (a pass computing them
+  // was a third of the assembly). The rows are the list's at the positions
+  // of this solve, so the bound is almost always exact; shrink_rows() closes
+  // the gaps it leaves otherwise.
   matrix_.begin_assembly(rows, rows);
-  for_each_row(rows, nl, [&](std::size_t r, auto periodic) {
+  for_each_row(rows, nl, [&](std::size_t r, auto) {
     std::size_t count = 1;
-    for_each_neighbor<decltype(periodic)::value>(ps, nl, particle_of_[r], c.r_lap, [&](std::uint32_t j, auto...) {
-      if (row_of_[j] != kNoRow) ++count;
-    });
+    for (const std::uint32_t j : nl.neighbors_within(particle_of_[r], c.r_lap)) count += row_of_[j] != kNoRow;
     matrix_.set_row_size(r, count);
   });
   matrix_.finish_sizes();
+  row_used_.resize(rows);
   rhs_.resize(rows);
   sol_.resize(rows);
   const double gamma = settings.mixed_weight;
@@ -102,13 +106,15 @@ SolveStats PressureStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
         ++k;
       }
     });
-    if (diag_at == cols.size()) diag_at = k;
+    if (diag_at == cols.size()) diag_at = k++;
     cols[diag_at] = self;
     vals[diag_at] = diag;
+    row_used_[r] = static_cast<linear::Offset>(k);
     const double density_term = rho / (dt * dt) * (ps.number_density[i] - c.n0_nd) / c.n0_nd;
     rhs_[r] = mixed ? -rho / dt * divergence_[i] + gamma * density_term : settings.relaxation * density_term;
     sol_[r] = ps.pressure[i];  // warm start from the last step's pressure
   });
+  matrix_.shrink_rows(row_used_);
   matrix_.sort_rows();  // preconditioners need ascending columns
   t_assembly_ = seconds_since(t0);
 

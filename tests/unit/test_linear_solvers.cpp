@@ -187,6 +187,50 @@ TEST(LinearCsr, DiagonalOfSortedRows) {
   EXPECT_THROW(m.diagonal(wrong), std::invalid_argument);
 }
 
+TEST(LinearCsr, ShrinkRowsKeepsTheWrittenPrefixOfEveryRow) {
+  // Rows sized by an upper bound (as the pressure assembly does), filled in
+  // part: full rows, short ones, empty ones, the first and the last short.
+  const std::size_t n = 9;
+  const std::vector<ml::Offset> size = {3, 4, 0, 5, 2, 6, 1, 4, 3};
+  const std::vector<ml::Offset> used = {1, 4, 0, 2, 2, 6, 0, 3, 1};
+  ml::CsrMatrix m;
+  m.begin_assembly(n, 10);
+  for (std::size_t i = 0; i < n; ++i) m.set_row_size(i, size[i]);
+  m.finish_sizes();
+  auto entry = [](std::size_t i, std::size_t k) { return 10.0 * double(i) + double(k); };
+  for (std::size_t i = 0; i < n; ++i) {
+    auto c = m.row_cols_mut(i);
+    auto v = m.row_vals_mut(i);
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      c[k] = static_cast<ml::Index>(k < used[i] ? k : 9);  // slots past `used` hold junk
+      v[k] = k < used[i] ? entry(i, k) : -1.0;
+    }
+  }
+  m.shrink_rows(used);
+  ASSERT_EQ(m.rows(), n);
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = m.row_cols(i);
+    const auto v = m.row_vals(i);
+    ASSERT_EQ(c.size(), used[i]) << "row " << i;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      EXPECT_EQ(c[k], k) << "row " << i;
+      EXPECT_EQ(v[k], entry(i, k)) << "row " << i;
+    }
+    total += used[i];
+  }
+  EXPECT_EQ(m.nnz(), total);
+  EXPECT_NO_THROW(m.check_structure());
+  // Full rows: nothing moves; a row may not grow.
+  const std::vector<ml::Offset> same(used.begin(), used.end());
+  m.shrink_rows(same);
+  EXPECT_EQ(m.nnz(), total);
+  std::vector<ml::Offset> grown = same;
+  grown[4] += 1;
+  EXPECT_THROW(m.shrink_rows(grown), std::invalid_argument);
+  EXPECT_THROW(m.shrink_rows(std::vector<ml::Offset>(n - 1, 0)), std::invalid_argument);
+}
+
 TEST(LinearCsr, TransposeMultiplyAndSymmetry) {
   std::vector<std::vector<double>> da, db;
   const ml::CsrMatrix a = random_matrix(15, 11, da, 11);
