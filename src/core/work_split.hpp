@@ -72,26 +72,41 @@ class ThreadTimes {
   // Thread t worked on `items` items from t0 until now.
   void add(int t, Clock::time_point t0, double items = 0.0) {
     if (t < 0 || t >= WorkSplit::kMaxThreads) return;
-    const auto u = static_cast<std::size_t>(t);
-    seconds_[u] += std::chrono::duration<double>(Clock::now() - t0).count();
-    items_[u] += items;
+    Slot& slot = slots_[static_cast<std::size_t>(t)];
+    slot.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    slot.items += items;
   }
   // After a loop over n items by a team of nt (WorkSplit::learn).
   void teach(WorkSplit& split, std::size_t n, int nt) const {
-    if (nt <= WorkSplit::kMaxThreads) split.learn(n, nt, seconds(nt));
+    if (nt > WorkSplit::kMaxThreads) return;
+    const auto seconds = gather(&Slot::seconds, nt);
+    split.learn(n, nt, first(seconds, nt));
   }
   // After several loops under the same shares, from the items added
   // (WorkSplit::learn_rates).
   void teach_rates(WorkSplit& split, int nt) const {
-    if (nt <= WorkSplit::kMaxThreads) split.learn_rates(nt, slots(items_, nt), seconds(nt));
+    if (nt > WorkSplit::kMaxThreads) return;
+    const auto items = gather(&Slot::items, nt), seconds = gather(&Slot::seconds, nt);
+    split.learn_rates(nt, first(items, nt), first(seconds, nt));
   }
 
  private:
-  static std::span<const double> slots(const std::array<double, WorkSplit::kMaxThreads>& a, int nt) {
+  // A cache line per thread: the threads of a solve add to their slots at
+  // the end of every loop, and adjacent slots bounced one line between the
+  // cores at each of them.
+  struct alignas(64) Slot {
+    double seconds = 0.0, items = 0.0;
+  };
+  std::array<double, WorkSplit::kMaxThreads> gather(double Slot::* field, int nt) const {
+    std::array<double, WorkSplit::kMaxThreads> out{};
+    for (int t = 0; t < nt && t < WorkSplit::kMaxThreads; ++t)
+      out[static_cast<std::size_t>(t)] = slots_[static_cast<std::size_t>(t)].*field;
+    return out;
+  }
+  static std::span<const double> first(const std::array<double, WorkSplit::kMaxThreads>& a, int nt) {
     return {a.data(), static_cast<std::size_t>(nt < 0 ? 0 : nt)};
   }
-  std::span<const double> seconds(int nt) const { return slots(seconds_, nt); }
-  std::array<double, WorkSplit::kMaxThreads> seconds_{}, items_{};
+  std::array<Slot, WorkSplit::kMaxThreads> slots_{};
 };
 
 // body(b, e) on every thread of a region, over its WorkSplit range, timed,

@@ -313,10 +313,15 @@ void smoothed_prolongator(const StrongGraph& g, std::span<const double> diag, co
 void positive_diagonal(const CsrMatrix& a, std::vector<double>& d, std::size_t level) {
   d.resize(a.rows());
   a.diagonal(d);
-  for (std::size_t i = 0; i < d.size(); ++i)
-    if (!(d[i] > 0.0) || !std::isfinite(d[i]))
-      throw RuntimeFailure(
-          fmt::format("amg: level {} row {} has diagonal {}; the matrix is not SPD", level, i, d[i]));
+  const auto n = static_cast<std::int64_t>(d.size());
+  std::int64_t first_bad = n;
+#pragma omp parallel for schedule(static) reduction(min : first_bad) if (n > kParallelMinRows)
+  for (std::int64_t i = 0; i < n; ++i)
+    if (!(d[static_cast<std::size_t>(i)] > 0.0) || !std::isfinite(d[static_cast<std::size_t>(i)]))
+      first_bad = std::min(first_bad, i);
+  if (first_bad < n)
+    throw RuntimeFailure(fmt::format("amg: level {} row {} has diagonal {}; the matrix is not SPD", level,
+                                     first_bad, d[static_cast<std::size_t>(first_bad)]));
 }
 
 // The V-cycle's matrix passes, in both forms of kernels.hpp (Team: shared by
@@ -444,7 +449,10 @@ std::size_t AmgPreconditioner::memory_bytes() const {
 void AmgPreconditioner::set_inverse_diagonal(Level& lev, const std::vector<double>& diag) {
   const std::size_t n = diag.size();
   lev.inv_diag.resize(n);
-  for (std::size_t i = 0; i < n; ++i) lev.inv_diag[i] = 1.0 / diag[i];
+  const auto nn = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static) if (nn > kParallelMinRows)
+  for (std::int64_t i = 0; i < nn; ++i)
+    lev.inv_diag[static_cast<std::size_t>(i)] = 1.0 / diag[static_cast<std::size_t>(i)];
   lev.res.resize(n);
   lev.d.resize(n);
 }
@@ -605,39 +613,51 @@ void AmgPreconditioner::remap(const CsrMatrix& a, std::span<const Index> old_of_
   // smoother reaches (a few percent of such rows doubled the iterations).
   std::vector<Index>& src = work_->source;
   src.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Index o = old_of_new[i];
-    if (o != kNewRow && o >= old_rows)
-      throw std::invalid_argument("amg: remap to a row the last matrix does not have");
-    src[i] = o;
+  // One region for the whole remap: it runs every step, and its passes on
+  // one thread kept the other waiting (~190 us a step on the 2-D dam break).
+  const auto nn = static_cast<std::int64_t>(n);
+  const Index* __restrict old = old_of_new.data();
+  bool out_of_range = false;
+#pragma omp parallel for schedule(static) reduction(|| : out_of_range) if (nn > kParallelMinRows)
+  for (std::int64_t i = 0; i < nn; ++i) {
+    const Index o = old[i];
+    out_of_range = out_of_range || (o != kNewRow && o >= old_rows);
+    src[static_cast<std::size_t>(i)] = o;
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    if (old_of_new[i] != kNewRow) continue;
-    const auto cols = a.row_cols(i);
-    const auto vals = a.row_vals(i);
-    double best = 0.0;
-    for (std::size_t k = 0; k < cols.size(); ++k) {
-      const Index j = cols[k];
-      if (j == i || old_of_new[j] == kNewRow || !(std::abs(vals[k]) > best)) continue;
-      best = std::abs(vals[k]);
-      src[i] = old_of_new[j];
-    }
-  }
+  if (out_of_range) throw std::invalid_argument("amg: remap to a row the last matrix does not have");
   CsrMatrix& p = work_->ap;  // scratch, swapped with the level's P below
   p.begin_assembly(n, fine.p.cols());
-  const auto old_rp = fine.p.row_ptr();
-  for (std::size_t i = 0; i < n; ++i)
-    p.set_row_size(i, src[i] == kNewRow ? 0 : old_rp[src[i] + 1] - old_rp[src[i]]);
+  const Offset* __restrict old_rp = fine.p.row_ptr().data();
+#pragma omp parallel for schedule(static) if (nn > kParallelMinRows)
+  for (std::int64_t i = 0; i < nn; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    if (old[i] == kNewRow) {
+      const auto cols = a.row_cols(u);
+      const auto vals = a.row_vals(u);
+      double best = 0.0;
+      for (std::size_t k = 0; k < cols.size(); ++k) {
+        const Index j = cols[k];
+        if (j == u || old[j] == kNewRow || !(std::abs(vals[k]) > best)) continue;
+        best = std::abs(vals[k]);
+        src[u] = old[j];
+      }
+    }
+    p.set_row_size(u, src[u] == kNewRow ? 0 : old_rp[src[u] + 1] - old_rp[src[u]]);
+  }
   p.finish_sizes();
-  const auto nn = static_cast<std::int64_t>(n);
+  const Index* __restrict old_ci = fine.p.col().data();
+  const double* __restrict old_va = fine.p.val().data();
 #pragma omp parallel for schedule(static) if (nn > kParallelMinRows)
   for (std::int64_t i = 0; i < nn; ++i) {
     const Index o = src[static_cast<std::size_t>(i)];
     if (o == kNewRow) continue;
-    const auto src_c = fine.p.row_cols(o);
-    const auto src_v = fine.p.row_vals(o);
-    std::copy(src_c.begin(), src_c.end(), p.row_cols_mut(static_cast<std::size_t>(i)).begin());
-    std::copy(src_v.begin(), src_v.end(), p.row_vals_mut(static_cast<std::size_t>(i)).begin());
+    // A prolongator row has two or three entries: a loop, not a memmove call.
+    Index* __restrict to_c = p.row_cols_mut(static_cast<std::size_t>(i)).data();
+    double* __restrict to_v = p.row_vals_mut(static_cast<std::size_t>(i)).data();
+    for (Offset k = old_rp[o], q = 0; k < old_rp[o + 1]; ++k, ++q) {
+      to_c[q] = old_ci[k];
+      to_v[q] = old_va[k];
+    }
   }
   std::swap(fine.p, p);
   fine.p.transpose(fine.r);
