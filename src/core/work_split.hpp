@@ -97,7 +97,7 @@ class ThreadTimes {
   struct alignas(64) Slot {
     double seconds = 0.0, items = 0.0;
   };
-  std::array<double, WorkSplit::kMaxThreads> gather(double Slot::* field, int nt) const {
+  std::array<double, WorkSplit::kMaxThreads> gather(double Slot::*field, int nt) const {
     std::array<double, WorkSplit::kMaxThreads> out{};
     for (int t = 0; t < nt && t < WorkSplit::kMaxThreads; ++t)
       out[static_cast<std::size_t>(t)] = slots_[static_cast<std::size_t>(t)].*field;
