@@ -55,11 +55,14 @@ void strength_graph(const CsrMatrix& a, std::span<const double> diag, double the
       if (ci[k] != static_cast<Index>(i)) m = std::max(m, std::abs(va[k]) * inv_sqrt[ci[k]]);
     smax[static_cast<std::size_t>(i)] = m * inv_sqrt[static_cast<std::size_t>(i)];
   }
-  auto strong = [&](std::size_t i, Offset k) {
+  // Without branches: whether an entry is strong is data (about half are,
+  // in no pattern the predictor learns), and as branches the two passes
+  // below were mispredicted at every few entries.
+  auto strong = [&](std::size_t i, Offset k) -> bool {
     const Index j = ci[k];
-    if (j == i) return false;
     const double s = std::abs(va[k]) * inv_sqrt[i] * inv_sqrt[j];
-    return s > 0.0 && s >= theta * smax[i] && s >= theta * smax[j];
+    return static_cast<bool>(static_cast<int>(j != i) & static_cast<int>(s > 0.0) &
+                             static_cast<int>(s >= theta * smax[i]) & static_cast<int>(s >= theta * smax[j]));
   };
   g.rp.resize(n + 1);
   g.rp[0] = 0;
@@ -67,26 +70,31 @@ void strength_graph(const CsrMatrix& a, std::span<const double> diag, double the
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < nn; ++i) {
     Offset c = 0;
-    for (Offset k = rp[i]; k < rp[i + 1]; ++k)
-      if (strong(static_cast<std::size_t>(i), k)) ++c;
+    for (Offset k = rp[i]; k < rp[i + 1]; ++k) c += strong(static_cast<std::size_t>(i), k);
     g.rp[static_cast<std::size_t>(i) + 1] = c;
   }
   for (std::size_t i = 0; i < n; ++i) g.rp[i + 1] += g.rp[i];
-  g.ci.resize(g.rp[n]);
-  g.va.resize(g.rp[n]);
+  // Every entry is written at the row's next free slot, which advances only
+  // past a strong one. Once a row's strong entries are all in, the rest go
+  // to a spare slot of the thread's own past the end (the next slot belongs
+  // to the next row, perhaps another thread's).
+  const std::size_t spare = static_cast<std::size_t>(omp_get_max_threads());
+  g.ci.resize(g.rp[n] + spare);
+  g.va.resize(g.rp[n] + spare);
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < nn; ++i) {
+    const Offset junk = g.rp[n] + static_cast<Offset>(omp_get_thread_num());
+    const Offset end = g.rp[static_cast<std::size_t>(i) + 1];
     Offset q = g.rp[static_cast<std::size_t>(i)];
     double weak = 0.0;
     for (Offset k = rp[i]; k < rp[i + 1]; ++k) {
-      if (ci[k] == static_cast<Index>(i)) continue;
-      if (strong(static_cast<std::size_t>(i), k)) {
-        g.ci[q] = ci[k];
-        g.va[q] = va[k];
-        ++q;
-      } else {
-        weak += va[k];
-      }
+      const bool is_strong = strong(static_cast<std::size_t>(i), k);
+      const bool is_weak = !is_strong && ci[k] != static_cast<Index>(i);
+      const Offset slot = q < end ? q : junk;
+      g.ci[slot] = ci[k];
+      g.va[slot] = va[k];
+      q += is_strong;
+      weak = is_weak ? weak + va[k] : weak;
     }
     g.weak_sum[static_cast<std::size_t>(i)] = weak;
   }
