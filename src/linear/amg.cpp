@@ -75,20 +75,19 @@ void strength_graph(const CsrMatrix& a, std::span<const double> diag, double the
   }
   for (std::size_t i = 0; i < n; ++i) g.rp[i + 1] += g.rp[i];
   // Every entry is written at the row's next free slot, which advances only
-  // past a strong one. Once a row's strong entries are all in, the rest go
-  // to a spare slot of the thread's own past the end (the next slot belongs
-  // to the next row, perhaps another thread's).
+  // past a strong one, so the entries after a row's last strong one land on
+  // the next row's first slot, which that row then overwrites. A thread's
+  // last row must not do so (the next row may be another thread's): it
+  // sends them to a spare slot of the thread's own past the end.
   const std::size_t spare = static_cast<std::size_t>(omp_get_max_threads());
   g.ci.resize(g.rp[n] + spare);
   g.va.resize(g.rp[n] + spare);
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < nn; ++i) {
-    const Offset junk = g.rp[n] + static_cast<Offset>(omp_get_thread_num());
-    const Offset end = g.rp[static_cast<std::size_t>(i) + 1];
-    Offset q = g.rp[static_cast<std::size_t>(i)];
+  auto fill_row = [&](std::size_t i, Offset junk) {
+    const Offset end = g.rp[i + 1];
+    Offset q = g.rp[i];
     double weak = 0.0;
     for (Offset k = rp[i]; k < rp[i + 1]; ++k) {
-      const bool is_strong = strong(static_cast<std::size_t>(i), k);
+      const bool is_strong = strong(i, k);
       const bool is_weak = !is_strong && ci[k] != static_cast<Index>(i);
       const Offset slot = q < end ? q : junk;
       g.ci[slot] = ci[k];
@@ -96,7 +95,16 @@ void strength_graph(const CsrMatrix& a, std::span<const double> diag, double the
       q += is_strong;
       weak = is_weak ? weak + va[k] : weak;
     }
-    g.weak_sum[static_cast<std::size_t>(i)] = weak;
+    g.weak_sum[i] = weak;
+  };
+#pragma omp parallel
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t b = n * t / nt, e = n * (t + 1) / nt;
+    // Rows before the thread's last: their overflow slot is the next row's.
+    for (std::size_t i = b; i + 1 < e; ++i) fill_row(i, g.rp[i + 1]);
+    if (e > b) fill_row(e - 1, g.rp[n] + static_cast<Offset>(t));
   }
 }
 
