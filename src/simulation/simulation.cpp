@@ -336,10 +336,19 @@ const StepReport& Simulation::step() {
   // 5. Neighbours of x^{n+1}, sorted by cell, for the next step.
   t0 = Clock::now();
   rebuild_neighbors(true);
-  number_density(ps, nl_, consts_.r_nd, ps.number_density);
+  number_density_stale_ = true;
   if (sc_.scheme == Scheme::Classic) update_shear_rates();
   report_.t_neighbors += seconds_since(t0);
   return report_;
+}
+
+void Simulation::refresh_number_density() const {
+  if (!number_density_stale_) return;
+  number_density_stale_ = false;
+  // Simulation objects are never const themselves, so writing the state's
+  // own cache through a const member is defined.
+  auto& ps = const_cast<ParticleSet&>(state_.particles);
+  number_density(ps, nl_, consts_.r_nd, ps.number_density);
 }
 
 void Simulation::apply_surface_tension(double dt) {
@@ -386,6 +395,7 @@ void Simulation::step_classic(double dt) {
   t0 = Clock::now();
   rebuild_neighbors(false);
   number_density(ps, nl_, consts_.r_nd, ps.number_density);
+  number_density_stale_ = false;
   report_.t_neighbors += seconds_since(t0);
   report_.pressure = pressure_.solve(ps, nl_, props_, consts_, sc_.pressure, dt, pressure_solve_settings());
   report_.t_pressure_assembly = pressure_.assembly_seconds();
@@ -487,6 +497,7 @@ void Simulation::write_fault_particles(const std::vector<std::uint32_t>& ids) co
 }
 
 std::vector<std::uint8_t> Simulation::free_surface() const {
+  refresh_number_density();  // the number_density criterion reads them
   std::vector<std::uint8_t> flags;
   detect_free_surface(state_.particles, nl_, consts_, sc_.pressure, flags);
   return flags;
@@ -497,6 +508,7 @@ void Simulation::write_frame() {
   // A fault inside a step leaves the clock where the last frame was taken:
   // that frame is this state already.
   if (frames_->frame_count() > 0 && frames_->last_time() >= state_.time) return;
+  refresh_number_density();
   const ParticleSet& ps = state_.particles;
   // Inlets and outlets change the count too: detected on the state shown.
   const std::vector<std::uint8_t> flags = free_surface();
@@ -622,6 +634,7 @@ void Simulation::save_checkpoint() {
   checkpoint_step_ = state_.step;
   checkpoint_clock_ = Clock::now();
   if (!opt_.checkpoints || opt_.out_dir.empty()) return;
+  refresh_number_density();
   CheckpointSections sections;
   if (opt_.checkpoint_sections) opt_.checkpoint_sections(sections);
   // The rows the checkpoint counts must be on the disk before it is.

@@ -67,8 +67,16 @@ class Simulation {
   // throws NumericalFault after writing a final frame.
   RunStatus run();
 
-  const SimulationState& state() const { return state_; }
-  SimulationState& state() { return state_; }
+  // The state between steps, number densities included (computed here, on
+  // first reading after a step: see refresh_number_density).
+  const SimulationState& state() const {
+    refresh_number_density();
+    return state_;
+  }
+  SimulationState& state() {
+    refresh_number_density();
+    return state_;
+  }
   const ParticleSetup& setup() const { return setup_; }
   const MpsConstants& constants() const { return consts_; }
   const NeighborList& neighbors() const { return nl_; }
@@ -98,6 +106,15 @@ class Simulation {
   FlowState flow_state(std::size_t i) const;
 
  private:
+  // A step needs the number densities at x* only, which it computes itself;
+  // those at the positions it ends on are for whoever reads the state (the
+  // frames, checkpoints, observers, tests). They are computed when first
+  // read, from the list the step closed with (which is at those positions
+  // until the next step moves the particles), instead of at every step:
+  // 1.7 % of a 2-D dam-break step that nobody reads. A mid-step fault frame
+  // shows the last densities computed. Logically const: it fills a cache
+  // of the state's own values.
+  void refresh_number_density() const;
   void rebuild_neighbors(bool sort);
   // Whether the list keeps near rows (r_nd) beside the full ones: whenever
   // r_nd is inside the list's radius (they save more than they cost, see
@@ -157,6 +174,7 @@ class Simulation {
   std::optional<FrameWriter> frames_;
   std::optional<CsvWriter> log_;
   bool resumed_ = false;
+  mutable bool number_density_stale_ = false;
   std::filesystem::path last_checkpoint_;
   std::uint64_t checkpoint_step_ = 0;
   std::chrono::steady_clock::time_point checkpoint_clock_;
