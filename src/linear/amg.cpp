@@ -694,8 +694,8 @@ void AmgPreconditioner::rebind(const CsrMatrix& a) {
 }
 
 template <bool Team>
-void AmgPreconditioner::chebyshev(Level& lev, std::span<const double> b, std::span<double> x, bool zero_guess,
-                                  bool want_residual, int degree) {
+double AmgPreconditioner::chebyshev(Level& lev, std::span<const double> b, std::span<double> x, bool zero_guess,
+                                    bool want_residual, int degree, double* dot_part) {
   // Chebyshev iteration for D^-1 A on [hi/ratio, hi] (Saad, "Iterative
   // methods", Alg. 12.1, with the Jacobi preconditioner). The upper end is
   // raised by eigen_safety because the Lanczos estimate is a lower bound;
@@ -712,17 +712,32 @@ void AmgPreconditioner::chebyshev(Level& lev, std::span<const double> b, std::sp
   std::span<double> d(lev.d);
   const double* __restrict dinv = lev.inv_diag.data();
   const auto nn = static_cast<std::int64_t>(n);
+  // update(i) for every row; the pass that writes x last also sums b . x
+  // when asked (by the fixed chunks of kernels.hpp, as dot() would).
+  double dot = 0.0;
+  auto pass = [&](bool writes_x_last, auto&& update) {
+    if (writes_x_last && dot_part != nullptr) {
+      dot = sum_of_chunks<Team>(n, dot_part, [&](std::size_t first, std::size_t last) {
+        double s = 0.0;
+        for (std::size_t i = first; i < last; ++i) {
+          update(i);
+          s += b[i] * x[i];
+        }
+        return s;
+      });
+    } else {
+      team_for<Team>(nn, true, [&](std::int64_t i) { update(static_cast<std::size_t>(i)); });
+    }
+  };
   if (zero_guess) {
-    team_for<Team>(nn, true, [&](std::int64_t i) {
-      const auto u = static_cast<std::size_t>(i);
+    pass(degree == 1, [&](std::size_t u) {
       r[u] = b[u];
       d[u] = dinv[u] * b[u] / theta;
       x[u] = d[u];
     });
   } else {
     residual<Team>(*lev.a, b, x, r);
-    team_for<Team>(nn, true, [&](std::int64_t i) {
-      const auto u = static_cast<std::size_t>(i);
+    pass(degree == 1, [&](std::size_t u) {
       d[u] = dinv[u] * r[u] / theta;
       x[u] += d[u];
     });
@@ -732,18 +747,18 @@ void AmgPreconditioner::chebyshev(Level& lev, std::span<const double> b, std::sp
     const double rho_new = 1.0 / (2.0 * sigma - rho);
     const double c1 = rho_new * rho;
     const double c2 = 2.0 * rho_new / delta;
-    team_for<Team>(nn, true, [&](std::int64_t i) {
-      const auto u = static_cast<std::size_t>(i);
+    pass(k + 1 == degree, [&](std::size_t u) {
       d[u] = c1 * d[u] + c2 * dinv[u] * r[u];
       x[u] += d[u];
     });
     rho = rho_new;
   }
   if (want_residual) residual_update<Team>(*lev.a, d, r);
+  return dot;
 }
 
 template <bool Team>
-void AmgPreconditioner::vcycle(std::size_t l, std::span<const double> b, std::span<double> x) {
+double AmgPreconditioner::vcycle(std::size_t l, std::span<const double> b, std::span<double> x, double* dot_part) {
   Level& lev = levels_[l];
   if (l + 1 == levels_.size()) {
     if (coarse_->dense) {
@@ -761,17 +776,17 @@ void AmgPreconditioner::vcycle(std::size_t l, std::span<const double> b, std::sp
       } else {
         solve();
       }
-    } else {
-      chebyshev<Team>(lev, b, x, true, false, kCoarseChebyshevDegree);
+      if (dot_part == nullptr) return 0.0;
+      return sum_of_chunks<Team>(b.size(), dot_part, DotChunk{b.data(), x.data()});
     }
-    return;
+    return chebyshev<Team>(lev, b, x, true, false, kCoarseChebyshevDegree, dot_part);
   }
   Level& next = levels_[l + 1];
   chebyshev<Team>(lev, b, x, true, true, settings_.smoother_degree);
   restrict_to<Team>(lev.r, lev.res, next.b);
   vcycle<Team>(l + 1, next.b, next.x);
   prolongate_add<Team>(lev.p, next.x, x);
-  chebyshev<Team>(lev, b, x, false, false, settings_.smoother_degree);
+  return chebyshev<Team>(lev, b, x, false, false, settings_.smoother_degree, dot_part);
 }
 
 void AmgPreconditioner::apply(std::span<const double> r, std::span<double> z) {
@@ -784,6 +799,10 @@ void AmgPreconditioner::apply_in_team(std::span<const double> r, std::span<doubl
   // No throw in a region: the caller (PcgSolver) checked that the sizes
   // match a setup.
   vcycle<true>(0, r, z);
+}
+
+double AmgPreconditioner::apply_in_team_dot(std::span<const double> r, std::span<double> z, double* part) {
+  return vcycle<true>(0, r, z, part);
 }
 
 }  // namespace mpsoil::linear

@@ -23,12 +23,16 @@ struct Reductions {
   template <class F>
   double sum(std::size_t n, F&& f) {
     if constexpr (Team) {
-      double* part = parts[next];
-      next ^= 1;
-      return team_chunked_sum(n, part, f);
+      return team_chunked_sum(n, next_part(), f);
     } else {
       return chunked_sum(n, f);
     }
+  }
+  // The buffer for the next reduction in a team, for one summed elsewhere.
+  double* next_part() {
+    double* part = parts[next];
+    next ^= 1;
+    return part;
   }
 };
 
@@ -107,12 +111,16 @@ void update_p(double beta, std::span<const double> z, std::span<double> p) {
   team_for<Team>(n, n > kParallelMinRows, [&](std::int64_t i) { pp[i] = zp[i] + beta * pp[i]; });
 }
 
+// z = M r; returns r . z (with Team, the preconditioner sums it in its
+// last pass where it can: PreconditionerOp::apply_in_team_dot).
 template <bool Team>
-void apply_preconditioner(PreconditionerOp& m, std::span<const double> r, std::span<double> z) {
+double apply_preconditioner(Reductions<Team>& red, PreconditionerOp& m, std::span<const double> r,
+                            std::span<double> z) {
   if constexpr (Team) {
-    m.apply_in_team(r, z);
+    return m.apply_in_team_dot(r, z, red.next_part());
   } else {
     m.apply(r, z);
+    return dot_of(red, r, z);
   }
 }
 
@@ -144,8 +152,7 @@ SolveResult cg(Reductions<Team>& red, const CsrMatrix& a, PreconditionerOp& m, s
     res.converged = true;
     return res;
   }
-  apply_preconditioner<Team>(m, r, z);
-  double rz = dot_of(red, r, z);
+  double rz = apply_preconditioner(red, m, r, z);
   copy<Team>(z, p);
 
   int it = 0;
@@ -170,13 +177,11 @@ SolveResult cg(Reductions<Team>& red, const CsrMatrix& a, PreconditionerOp& m, s
         res.relative_residual = rel;
         return res;
       }
-      apply_preconditioner<Team>(m, r, z);
-      rz = dot_of(red, r, z);
+      rz = apply_preconditioner(red, m, r, z);
       copy<Team>(z, p);
       continue;
     }
-    apply_preconditioner<Team>(m, r, z);
-    const double rz_new = dot_of(red, r, z);
+    const double rz_new = apply_preconditioner(red, m, r, z);
     const double beta = rz_new / rz;
     rz = rz_new;
     update_p<Team>(beta, z, p);

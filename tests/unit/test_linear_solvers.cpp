@@ -549,11 +549,17 @@ TEST(LinearPcg, SolveInOneRegionIsTheKernelByKernelSolve) {
       ml::make_problem(ml::lattice_for(ml::ProblemKind::viscosity, 2, 20000, ml::ViscosityField::random_half));
   for (const ml::TestProblem* tp : {&pressure, &viscosity}) {
     ASSERT_GT(tp->b.size(), std::size_t(ml::kParallelMinRows));
-    for (const ml::Preconditioner p : {ml::Preconditioner::amg, ml::Preconditioner::jacobi}) {
+    // AMG smoother degrees 1 and 3: the team solve sums r . z in the pass
+    // of the post-smoother that writes z last, which is another pass for
+    // each degree; it must give the one-thread solve's dot bit for bit.
+    for (const auto& [p, degree] : {std::pair{ml::Preconditioner::amg, 1}, std::pair{ml::Preconditioner::amg, 3},
+                                     std::pair{ml::Preconditioner::jacobi, 1}}) {
       for (const int cap : {3, 3000}) {
-        SCOPED_TRACE(tp->name + " " + ml::to_string(p) + " cap " + std::to_string(cap));
+        SCOPED_TRACE(tp->name + " " + ml::to_string(p) + " degree " + std::to_string(degree) + " cap " +
+                     std::to_string(cap));
         ml::SolverSettings s;
         s.preconditioner = p;
+        s.options.amg.smoother_degree = degree;
         s.max_iterations = cap;
         // skew: the team's loops split unevenly first (a WorkSplit taught
         // that thread 0 is four times as fast as the others), as a slow
