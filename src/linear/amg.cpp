@@ -694,8 +694,8 @@ void AmgPreconditioner::rebind(const CsrMatrix& a) {
 }
 
 template <bool Team>
-double AmgPreconditioner::chebyshev(Level& lev, std::span<const double> b, std::span<double> x, bool zero_guess,
-                                    bool want_residual, int degree, double* dot_part) {
+double AmgPreconditioner::chebyshev(Level& lev, std::span<const double> b, std::span<double> x,
+                                    bool zero_guess, bool want_residual, int degree, double* dot_part) {
   // Chebyshev iteration for D^-1 A on [hi/ratio, hi] (Saad, "Iterative
   // methods", Alg. 12.1, with the Jacobi preconditioner). The upper end is
   // raised by eigen_safety because the Lanczos estimate is a lower bound;
@@ -758,7 +758,8 @@ double AmgPreconditioner::chebyshev(Level& lev, std::span<const double> b, std::
 }
 
 template <bool Team>
-double AmgPreconditioner::vcycle(std::size_t l, std::span<const double> b, std::span<double> x, double* dot_part) {
+double AmgPreconditioner::vcycle(std::size_t l, std::span<const double> b, std::span<double> x,
+                                 double* dot_part) {
   Level& lev = levels_[l];
   if (l + 1 == levels_.size()) {
     if (coarse_->dense) {

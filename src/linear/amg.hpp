@@ -96,8 +96,8 @@ class AmgPreconditioner final : public PreconditionerOp {
   // Leaves the final residual b - A x in lev.res when want_residual; with
   // dot_part, returns b . x, summed in the pass that writes x last.
   template <bool Team>
-  double chebyshev(Level& lev, std::span<const double> b, std::span<double> x, bool zero_guess, bool want_residual,
-                   int degree, double* dot_part = nullptr);
+  double chebyshev(Level& lev, std::span<const double> b, std::span<double> x, bool zero_guess,
+                   bool want_residual, int degree, double* dot_part = nullptr);
 
   struct SetupTimes {
     double strength = 0, aggregation = 0, prolongator = 0, galerkin = 0, smoother = 0;

@@ -552,8 +552,9 @@ TEST(LinearPcg, SolveInOneRegionIsTheKernelByKernelSolve) {
     // AMG smoother degrees 1 and 3: the team solve sums r . z in the pass
     // of the post-smoother that writes z last, which is another pass for
     // each degree; it must give the one-thread solve's dot bit for bit.
-    for (const auto& [p, degree] : {std::pair{ml::Preconditioner::amg, 1}, std::pair{ml::Preconditioner::amg, 3},
-                                     std::pair{ml::Preconditioner::jacobi, 1}}) {
+    for (const auto& [p, degree] :
+         {std::pair{ml::Preconditioner::amg, 1}, std::pair{ml::Preconditioner::amg, 3},
+          std::pair{ml::Preconditioner::jacobi, 1}}) {
       for (const int cap : {3, 3000}) {
         SCOPED_TRACE(tp->name + " " + ml::to_string(p) + " degree " + std::to_string(degree) + " cap " +
                      std::to_string(cap));
