@@ -694,8 +694,8 @@ void AmgPreconditioner::rebind(const CsrMatrix& a) {
 }
 
 template <bool Team>
-double AmgPreconditioner::chebyshev(Level& lev, std::span<const double> b, std::span<double> x,
-                                    bool zero_guess, bool want_residual, int degree, double* dot_part) {
+void AmgPreconditioner::chebyshev(Level& lev, std::span<const double> b, std::span<double> x, bool zero_guess,
+                                  bool want_residual, int degree) {
   // Chebyshev iteration for D^-1 A on [hi/ratio, hi] (Saad, "Iterative
   // methods", Alg. 12.1, with the Jacobi preconditioner). The upper end is
   // raised by eigen_safety because the Lanczos estimate is a lower bound;
@@ -712,32 +712,17 @@ double AmgPreconditioner::chebyshev(Level& lev, std::span<const double> b, std::
   std::span<double> d(lev.d);
   const double* __restrict dinv = lev.inv_diag.data();
   const auto nn = static_cast<std::int64_t>(n);
-  // update(i) for every row; the pass that writes x last also sums b . x
-  // when asked (by the fixed chunks of kernels.hpp, as dot() would).
-  double dot = 0.0;
-  auto pass = [&](bool writes_x_last, auto&& update) {
-    if (writes_x_last && dot_part != nullptr) {
-      dot = sum_of_chunks<Team>(n, dot_part, [&](std::size_t first, std::size_t last) {
-        double s = 0.0;
-        for (std::size_t i = first; i < last; ++i) {
-          update(i);
-          s += b[i] * x[i];
-        }
-        return s;
-      });
-    } else {
-      team_for<Team>(nn, true, [&](std::int64_t i) { update(static_cast<std::size_t>(i)); });
-    }
-  };
   if (zero_guess) {
-    pass(degree == 1, [&](std::size_t u) {
+    team_for<Team>(nn, true, [&](std::int64_t i) {
+      const auto u = static_cast<std::size_t>(i);
       r[u] = b[u];
       d[u] = dinv[u] * b[u] / theta;
       x[u] = d[u];
     });
   } else {
     residual<Team>(*lev.a, b, x, r);
-    pass(degree == 1, [&](std::size_t u) {
+    team_for<Team>(nn, true, [&](std::int64_t i) {
+      const auto u = static_cast<std::size_t>(i);
       d[u] = dinv[u] * r[u] / theta;
       x[u] += d[u];
     });
@@ -747,19 +732,18 @@ double AmgPreconditioner::chebyshev(Level& lev, std::span<const double> b, std::
     const double rho_new = 1.0 / (2.0 * sigma - rho);
     const double c1 = rho_new * rho;
     const double c2 = 2.0 * rho_new / delta;
-    pass(k + 1 == degree, [&](std::size_t u) {
+    team_for<Team>(nn, true, [&](std::int64_t i) {
+      const auto u = static_cast<std::size_t>(i);
       d[u] = c1 * d[u] + c2 * dinv[u] * r[u];
       x[u] += d[u];
     });
     rho = rho_new;
   }
   if (want_residual) residual_update<Team>(*lev.a, d, r);
-  return dot;
 }
 
 template <bool Team>
-double AmgPreconditioner::vcycle(std::size_t l, std::span<const double> b, std::span<double> x,
-                                 double* dot_part) {
+void AmgPreconditioner::vcycle(std::size_t l, std::span<const double> b, std::span<double> x) {
   Level& lev = levels_[l];
   if (l + 1 == levels_.size()) {
     if (coarse_->dense) {
@@ -777,17 +761,17 @@ double AmgPreconditioner::vcycle(std::size_t l, std::span<const double> b, std::
       } else {
         solve();
       }
-      if (dot_part == nullptr) return 0.0;
-      return sum_of_chunks<Team>(b.size(), dot_part, DotChunk{b.data(), x.data()});
+    } else {
+      chebyshev<Team>(lev, b, x, true, false, kCoarseChebyshevDegree);
     }
-    return chebyshev<Team>(lev, b, x, true, false, kCoarseChebyshevDegree, dot_part);
+    return;
   }
   Level& next = levels_[l + 1];
   chebyshev<Team>(lev, b, x, true, true, settings_.smoother_degree);
   restrict_to<Team>(lev.r, lev.res, next.b);
   vcycle<Team>(l + 1, next.b, next.x);
   prolongate_add<Team>(lev.p, next.x, x);
-  return chebyshev<Team>(lev, b, x, false, false, settings_.smoother_degree, dot_part);
+  chebyshev<Team>(lev, b, x, false, false, settings_.smoother_degree);
 }
 
 void AmgPreconditioner::apply(std::span<const double> r, std::span<double> z) {
@@ -800,10 +784,6 @@ void AmgPreconditioner::apply_in_team(std::span<const double> r, std::span<doubl
   // No throw in a region: the caller (PcgSolver) checked that the sizes
   // match a setup.
   vcycle<true>(0, r, z);
-}
-
-double AmgPreconditioner::apply_in_team_dot(std::span<const double> r, std::span<double> z, double* part) {
-  return vcycle<true>(0, r, z, part);
 }
 
 }  // namespace mpsoil::linear

@@ -56,7 +56,6 @@ class AmgPreconditioner final : public PreconditionerOp {
   void apply(std::span<const double> r, std::span<double> z) override;
   bool supports_team_apply() const override { return !levels_.empty(); }
   void apply_in_team(std::span<const double> r, std::span<double> z) override;
-  double apply_in_team_dot(std::span<const double> r, std::span<double> z, double* part) override;
   std::size_t rows() const override;
   Preconditioner kind() const override { return Preconditioner::amg; }
   std::string describe() const override;
@@ -88,16 +87,13 @@ class AmgPreconditioner final : public PreconditionerOp {
   void build_coarse();
   void finish_levels();
   // Team: run by every thread of the caller's region (linear/kernels.hpp).
-  // With dot_part, also returns b . x of the result (level 0's post-smoothing
-  // sums it in its last pass; see apply_in_team_dot).
   template <bool Team>
-  double vcycle(std::size_t l, std::span<const double> b, std::span<double> x, double* dot_part = nullptr);
+  void vcycle(std::size_t l, std::span<const double> b, std::span<double> x);
   // Chebyshev: x <- x + q(D^-1 A) D^-1 (b - A x), x = 0 on entry if zero.
-  // Leaves the final residual b - A x in lev.res when want_residual; with
-  // dot_part, returns b . x, summed in the pass that writes x last.
+  // Leaves the final residual b - A x in lev.res when want_residual.
   template <bool Team>
-  double chebyshev(Level& lev, std::span<const double> b, std::span<double> x, bool zero_guess,
-                   bool want_residual, int degree, double* dot_part = nullptr);
+  void chebyshev(Level& lev, std::span<const double> b, std::span<double> x, bool zero_guess, bool want_residual,
+                 int degree);
 
   struct SetupTimes {
     double strength = 0, aggregation = 0, prolongator = 0, galerkin = 0, smoother = 0;

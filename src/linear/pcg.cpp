@@ -23,16 +23,12 @@ struct Reductions {
   template <class F>
   double sum(std::size_t n, F&& f) {
     if constexpr (Team) {
-      return team_chunked_sum(n, next_part(), f);
+      double* part = parts[next];
+      next ^= 1;
+      return team_chunked_sum(n, part, f);
     } else {
       return chunked_sum(n, f);
     }
-  }
-  // The buffer for the next reduction in a team, for one summed elsewhere.
-  double* next_part() {
-    double* part = parts[next];
-    next ^= 1;
-    return part;
   }
 };
 
@@ -111,16 +107,12 @@ void update_p(double beta, std::span<const double> z, std::span<double> p) {
   team_for<Team>(n, n > kParallelMinRows, [&](std::int64_t i) { pp[i] = zp[i] + beta * pp[i]; });
 }
 
-// z = M r; returns r . z (with Team, the preconditioner sums it in its
-// last pass where it can: PreconditionerOp::apply_in_team_dot).
 template <bool Team>
-double apply_preconditioner(Reductions<Team>& red, PreconditionerOp& m, std::span<const double> r,
-                            std::span<double> z) {
+void apply_preconditioner(PreconditionerOp& m, std::span<const double> r, std::span<double> z) {
   if constexpr (Team) {
-    return m.apply_in_team_dot(r, z, red.next_part());
+    m.apply_in_team(r, z);
   } else {
     m.apply(r, z);
-    return dot_of(red, r, z);
   }
 }
 
@@ -152,7 +144,8 @@ SolveResult cg(Reductions<Team>& red, const CsrMatrix& a, PreconditionerOp& m, s
     res.converged = true;
     return res;
   }
-  double rz = apply_preconditioner(red, m, r, z);
+  apply_preconditioner<Team>(m, r, z);
+  double rz = dot_of(red, r, z);
   copy<Team>(z, p);
 
   int it = 0;
@@ -177,11 +170,13 @@ SolveResult cg(Reductions<Team>& red, const CsrMatrix& a, PreconditionerOp& m, s
         res.relative_residual = rel;
         return res;
       }
-      rz = apply_preconditioner(red, m, r, z);
+      apply_preconditioner<Team>(m, r, z);
+      rz = dot_of(red, r, z);
       copy<Team>(z, p);
       continue;
     }
-    const double rz_new = apply_preconditioner(red, m, r, z);
+    apply_preconditioner<Team>(m, r, z);
+    const double rz_new = dot_of(red, r, z);
     const double beta = rz_new / rz;
     rz = rz_new;
     update_p<Team>(beta, z, p);

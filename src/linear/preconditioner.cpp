@@ -358,11 +358,6 @@ std::string to_string(Preconditioner p) {
 
 std::span<const Preconditioner> all_preconditioners() { return kAll; }
 
-double PreconditionerOp::apply_in_team_dot(std::span<const double> r, std::span<double> z, double* part) {
-  apply_in_team(r, z);
-  return team_chunked_sum(r.size(), part, DotChunk{r.data(), z.data()});
-}
-
 std::string PreconditionerOp::describe() const { return fmt::format("{}: {} rows", to_string(kind()), rows()); }
 
 std::unique_ptr<PreconditionerOp> make_preconditioner(Preconditioner kind, const PreconditionerSettings& settings) {

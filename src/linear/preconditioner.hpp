@@ -137,12 +137,6 @@ class PreconditionerOp {
 #pragma omp single
     apply(r, z);
   }
-  // apply_in_team, returning r . z as well: summed by the fixed chunks of
-  // linear/kernels.hpp (chunk sums in `part`, shared, kMaxReductionChunks
-  // entries), so bitwise what dot() gives. An operator whose last pass
-  // writes z sums there (AMG: one pass and one barrier less per CG
-  // iteration); this default sums in a pass of its own.
-  virtual double apply_in_team_dot(std::span<const double> r, std::span<double> z, double* part);
   virtual std::size_t rows() const = 0;
   virtual Preconditioner kind() const = 0;
   // One line for logs, e.g. "amg: 4 levels, operator complexity 1.21".

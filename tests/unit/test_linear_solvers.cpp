@@ -549,9 +549,8 @@ TEST(LinearPcg, SolveInOneRegionIsTheKernelByKernelSolve) {
       ml::make_problem(ml::lattice_for(ml::ProblemKind::viscosity, 2, 20000, ml::ViscosityField::random_half));
   for (const ml::TestProblem* tp : {&pressure, &viscosity}) {
     ASSERT_GT(tp->b.size(), std::size_t(ml::kParallelMinRows));
-    // AMG smoother degrees 1 and 3: the team solve sums r . z in the pass
-    // of the post-smoother that writes z last, which is another pass for
-    // each degree; it must give the one-thread solve's dot bit for bit.
+    // AMG smoother degrees 1 and 3: the smoother's passes differ with the
+    // degree, and each must give the one-thread solve bit for bit.
     for (const auto& [p, degree] :
          {std::pair{ml::Preconditioner::amg, 1}, std::pair{ml::Preconditioner::amg, 3},
           std::pair{ml::Preconditioner::jacobi, 1}}) {
