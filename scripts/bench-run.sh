@@ -5,6 +5,8 @@
 #   scripts/bench-run.sh SCENARIO [--threads N] [--set k=v ...]
 #   scripts/bench-run.sh --dam-break-2d [--threads N]   # a = 80 l0: 12,800 water particles
 #   scripts/bench-run.sh --dam-break-3d [--threads N]   # l0 = 6 mm: 104,754 particles
+# It also prints the median pressure-solve step and what the steps that set
+# up a fresh AMG hierarchy cost on top of it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [[ -x build/release/bin/mpsoil ]] || { echo "build first: cmake --preset release && cmake --build build/release" >&2; exit 2; }
@@ -43,4 +45,12 @@ its = col("pressure_iterations")
 print(f"pressure CG iterations per step: mean {sum(its) / steps:.1f}, max {max(its):.0f}")
 for p, t in phases.items():
     print(f"  {p:20s} {t:8.2f} s  {100 * t / in_steps:5.1f} %")
+# Steps whose pressure solve took over twice the median built a fresh AMG
+# hierarchy (pressure.preconditioner_reuse); the excess is the set-up's cost.
+solve = col("t_pressure_solve")
+median = sorted(solve)[len(solve) // 2]
+fresh = [t - median for t in solve if t > 2 * median]
+if fresh and median > 0:
+    print(f"pressure solve: median step {1e3 * median:.2f} ms; {len(fresh)} steps with a fresh preconditioner "
+          f"set-up, {1e3 * sum(fresh) / len(fresh):.1f} ms more each ({sum(fresh):.2f} s in all)")
 PY
