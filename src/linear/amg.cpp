@@ -459,6 +459,11 @@ std::size_t AmgPreconditioner::memory_bytes() const {
            (g.va.capacity() + g.weak_sum.capacity() + g.inv_sqrt.capacity() + g.smax.capacity() +
             work_->diag.capacity()) * sizeof(double) +
            work_->ap.memory_bytes();
+  bytes += static_cast<std::size_t>(coarse_->dense_a.size()) * sizeof(double);
+  const LanczosWork& lw = work_->lanczos;
+  bytes += (lw.r.capacity() + lw.z.capacity() + lw.p.capacity() + lw.q.capacity()) * sizeof(double);
+  for (const ProductScratch::Part& part : work_->product.parts)
+    bytes += part.cols.capacity() * sizeof(Index) + part.vals.capacity() * sizeof(double);
   return bytes;
 }
 
