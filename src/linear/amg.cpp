@@ -76,9 +76,10 @@ void strength_graph(const CsrMatrix& a, std::span<const double> diag, double the
   for (std::size_t i = 0; i < n; ++i) g.rp[i + 1] += g.rp[i];
   // Every entry is written at the row's next free slot, which advances only
   // past a strong one, so the entries after a row's last strong one land on
-  // the next row's first slot, which that row then overwrites. A thread's
-  // last row must not do so (the next row may be another thread's): it
-  // sends them to a spare slot of the thread's own past the end.
+  // the slot after the row, which a later row of the same thread then
+  // overwrites. Where no later row of the thread has a strong entry (its
+  // last row, or only empty rows after it), that slot is another thread's
+  // or past the end: those entries go to a spare slot of the thread's own.
   const std::size_t spare = static_cast<std::size_t>(omp_get_max_threads());
   g.ci.resize(g.rp[n] + spare);
   g.va.resize(g.rp[n] + spare);
@@ -102,9 +103,8 @@ void strength_graph(const CsrMatrix& a, std::span<const double> diag, double the
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const auto nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t b = n * t / nt, e = n * (t + 1) / nt;
-    // Rows before the thread's last: their overflow slot is the next row's.
-    for (std::size_t i = b; i + 1 < e; ++i) fill_row(i, g.rp[i + 1]);
-    if (e > b) fill_row(e - 1, g.rp[n] + static_cast<Offset>(t));
+    const Offset own_end = g.rp[e], spare_slot = g.rp[n] + static_cast<Offset>(t);
+    for (std::size_t i = b; i < e; ++i) fill_row(i, g.rp[i + 1] < own_end ? g.rp[i + 1] : spare_slot);
   }
 }
 
