@@ -167,6 +167,12 @@ double start_value(std::size_t i) {
   return static_cast<double>(z >> 11) * (2.0 / 9007199254740992.0) - 1.0;
 }
 
+// Work vectors of estimate_lambda_max, kept from call to call.
+struct LanczosWork {
+  std::vector<double> r, z, p, q;
+  std::vector<double> alphas, betas;
+};
+
 // Largest eigenvalue of D^-1 A for SPD A, from `iterations` steps of
 // Jacobi-preconditioned CG on a pseudo-random right-hand side: the CG
 // coefficients define the Lanczos tridiagonal matrix, whose largest
@@ -175,12 +181,6 @@ double start_value(std::size_t i) {
 // 10 % low, which made the Chebyshev smoother amplify the top modes and the
 // V-cycle indefinite). The estimate is still a lower bound, hence the safety
 // factor where it is used. matvec(x, y) computes y = A x.
-// Work vectors of estimate_lambda_max, kept from call to call.
-struct LanczosWork {
-  std::vector<double> r, z, p, q;
-  std::vector<double> alphas, betas;
-};
-
 template <class MatVec>
 double estimate_lambda_max(std::size_t n, std::span<const double> diag, int iterations, LanczosWork& w,
                            MatVec&& matvec) {
@@ -192,8 +192,9 @@ double estimate_lambda_max(std::size_t n, std::span<const double> diag, int iter
   w.q.resize(n);
   double* __restrict r = w.r.data();
   double* __restrict z = w.z.data();
-  double* __restrict p = w.p.data();
-  const double* __restrict q = w.q.data();
+  // Not restrict: the matvec reads p and writes q through w's vectors.
+  double* p = w.p.data();
+  const double* q = w.q.data();
   const double* __restrict d = diag.data();
   const auto nn = static_cast<std::int64_t>(n);
   const bool parallel = nn > kParallelMinRows;
@@ -634,8 +635,8 @@ void AmgPreconditioner::remap(const CsrMatrix& a, std::span<const Index> old_of_
   // smoother reaches (a few percent of such rows doubled the iterations).
   std::vector<Index>& src = work_->source;
   src.resize(n);
-  // One region for the whole remap: it runs every step, and its passes on
-  // one thread kept the other waiting (~190 us a step on the 2-D dam break).
+  // The remap runs every step: its passes run on every thread (on one, the
+  // other thread waited through them).
   const auto nn = static_cast<std::int64_t>(n);
   const Index* __restrict old = old_of_new.data();
   bool out_of_range = false;

@@ -308,8 +308,8 @@ void multiply(const CsrMatrix& a, const CsrMatrix& b, CsrMatrix& c, ProductScrat
   });
   c.finish_sizes();
   const auto parts = static_cast<std::int64_t>(scratch.parts.size());
-#pragma omp parallel for schedule( \
-    static, 1) if (parts > 1 && c.nnz() > static_cast <std::size_t>(kParallelMinNonzeros))
+  const bool parallel_copy = parts > 1 && c.nnz() > static_cast<std::size_t>(kParallelMinNonzeros);
+#pragma omp parallel for schedule(static, 1) if (parallel_copy)
   for (std::int64_t t = 0; t < parts; ++t) {
     const ProductScratch::Part& part = scratch.parts[static_cast<std::size_t>(t)];
     if (part.first == part.last) continue;
