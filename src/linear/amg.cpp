@@ -759,7 +759,7 @@ void AmgPreconditioner::vcycle(std::size_t l, std::span<const double> b, std::sp
   Level& lev = levels_[l];
   if (l + 1 == levels_.size()) {
     if (coarse_->dense) {
-      // One thread solves; the barrier at the end of `single` publishes x.
+      // One thread solves; the barrier after it publishes x.
       auto solve = [&] {
         const auto n = static_cast<Eigen::Index>(b.size());
         for (Eigen::Index i = 0; i < n; ++i) coarse_->v[i] = b[static_cast<std::size_t>(i)];
@@ -768,8 +768,7 @@ void AmgPreconditioner::vcycle(std::size_t l, std::span<const double> b, std::sp
         for (Eigen::Index i = 0; i < n; ++i) x[static_cast<std::size_t>(i)] = coarse_->v[i];
       };
       if constexpr (Team) {
-#pragma omp single
-        solve();
+        team_single(solve);
       } else {
         solve();
       }

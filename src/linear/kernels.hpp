@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <span>
 
+#include "core/team_barrier.hpp"
 #include "core/work_split.hpp"
 
 namespace mpsoil::linear {
@@ -64,6 +65,9 @@ inline constexpr std::int64_t kParallelMinNonzeros = 16384;
 struct TeamSplit {
   const WorkSplit* split = nullptr;
   ThreadTimes* times = nullptr;
+  // The barrier at the end of each loop (core/team_barrier.hpp): shared by
+  // the whole team, or null for OpenMP's.
+  TeamBarrier* barrier = nullptr;
 };
 // The calling thread's TeamSplit, or null (even static ranges).
 inline thread_local TeamSplit* team_split_of_thread = nullptr;
@@ -82,7 +86,11 @@ inline void team_for(std::int64_t n, bool parallel, F&& f) {
       const auto t0 = ThreadTimes::Clock::now();
       for (std::int64_t i = b; i < e; ++i) f(i);
       ts->times->add(t, t0, static_cast<double>(e - b));
+      if (ts->barrier != nullptr) {
+        ts->barrier->arrive_and_wait();
+      } else {
 #pragma omp barrier
+      }
     } else {
 #pragma omp for schedule(static)
       for (std::int64_t i = 0; i < n; ++i) f(i);
@@ -90,6 +98,20 @@ inline void team_for(std::int64_t n, bool parallel, F&& f) {
   } else {
 #pragma omp parallel for schedule(static) if (parallel)
     for (std::int64_t i = 0; i < n; ++i) f(i);
+  }
+}
+
+// f() by one thread of a team (Team = true: the first to get there), the
+// others waiting until it is done; what it wrote is then visible to all.
+template <class F>
+inline void team_single(F&& f) {
+  TeamSplit* ts = team_split_of_thread;
+  if (ts != nullptr && ts->barrier != nullptr) {
+    if (ts->barrier->first_to_arrive()) f();
+    ts->barrier->arrive_and_wait();
+  } else {
+#pragma omp single
+    f();
   }
 }
 

@@ -273,12 +273,16 @@ SolveResult PcgSolver::solve(const CsrMatrix& a, std::span<const double> b, std:
   parts_.resize(2 * kMaxReductionChunks);
   ThreadTimes times;
   int team_size = 1;
+  TeamBarrier barrier(omp_get_max_threads());
+  const bool spin = TeamBarrier::spinning_allowed();
 #pragma omp parallel
   {
     const int nt = omp_get_num_threads();
     // Loops split by the speeds the last solves measured, unless the team
     // is larger than a WorkSplit handles (then even, as omp for splits).
-    TeamSplit split{&split_, &times};
+    // The team barrier needs the team's size; a region given fewer threads
+    // than asked for (OMP_DYNAMIC), or told not to spin, uses OpenMP's.
+    TeamSplit split{&split_, &times, spin && nt == barrier.threads() ? &barrier : nullptr};
     team_split_of_thread = nt <= WorkSplit::kMaxThreads ? &split : nullptr;
     Reductions<true> red;
     red.parts[0] = parts_.data();

@@ -8,6 +8,7 @@
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <random>
 #include <string>
@@ -574,56 +575,69 @@ TEST(LinearPcg, DeterministicBitwise) {
 // the same point).
 TEST(LinearPcg, SolveInOneRegionIsTheKernelByKernelSolve) {
   const int threads = omp_get_max_threads();
-  const ml::TestProblem pressure = ml::make_problem(ml::lattice_for(ml::ProblemKind::pressure, 2, 20000));
-  const ml::TestProblem viscosity =
-      ml::make_problem(ml::lattice_for(ml::ProblemKind::viscosity, 2, 20000, ml::ViscosityField::random_half));
-  for (const ml::TestProblem* tp : {&pressure, &viscosity}) {
-    ASSERT_GT(tp->b.size(), std::size_t(ml::kParallelMinRows));
-    // AMG smoother degrees 1 and 3: the smoother's passes differ with the
-    // degree, and each must give the one-thread solve bit for bit.
-    for (const auto& [p, degree] :
-         {std::pair{ml::Preconditioner::amg, 1}, std::pair{ml::Preconditioner::amg, 3},
-          std::pair{ml::Preconditioner::jacobi, 1}}) {
-      for (const int cap : {3, 3000}) {
-        SCOPED_TRACE(tp->name + " " + ml::to_string(p) + " degree " + std::to_string(degree) + " cap " +
-                     std::to_string(cap));
-        ml::SolverSettings s;
-        s.preconditioner = p;
-        s.options.amg.smoother_degree = degree;
-        s.max_iterations = cap;
-        // skew: the team's loops split unevenly first (a WorkSplit taught
-        // that thread 0 is four times as fast as the others), as a slow
-        // core would make it; the split must not change the result.
-        auto solve = [&](int team, bool skew = false) {
-          omp_set_num_threads(team);
-          ml::PcgSolver solver(s);
-          solver.setup(tp->a);
-          if (skew) {
-            std::vector<double> items(static_cast<std::size_t>(team), 1.0), seconds(items.size(), 1.0);
-            items[0] = 4.0;
-            for (int k = 0; k < 20; ++k) solver.work_split().learn_rates(team, items, seconds);
-            EXPECT_GT(solver.work_split().share(0, team), 1.5 / team);
-          }
-          std::vector<double> x(tp->b.size(), 0.0);
-          const ml::SolveResult r = solver.solve(tp->a, tp->b, x);
-          omp_set_num_threads(threads);
-          return std::make_pair(r, x);
-        };
-        const auto [r1, x1] = solve(1);
-        EXPECT_EQ(r1.converged, cap > 3);
-        for (const int team : {2, 3}) {
-          for (const bool skew : {false, true}) {
-            const auto [rt, xt] = solve(team, skew);
-            EXPECT_EQ(rt.iterations, r1.iterations) << team << " threads, skew " << skew;
-            EXPECT_EQ(rt.converged, r1.converged) << team << " threads, skew " << skew;
-            EXPECT_EQ(rt.relative_residual, r1.relative_residual) << team << " threads, skew " << skew;
-            EXPECT_EQ(std::memcmp(xt.data(), x1.data(), x1.size() * sizeof(double)), 0)
-                << team << " threads, skew " << skew;
+  // The region's loops end at the solve's own spinning barrier, or at
+  // OpenMP's under OMP_WAIT_POLICY=passive (core/team_barrier.hpp); the
+  // suite runs passive, so both are set here in turn.
+  const char* policy_before = std::getenv("OMP_WAIT_POLICY");
+  const std::string saved_policy = policy_before ? policy_before : "";
+  for (const char* policy : {"active", "passive"}) {
+    SCOPED_TRACE(std::string("OMP_WAIT_POLICY=") + policy);
+    ::setenv("OMP_WAIT_POLICY", policy, 1);
+    const ml::TestProblem pressure = ml::make_problem(ml::lattice_for(ml::ProblemKind::pressure, 2, 20000));
+    const ml::TestProblem viscosity = ml::make_problem(
+        ml::lattice_for(ml::ProblemKind::viscosity, 2, 20000, ml::ViscosityField::random_half));
+    for (const ml::TestProblem* tp : {&pressure, &viscosity}) {
+      ASSERT_GT(tp->b.size(), std::size_t(ml::kParallelMinRows));
+      // AMG smoother degrees 1 and 3: the smoother's passes differ with the
+      // degree, and each must give the one-thread solve bit for bit.
+      for (const auto& [p, degree] :
+           {std::pair{ml::Preconditioner::amg, 1}, std::pair{ml::Preconditioner::amg, 3},
+            std::pair{ml::Preconditioner::jacobi, 1}}) {
+        for (const int cap : {3, 3000}) {
+          SCOPED_TRACE(tp->name + " " + ml::to_string(p) + " degree " + std::to_string(degree) + " cap " +
+                       std::to_string(cap));
+          ml::SolverSettings s;
+          s.preconditioner = p;
+          s.options.amg.smoother_degree = degree;
+          s.max_iterations = cap;
+          // skew: the team's loops split unevenly first (a WorkSplit taught
+          // that thread 0 is four times as fast as the others), as a slow
+          // core would make it; the split must not change the result.
+          auto solve = [&](int team, bool skew = false) {
+            omp_set_num_threads(team);
+            ml::PcgSolver solver(s);
+            solver.setup(tp->a);
+            if (skew) {
+              std::vector<double> items(static_cast<std::size_t>(team), 1.0), seconds(items.size(), 1.0);
+              items[0] = 4.0;
+              for (int k = 0; k < 20; ++k) solver.work_split().learn_rates(team, items, seconds);
+              EXPECT_GT(solver.work_split().share(0, team), 1.5 / team);
+            }
+            std::vector<double> x(tp->b.size(), 0.0);
+            const ml::SolveResult r = solver.solve(tp->a, tp->b, x);
+            omp_set_num_threads(threads);
+            return std::make_pair(r, x);
+          };
+          const auto [r1, x1] = solve(1);
+          EXPECT_EQ(r1.converged, cap > 3);
+          for (const int team : {2, 3}) {
+            for (const bool skew : {false, true}) {
+              const auto [rt, xt] = solve(team, skew);
+              EXPECT_EQ(rt.iterations, r1.iterations) << team << " threads, skew " << skew;
+              EXPECT_EQ(rt.converged, r1.converged) << team << " threads, skew " << skew;
+              EXPECT_EQ(rt.relative_residual, r1.relative_residual) << team << " threads, skew " << skew;
+              EXPECT_EQ(std::memcmp(xt.data(), x1.data(), x1.size() * sizeof(double)), 0)
+                  << team << " threads, skew " << skew;
+            }
           }
         }
       }
     }
   }
+  if (policy_before)
+    ::setenv("OMP_WAIT_POLICY", saved_policy.c_str(), 1);
+  else
+    ::unsetenv("OMP_WAIT_POLICY");
 }
 
 // The degree-1 smoother's fused passes (AmgPreconditioner::jacobi_level)
