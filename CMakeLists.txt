@@ -15,7 +15,7 @@ option(MPSOIL_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; the fuzz 
 include(cmake/warnings.cmake)
 include(cmake/version.cmake)
 
-find_package(OpenMP REQUIRED COMPONENTS CXX)
+include(cmake/openmp.cmake)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(CLI11 CONFIG REQUIRED)

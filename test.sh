@@ -42,6 +42,8 @@ echo "test.sh --sanitize: build $((SECONDS - start)) s"
 start=$SECONDS
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+# The OpenMP runtime's own blocks, which it never frees (the file says why).
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan-suppressions.txt:print_suppressions=0}
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-2}
 ctest --preset asan -j "$jobs" -E "$SANITIZE_EXCLUDE"
 echo "test.sh --sanitize: tests $((SECONDS - start)) s"

@@ -6,7 +6,7 @@ add_library(mpsoil_lib STATIC ${MPSOIL_SOURCES})
 target_include_directories(mpsoil_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(mpsoil_lib mpsoil_build_info)  # the git revision of this build (cmake/version.cmake)
 target_link_libraries(mpsoil_lib
-  PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen PkgConfig::TOMLPP
+  PUBLIC mpsoil_openmp fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen PkgConfig::TOMLPP
   PRIVATE mpsoil_warnings)
 target_link_libraries(mpsoil_lib PRIVATE PkgConfig::NLOPT)
 if(MPI_CXX_FOUND)

@@ -1,5 +1,6 @@
 #include "output/run_info.hpp"
 
+#include <fmt/format.h>
 #include <omp.h>
 #include <unistd.h>
 
@@ -8,11 +9,10 @@
 #include <ctime>
 #include <string>
 
-#include <fmt/format.h>
-
+#include "core/openmp_runtime.hpp"
 #include "core/thread_placement.hpp"
-#include "mpsoil/build_info.hpp"
 #include "mps/pair_geometry.hpp"
+#include "mpsoil/build_info.hpp"
 #include "neighbors/neighbor_list.hpp"
 #include "output/atomic_file.hpp"
 
@@ -47,6 +47,7 @@ nlohmann::json make_run_info(std::string_view scenario_text, std::string_view sc
   info["host"] = host_name();
   info["threads"] = omp_get_max_threads();
   info["thread_placement"] = thread_placement().reason;
+  info["openmp_runtime"] = openmp_runtime();
   // Which copy of the neighbour-list scan this CPU runs (the results are the
   // same; the speed is not), so benchmark figures say what they measured.
   info["neighbor_scan"] = NeighborList::uses_avx2_scan() ? "avx2" : "sse2";

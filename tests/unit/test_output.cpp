@@ -752,6 +752,9 @@ TEST(OutputRunInfo, RecordsProvenanceAndVerbatimInput) {
   EXPECT_GE(info["threads"].get<int>(), 1);
   EXPECT_EQ(info["neighbor_scan"], NeighborList::uses_avx2_scan() ? "avx2" : "sse2");
   EXPECT_EQ(info["pair_kernel"], pair_kernel_name(pair_kernel_kind()));
+  // The shared library the OpenMP calls go to (cmake/openmp.cmake).
+  const std::string runtime = info["openmp_runtime"].get<std::string>();
+  EXPECT_TRUE(runtime.starts_with("libomp") || runtime.starts_with("libgomp")) << runtime;
   EXPECT_EQ(info["scenario_path"], "cases/dam.toml");
   EXPECT_EQ(info["resolved_parameters"], params);
 
