@@ -44,19 +44,38 @@ std::size_t ParticleSet::add(const Vec3& p, ParticleRole r, std::uint16_t mat, s
   return i;
 }
 
+// A second set of the same arrays, of which only the fields are used.
+struct ParticleSet::Spare {
+  ParticleSet arrays;
+};
+
+ParticleSet::SpareSlot::SpareSlot() = default;
+ParticleSet::SpareSlot::~SpareSlot() = default;
+ParticleSet::SpareSlot::SpareSlot(const SpareSlot&) {}
+ParticleSet::SpareSlot& ParticleSet::SpareSlot::operator=(const SpareSlot&) { return *this; }
+ParticleSet::SpareSlot::SpareSlot(SpareSlot&&) noexcept = default;
+ParticleSet::SpareSlot& ParticleSet::SpareSlot::operator=(SpareSlot&&) noexcept = default;
+
 void ParticleSet::permute(std::span<const std::uint32_t> order) {
   if (order.size() != size()) throw std::invalid_argument("ParticleSet::permute: order has the wrong size");
-  // The gathers of every field by one split of the threads' measured rates
-  // (core/work_split.hpp).
-  static WorkSplit split;
   const std::size_t n = size();
-  for_each_field([&](auto& v) {
-    std::remove_reference_t<decltype(v)> sorted(v.size());
-    split_for(split, n, n > kParallelMinItems, [&](std::size_t b, std::size_t e) {
-      for (std::size_t k = b; k < e; ++k) sorted[k] = v[order[k]];
+  if (!spare_.spare) spare_.spare = std::make_unique<Spare>(Spare{ParticleSet(dimension_)});
+  ParticleSet& to = spare_.spare->arrays;
+  // Calls f(field of this set, the same field of the spare) for every field.
+  auto each_pair = [&](auto&& f) {
+    std::apply([&](auto... field) { (f(this->*field, to.*field), ...); }, fields());
+  };
+  // Sized once: later reorderings of as many particles change nothing here.
+  each_pair([n](auto&, auto& spare) { spare.resize(n); });
+  // The gathers of every field in one region, by one split of the threads'
+  // measured rates (core/work_split.hpp).
+  static WorkSplit split;
+  split_for(split, n, n > kParallelMinItems, [&](std::size_t b, std::size_t e) {
+    each_pair([&](const auto& from, auto& spare) {
+      for (std::size_t k = b; k < e; ++k) spare[k] = from[order[k]];
     });
-    v.swap(sorted);
   });
+  each_pair([](auto& field, auto& spare) { field.swap(spare); });
 }
 
 void ParticleSet::erase_flagged(std::span<const unsigned char> remove) {
@@ -81,6 +100,7 @@ std::size_t ParticleSet::count(ParticleRole r) const {
 std::size_t ParticleSet::memory_bytes() const {
   std::size_t bytes = 0;
   for_each_field([&](const auto& v) { bytes += v.capacity() * sizeof(v[0]); });
+  if (spare_.spare) bytes += spare_.spare->arrays.memory_bytes();
   return bytes;
 }
 

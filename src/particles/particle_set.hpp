@@ -5,7 +5,9 @@
 // stable `id` survives every reordering and is what output and restarts use.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
+#include <tuple>
 #include <vector>
 
 #include "core/vec.hpp"
@@ -53,20 +55,19 @@ class ParticleSet {
 
   // Calls f(vector&) for every per-particle field. Every operation that must
   // touch all fields (reorder, erase, reserve, checkpoint) goes through
-  // this, so a new field is added in one place only.
+  // this, so a new field is added in one place only: fields().
   template <class F>
   void for_each_field(F&& f) {
-    f(x), f(y), f(z), f(vx), f(vy), f(vz), f(pressure), f(number_density), f(shear_rate);
-    f(id), f(material), f(body), f(role), f(inlet_buffer);
+    std::apply([&](auto... field) { (f(this->*field), ...); }, fields());
   }
   template <class F>
   void for_each_field(F&& f) const {
-    f(x), f(y), f(z), f(vx), f(vy), f(vz), f(pressure), f(number_density), f(shear_rate);
-    f(id), f(material), f(body), f(role), f(inlet_buffer);
+    std::apply([&](auto... field) { (f(this->*field), ...); }, fields());
   }
 
   std::size_t count(ParticleRole role) const;
-  // Bytes held by the particle arrays (capacity, not size).
+  // Bytes held by the particle arrays and permute()'s spare copy of them
+  // (capacity, not size).
   std::size_t memory_bytes() const;
 
   // Positions [m] and velocities [m/s]; z and vz stay 0 in 2-D.
@@ -90,7 +91,36 @@ class ParticleSet {
   std::vector<std::uint16_t> inlet_buffer;
 
  private:
+  // Every per-particle field, as pointers to members, in one fixed order.
+  static constexpr auto fields() {
+    return std::tuple{&ParticleSet::x,          &ParticleSet::y,
+                      &ParticleSet::z,          &ParticleSet::vx,
+                      &ParticleSet::vy,         &ParticleSet::vz,
+                      &ParticleSet::pressure,   &ParticleSet::number_density,
+                      &ParticleSet::shear_rate, &ParticleSet::id,
+                      &ParticleSet::material,   &ParticleSet::body,
+                      &ParticleSet::role,       &ParticleSet::inlet_buffer};
+  }
+
+  // The arrays permute() gathers into and then swaps with the fields: kept
+  // from one reordering to the next, so that a reordering allocates and
+  // zeroes nothing (a fresh array for every field, zeroed on one thread
+  // while the other waited, was about 1 % of a 2-D dam-break step). Scratch,
+  // not state: a copy of the set starts without it, and a checkpoint never
+  // sees it.
+  struct Spare;
+  struct SpareSlot {
+    std::unique_ptr<Spare> spare;
+    SpareSlot();
+    ~SpareSlot();
+    SpareSlot(const SpareSlot&);
+    SpareSlot& operator=(const SpareSlot&);
+    SpareSlot(SpareSlot&&) noexcept;
+    SpareSlot& operator=(SpareSlot&&) noexcept;
+  };
+
   int dimension_;
+  SpareSlot spare_;
 };
 
 }  // namespace mpsoil
