@@ -23,13 +23,18 @@ void pressure_gradient(const ParticleSet& ps, const NeighborList& nl, const MpsC
                        GradientForm form, double correction_threshold, std::span<const double> density,
                        std::vector<double>& gx, std::vector<double>& gy, std::vector<double>& gz) {
   const std::size_t n = ps.size();
-  gx.assign(n, 0.0);
-  gy.assign(n, 0.0);
-  gz.assign(n, 0.0);
+  // Every row writes its entry, the zero of a wall row included, so that the
+  // arrays are not zeroed first on one thread (resize keeps what is there).
+  gx.resize(n);
+  gy.resize(n);
+  gz.resize(n);
   const bool corrected = form == GradientForm::Corrected;
   const bool weighted = !density.empty();
   for_each_row(n, nl, [&](std::size_t i, auto periodic) {
-    if (ps.role[i] != ParticleRole::Fluid) return;
+    if (ps.role[i] != ParticleRole::Fluid) {
+      gx[i] = gy[i] = gz[i] = 0.0;
+      return;
+    }
     constexpr bool P = decltype(periodic)::value;
     double p_min = ps.pressure[i];
     Sym3 m;
