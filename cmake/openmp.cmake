@@ -20,10 +20,12 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_library(mpsoil_openmp INTERFACE)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND MPSOIL_OPENMP_RUNTIME STREQUAL "llvm")
   find_package(Threads REQUIRED)
-  # libomp-14-dev (scripts/install-deps.sh) puts the development link here.
-  find_library(MPSOIL_LIBOMP NAMES omp HINTS /usr/lib/llvm-14/lib)
+  # The runtime itself (Debian's libomp5-14, scripts/install-deps.sh), so
+  # that a build needs neither libomp-14-dev nor the LLVM it pulls in; GCC's
+  # omp.h declares the same API.
+  find_library(MPSOIL_LIBOMP NAMES libomp.so.5 omp HINTS /usr/lib/llvm-14/lib)
   if(NOT MPSOIL_LIBOMP)
-    message(FATAL_ERROR "LLVM's OpenMP runtime (libomp.so) not found: install libomp-14-dev "
+    message(FATAL_ERROR "LLVM's OpenMP runtime (libomp.so.5) not found: install libomp5-14 "
                         "(scripts/install-deps.sh), or configure with -DMPSOIL_OPENMP_RUNTIME=gnu")
   endif()
   # -fopenmp for the compiler only: at the link it would add libgomp.

@@ -5,11 +5,12 @@
 # when not root and sudo exists).
 set -euo pipefail
 
-# Build and library packages (needed by ./run.sh).
+# Build and library packages (needed by ./run.sh). libomp5-14 is LLVM's
+# OpenMP runtime, which the GCC build links (cmake/openmp.cmake).
 BUILD_PKGS=(
   build-essential cmake ninja-build pkg-config git
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libeigen3-dev
-  libnlopt-dev libopenmpi-dev openmpi-bin
+  libnlopt-dev libopenmpi-dev openmpi-bin libomp5-14
 )
 # Test and benchmark packages (needed by ./test.sh). clang 14 with its
 # runtimes (libFuzzer, the sanitizers) and LLVM's OpenMP with its TSan tool
