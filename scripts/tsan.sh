@@ -2,8 +2,9 @@
 # ThreadSanitizer on the OpenMP parts: builds the `tsan` preset (clang 14,
 # LLVM's libomp; build/tsan) and runs the OpenMP-heavy unit tests under it
 # (neighbour search, MPS operators, linear solvers, geometry fill, the mesh
-# inside test, wall patches, solver smoke). Exit code 0: no race reported;
-# 66: TSan found one (each report printed with both stacks).
+# inside test, wall patches, solver smoke, the solve's team barrier). Exit
+# code 0: no race reported; 66: TSan found one (each report printed with both
+# stacks).
 #
 # TSan understands OpenMP's synchronisation only through libarcher, the OMPT
 # tool of libomp-14-dev, which libomp loads when the program runs under TSan
@@ -47,5 +48,5 @@ fi
 echo "tsan.sh: canary ok (a race is reported, a reduction is not)"
 
 default_filter='NeighborSearch.*:MpsKernel.*:MpsLattice.*:MpsOperators.*:Linear*:GeometryFill.*:MeshInside.*'
-default_filter+=':MeshBodies.*:SolverSmoke.*:WallPatches.*:ParticleSet.*:PairGeometry.*:WorkSplit.*'
+default_filter+=':MeshBodies.*:SolverSmoke.*:WallPatches.*:ParticleSet.*:PairGeometry.*:WorkSplit.*:TeamBarrier.*'
 exec nice -n 19 build/tsan/bin/mpsoil_tests --gtest_filter="${TSAN_FILTER:-$default_filter}"
