@@ -53,6 +53,19 @@ class ParticleSet {
   // the set-up's particles); a running simulation never renumbers.
   void renumber_ids();
 
+ private:
+  // Every per-particle field, as pointers to members, in one fixed order.
+  static constexpr auto fields() {
+    return std::tuple{&ParticleSet::x,          &ParticleSet::y,
+                      &ParticleSet::z,          &ParticleSet::vx,
+                      &ParticleSet::vy,         &ParticleSet::vz,
+                      &ParticleSet::pressure,   &ParticleSet::number_density,
+                      &ParticleSet::shear_rate, &ParticleSet::id,
+                      &ParticleSet::material,   &ParticleSet::body,
+                      &ParticleSet::role,       &ParticleSet::inlet_buffer};
+  }
+
+ public:
   // Calls f(vector&) for every per-particle field. Every operation that must
   // touch all fields (reorder, erase, reserve, checkpoint) goes through
   // this, so a new field is added in one place only: fields().
@@ -91,17 +104,6 @@ class ParticleSet {
   std::vector<std::uint16_t> inlet_buffer;
 
  private:
-  // Every per-particle field, as pointers to members, in one fixed order.
-  static constexpr auto fields() {
-    return std::tuple{&ParticleSet::x,          &ParticleSet::y,
-                      &ParticleSet::z,          &ParticleSet::vx,
-                      &ParticleSet::vy,         &ParticleSet::vz,
-                      &ParticleSet::pressure,   &ParticleSet::number_density,
-                      &ParticleSet::shear_rate, &ParticleSet::id,
-                      &ParticleSet::material,   &ParticleSet::body,
-                      &ParticleSet::role,       &ParticleSet::inlet_buffer};
-  }
-
   // The arrays permute() gathers into and then swaps with the fields: kept
   // from one reordering to the next, so that a reordering allocates and
   // zeroes nothing (a fresh array for every field, zeroed on one thread
