@@ -21,14 +21,14 @@
 // thread after theirs (the add is acquire-release, the release store pairs
 // with the waiters' acquire loads).
 #include <atomic>
-#include <cstddef>
 #include <cstdlib>
-#include <string_view>
 #include <thread>
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
 #endif
+
+#include "core/text.hpp"
 
 namespace mpsoil {
 
@@ -44,13 +44,7 @@ class TeamBarrier {
   // call, not once: it costs nothing next to a solve, and a test can set it.
   static bool spinning_allowed() {
     const char* policy = std::getenv("OMP_WAIT_POLICY");
-    if (policy == nullptr) return true;
-    constexpr std::string_view passive = "passive";
-    std::string_view v(policy);
-    if (v.size() != passive.size()) return true;
-    for (std::size_t i = 0; i < v.size(); ++i)
-      if ((v[i] | 0x20) != passive[i]) return true;
-    return false;
+    return policy == nullptr || !iequals(policy, "passive");
   }
 
   // True for the first thread of the team to call it, false for the others:

@@ -13,6 +13,7 @@
 #include <system_error>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 
 namespace mpsoil {
 
@@ -29,12 +30,6 @@ constexpr std::size_t kBinaryHeader = 84;  // 80-byte header + uint32 count
 constexpr std::size_t kBinaryRecord = 50;  // normal, 3 vertices (12 float32), uint16 attribute
 
 bool is_text_byte(unsigned char c) { return c >= 0x20 || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
-
-bool iequals(std::string_view a, std::string_view b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
-         });
-}
 
 bool starts_with_solid(std::string_view bytes) {
   std::size_t i = 0;

@@ -44,11 +44,6 @@ std::size_t ParticleSet::add(const Vec3& p, ParticleRole r, std::uint16_t mat, s
   return i;
 }
 
-// A second set of the same arrays, of which only the fields are used.
-struct ParticleSet::Spare {
-  ParticleSet arrays;
-};
-
 ParticleSet::SpareSlot::SpareSlot() = default;
 ParticleSet::SpareSlot::~SpareSlot() = default;
 ParticleSet::SpareSlot::SpareSlot(const SpareSlot&) {}
@@ -59,8 +54,8 @@ ParticleSet::SpareSlot& ParticleSet::SpareSlot::operator=(SpareSlot&&) noexcept 
 void ParticleSet::permute(std::span<const std::uint32_t> order) {
   if (order.size() != size()) throw std::invalid_argument("ParticleSet::permute: order has the wrong size");
   const std::size_t n = size();
-  if (!spare_.spare) spare_.spare = std::make_unique<Spare>(Spare{ParticleSet(dimension_)});
-  ParticleSet& to = spare_.spare->arrays;
+  if (!spare_.spare) spare_.spare = std::make_unique<ParticleSet>(dimension_);
+  ParticleSet& to = *spare_.spare;
   // Calls f(field of this set, the same field of the spare) for every field.
   auto each_pair = [&](auto&& f) {
     std::apply([&](auto... field) { (f(this->*field, to.*field), ...); }, fields());
@@ -100,7 +95,7 @@ std::size_t ParticleSet::count(ParticleRole r) const {
 std::size_t ParticleSet::memory_bytes() const {
   std::size_t bytes = 0;
   for_each_field([&](const auto& v) { bytes += v.capacity() * sizeof(v[0]); });
-  if (spare_.spare) bytes += spare_.spare->arrays.memory_bytes();
+  if (spare_.spare) bytes += spare_.spare->memory_bytes();
   return bytes;
 }
 

@@ -110,9 +110,8 @@ class ParticleSet {
   // while the other waited, was about 1 % of a 2-D dam-break step). Scratch,
   // not state: a copy of the set starts without it, and a checkpoint never
   // sees it.
-  struct Spare;
   struct SpareSlot {
-    std::unique_ptr<Spare> spare;
+    std::unique_ptr<ParticleSet> spare;  // only its fields are used
     SpareSlot();
     ~SpareSlot();
     SpareSlot(const SpareSlot&);

@@ -1,0 +1,16 @@
+#pragma once
+// Small text helpers shared by the readers and the run-time settings.
+#include <algorithm>
+#include <cctype>
+#include <string_view>
+
+namespace mpsoil {
+
+// a == b, ignoring ASCII case ("solid" and "SOLID", "passive" and "PASSIVE").
+inline bool iequals(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
+}  // namespace mpsoil
