@@ -120,6 +120,8 @@ struct PressureSettings {
   PressureSource source{};
   double relaxation{};
   double mixed_weight{};
+  // Caps the density term's step at factor sqrt(l0 / a_p) (pressure.density_step_factor).
+  double density_step_factor{};
   double compressibility{};  // [1/Pa]
   SurfaceDetection surface_detection{};
   double surface_threshold{};

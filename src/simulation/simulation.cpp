@@ -85,6 +85,7 @@ Simulation::Simulation(const Scenario& scenario, SimulationOptions options)
     // Wall particles carry their body's velocity from the start.
     set_wall_velocities(sc_, state_.particles, 0.0);
     state_.last_max_accel = norm(sc_.gravity);
+    state_.last_pressure_accel = norm(sc_.gravity);  // what the pressure will carry at rest
     state_.next_frame_time = 0.0;
     inflow_.start(state_, setup_.particles.size());
   }
@@ -211,18 +212,19 @@ bool Simulation::use_implicit_viscosity(double dt_other) const {
   return true;
 }
 
-double Simulation::choose_dt() const {
+Simulation::StepChoice Simulation::choose_dt() const {
   const auto& ts = sc_.time_step;
-  if (state_.step == 0 && ts.dt_initial > 0) return ts.dt_initial;
   const ParticleSet& ps = state_.particles;
   const double u_max = std::sqrt(parallel_max(
       ps.size(), [&](std::size_t i) { return ps.vx[i] * ps.vx[i] + ps.vy[i] * ps.vy[i] + ps.vz[i] * ps.vz[i]; }));
-  double dt = ts.dt_max;
-  if (u_max > 0) dt = std::min(dt, ts.courant * consts_.spacing / u_max);
+  double limit = std::numeric_limits<double>::infinity();
+  if (u_max > 0) limit = ts.courant * consts_.spacing / u_max;
   // The acceleration limit guards the explicit parts of the classic step;
   // the consistent step is implicit in velocity and pressure.
   if (state_.last_max_accel > 0 && sc_.scheme == Scheme::Classic)
-    dt = std::min(dt, ts.courant * std::sqrt(consts_.spacing / state_.last_max_accel));
+    limit = std::min(limit, ts.courant * std::sqrt(consts_.spacing / state_.last_max_accel));
+  if (state_.step == 0 && ts.dt_initial > 0) return {ts.dt_initial, limit};
+  double dt = std::min(ts.dt_max, limit);
   if (sc_.scheme == Scheme::Classic && !use_implicit_viscosity(dt))
     dt = std::min(dt, explicit_viscosity_limit(consts_, props_.min_density, props_.max_viscosity));
   if (!sigma_.empty()) {
@@ -249,7 +251,21 @@ double Simulation::choose_dt() const {
     const double steps = std::ceil(target / dt - 1e-9);
     dt = target / std::max(1.0, steps);
   }
-  return dt;
+  return {dt, limit};
+}
+
+double Simulation::density_step(double dt, double stability_limit) const {
+  // A fluid at rest has no Courant limit to speak of, but its pressure
+  // still carries its weight: the cap keeps the density error that does
+  // so small (under a (cap)^2 / l0 ~ factor^2 of a spacing, times the
+  // share the source corrects per step).
+  const double a = state_.last_pressure_accel;
+  const double cap = a > 0 ? sc_.pressure.density_step_factor * std::sqrt(consts_.spacing / a)
+                           : std::numeric_limits<double>::infinity();
+  const double dts = std::min(stability_limit, cap);
+  // Where nothing binds (no motion and no pressure) the step is all there
+  // is to go by.
+  return std::isfinite(dts) ? std::max(dt, dts) : dt;
 }
 
 void Simulation::advance_fluid(double dt) {
@@ -309,11 +325,14 @@ void Simulation::check_state() const {
 const StepReport& Simulation::step() {
   ParticleSet& ps = state_.particles;
   report_ = StepReport{};
-  const double dt = choose_dt();
+  const StepChoice choice = choose_dt();
+  const double dt = choice.dt;
+  density_dt_ = density_step(dt, choice.stability_limit);
   if (dt < sc_.time_step.dt_min && sc_.end_time - state_.time > sc_.time_step.dt_min)
     throw NumericalFault(fmt::format("step {}, t = {:.6g} s: the step size {:.3g} s fell below dt_min = {:.3g} s",
                                      state_.step, state_.time, dt, sc_.time_step.dt_min));
   report_.dt = dt;
+  report_.density_dt = density_dt_;
   u0x_.resize(ps.size());
   u0y_.resize(ps.size());
   u0z_.resize(ps.size());
@@ -418,7 +437,8 @@ void Simulation::step_classic(double dt) {
   number_density(ps, nl_, consts_.r_nd, ps.number_density);
   number_density_stale_ = false;
   report_.t_neighbors += seconds_since(t0);
-  report_.pressure = pressure_.solve(ps, nl_, props_, consts_, sc_.pressure, dt, pressure_solve_settings());
+  report_.pressure = pressure_.solve(ps, nl_, props_, consts_, sc_.pressure, dt, density_dt_,
+                                     pressure_solve_settings());
   report_.t_pressure_assembly = pressure_.assembly_seconds();
   report_.t_pressure_solve = pressure_.solve_seconds();
   report_.surface_particles = pressure_.surface_count();
@@ -432,6 +452,7 @@ void Simulation::step_classic(double dt) {
   // 4. Correction, then the collision term.
   t0 = Clock::now();
   const double moved = pressure_.correct(ps, nl_, props_, consts_, sc_.pressure, dt);
+  state_.last_pressure_accel = moved / (dt * dt);  // |dt^2 grad p / rho|, the largest
   // The correction moved the particles: the near rows no longer hold every
   // pair within r_nd, the full rows still do; the near rows still hold every
   // pair within r_nd - 2 moved, which the collision term's 0.5 l0 is well
@@ -586,7 +607,8 @@ void Simulation::open_log() {
                                  {"implicit_viscosity", "-"},
                                  {"surface_particles", "-"},
                                  {"collisions", "-"},
-                                 {"max_speed", "m/s"}};
+                                 {"max_speed", "m/s"},
+                                 {"density_dt", "s"}};
   const std::string force_unit = sc_.dimension == 2 ? "N/m" : "N";
   for (const auto& b : sc_.bodies) {
     if (b.role == BodyRole::Fluid) continue;
@@ -629,7 +651,8 @@ void Simulation::log_row(double wall_seconds) {
                              r.implicit_viscosity ? 1.0 : 0.0,
                              double(r.surface_particles),
                              double(r.collisions),
-                             r.max_speed};
+                             r.max_speed,
+                             r.density_dt};
   const auto forces = body_forces();
   for (std::size_t b = 0; b < sc_.bodies.size(); ++b) {
     if (sc_.bodies[b].role == BodyRole::Fluid) continue;

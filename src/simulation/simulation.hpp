@@ -136,7 +136,17 @@ class Simulation {
   void apply_surface_tension(double dt);
   void update_shear_rates();
   std::vector<std::uint8_t> fixed_components() const;
-  double choose_dt() const;
+  // The next step, and the longest step that the Courant and acceleration
+  // limits alone allow (infinite where neither binds).
+  struct StepChoice {
+    double dt;
+    double stability_limit;
+  };
+  StepChoice choose_dt() const;
+  // The step dt_s of the pressure source's density term, rho/dt_s^2
+  // (pressure.density_step_factor): the stability limit, within
+  // [dt, factor sqrt(l0 / a_p)] for the pressure's last largest acceleration a_p.
+  double density_step(double dt, double stability_limit) const;
   bool use_implicit_viscosity(double dt_other) const;
   void advance_fluid(double dt);  // x += dt u for fluid particles
   void move_walls(double dt);
@@ -166,6 +176,9 @@ class Simulation {
   std::optional<WallDistance> wall_distance_;
   GradientStencil shear_stencil_;  // classic scheme: for the shear rate of shear-dependent materials
   bool shear_dependent_ = false;
+  // The step whose 1/dt^2 sets the pressure source's density term this
+  // step (pressure.density_step_factor); follows from the state, as the step does.
+  double density_dt_ = 0.0;
   std::vector<int> free_slip_axis_;  // per body: the normal axis of a free-slip plate (consistent), or -1
   std::vector<BodyForce> consistent_forces_;
   ParticleShifting shifting_;

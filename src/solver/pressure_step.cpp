@@ -22,7 +22,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 SolveStats PressureStep::solve(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props,
                                const MpsConstants& c, const PressureSettings& settings, double dt,
-                               const LinearSolveSettings& solve_settings) {
+                               double density_dt, const LinearSolveSettings& solve_settings) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t n = ps.size();
   surface_count_ = detect_free_surface(ps, nl, c, settings, surface_);
@@ -41,7 +41,11 @@ SolveStats PressureStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
   }
 
   const bool mixed = settings.source == PressureSource::Mixed;
-  if (mixed) {
+  // The density source with a stiffness step longer than dt splits its
+  // error into the velocity divergence of u* and the rest (see the rhs).
+  const double dts = std::max(dt, density_dt);
+  const bool split_density = !mixed && dts > dt;
+  if (mixed || split_density) {
     // Velocity divergence of u* (paper Eq. 7), over every neighbour: wall
     // and dummy particles carry the wall velocity.
     divergence_.assign(n, 0.0);
@@ -99,8 +103,23 @@ SolveStats PressureStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
     // Preconditioners need ascending columns; sorted here, while the row is
     // in cache (a sort_rows() pass afterwards was 2.6 % of a 2-D step).
     linear::CsrMatrix::sort_row(cols.first(k), vals.first(k));
-    const double density_term = rho / (dt * dt) * (ps.number_density[i] - c.n0_nd) / c.n0_nd;
-    rhs_[r] = mixed ? -rho / dt * divergence_[i] + gamma * density_term : settings.relaxation * density_term;
+    // The density error at x* holds the compression of this step's own
+    // move, about -dt n0 div u*, and the disorder carried in from earlier
+    // steps. The density term's stiffness rho/dts^2 is that of the step
+    // dts (>= dt), so a step forced short corrects the disorder at the
+    // same rate in time instead of the same share per step, and the same
+    // disorder does not kick harder the shorter the step. The density
+    // source, split this way, still removes the share `relaxation` of
+    // the divergence in every step: the divergence that its density term
+    // holds, -dt/dts^2 of it, is topped up to -1/dt. dts = dt gives the
+    // classic sources.
+    const double density_term = rho / (dts * dts) * (ps.number_density[i] - c.n0_nd) / c.n0_nd;
+    if (mixed)
+      rhs_[r] = -rho / dt * divergence_[i] + gamma * density_term;
+    else if (split_density)
+      rhs_[r] = settings.relaxation * (density_term - rho * (1.0 / dt - dt / (dts * dts)) * divergence_[i]);
+    else
+      rhs_[r] = settings.relaxation * density_term;
     sol_[r] = ps.pressure[i];  // warm start from the last step's pressure
   });
   matrix_.shrink_rows(row_used_);

@@ -19,6 +19,7 @@ struct StepReport {
   std::size_t surface_particles = 0;
   std::size_t collisions = 0;
   double max_speed = 0.0;  // fluid, after the step [m/s]
+  double density_dt = 0.0;  // the step of the density term's stiffness (pressure.density_step_factor) [s]
   // Wall-clock seconds per phase.
   double t_neighbors = 0.0, t_viscosity = 0.0, t_pressure_assembly = 0.0, t_pressure_solve = 0.0, t_other = 0.0;
   double t_surface_tension = 0.0;

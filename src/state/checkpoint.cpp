@@ -57,6 +57,7 @@ std::string encode_checkpoint(const CheckpointIdentity& id, const SimulationStat
   w.value(s.dt);
   w.vector(s.body_displacement);
   w.value(s.last_max_accel);
+  w.value(s.last_pressure_accel);
   w.value(s.frames_written);
   w.value(s.next_frame_time);
   w.value(s.log_rows);
@@ -112,6 +113,7 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& source) 
     s.dt = r.value<double>();
     s.body_displacement = r.vector<Vec3>();
     s.last_max_accel = r.value<double>();
+    s.last_pressure_accel = r.value<double>();
     s.frames_written = r.value<std::uint64_t>();
     s.next_frame_time = r.value<double>();
     s.log_rows = r.value<std::uint64_t>();

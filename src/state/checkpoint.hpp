@@ -21,8 +21,8 @@
 namespace mpsoil {
 
 // 2: particles carry inlet_buffer; the state carries next_id and the
-// inlet and outlet tallies.
-inline constexpr std::uint32_t kCheckpointVersion = 2;
+// inlet and outlet tallies. 3: the state carries last_pressure_accel.
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 // Which run a checkpoint belongs to.
 struct CheckpointIdentity {

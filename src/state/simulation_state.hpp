@@ -37,6 +37,10 @@ struct SimulationState {
   // The largest fluid acceleration of the last step [m/s^2]: the classic
   // scheme's next step size depends on it.
   double last_max_accel = 0.0;
+  // The largest acceleration the pressure gave a fluid particle in the
+  // last step [m/s^2]: it caps the step of the density term's stiffness
+  // (pressure.density_step_factor).
+  double last_pressure_accel = 0.0;
   // Output bookkeeping: frames listed in the PVD and rows in log.csv, so a
   // restart continues both without a duplicated or missing entry.
   std::uint64_t frames_written = 0;

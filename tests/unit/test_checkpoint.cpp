@@ -40,6 +40,7 @@ SimulationState sample_state() {
   s.dt = 1e-3 / 7;
   s.body_displacement = {{0, 0, -0.001}, {1, 2, 3}};
   s.last_max_accel = 9.81;
+  s.last_pressure_accel = 9.81 / 3;
   s.frames_written = 7;
   s.next_frame_time = 0.35;
   s.log_rows = 99;
