@@ -44,6 +44,8 @@ variants=(
   "l0 = a/10|0.0146|simulation.particle_spacing=14.6mm"
   "l0 = a/40|0.00365|simulation.particle_spacing=3.65mm"
   "dt_max 0.25 ms|0.0073|time_step.dt_max=0.25ms"
+  "classic density term|0.0073|pressure.density_step_factor=0"
+  "dt_max 0.25 ms, classic density term|0.0073|time_step.dt_max=0.25ms pressure.density_step_factor=0"
   "gradient p_hat|0.0073|pressure.gradient=p_hat"
   "source mixed|0.0073|pressure.source=mixed"
   "relaxation 0.5|0.0073|pressure.relaxation=0.5"

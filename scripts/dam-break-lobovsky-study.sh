@@ -7,7 +7,7 @@
 # spacings before the wall, extrapolated to its face), and compares it with
 # the rise of their sensor 1 (tests/data/lobovsky_2014_sensor1.csv). Writes
 # the record build/release/studies/dam_break_lobovsky_2d_study.json for
-# scripts/gen-verification.sh. About 6 minutes on 2 cores.
+# scripts/gen-verification.sh. About 8 minutes on 2 cores.
 #   scripts/dam-break-lobovsky-study.sh [--records-only]
 # --records-only: rebuild the record from the front series and logs an
 # earlier run kept in build/release/studies/lobovsky_runs.
@@ -20,13 +20,17 @@ work=build/release/studies/lobovsky_runs
 mkdir -p "$work" build/release/studies
 # l0 [mm]|dt_max [ms]|further --set overrides (space-separated): every l0
 # with every dt_max at the default pressure settings, then the pressure
-# source and particle shifting at H/30. Frames every 0.5 ms, a whole number
-# of steps of each dt_max, so the frames do not cut a step short.
+# source and particle shifting at H/30, the classic density term at the
+# shortest step, and a step shorter still, with and without the cap on
+# dt_s / dt. Frames every 0.5 ms, a whole
+# number of steps of each dt_max, so the frames do not cut a step short.
 runs=()
 for l0 in 15 10 7.5 5; do for dt in 0.5 0.25 0.125; do runs+=("$l0|$dt|"); done; done
 for dt in 0.5 0.125; do
   runs+=("10|$dt|pressure.source=mixed" "10|$dt|shifting.enabled=false")
 done
+runs+=("15|0.125|pressure.density_step_factor=0" "10|0.125|pressure.density_step_factor=0" "15|0.0625|" "10|0.0625|"
+      "15|0.0625|pressure.density_step_ratio=1000")
 run_one() {  # index
   local l0 dt overrides sets=()
   IFS='|' read -r l0 dt overrides <<< "${runs[$1]}"
@@ -116,9 +120,8 @@ shifts = [(at(l, 0.125) / at(l, 0.5) - 1) for l in sizes if at(l, 0.125) and at(
 findings = ""
 if shifts:
     findings += (f" Halving the step twice, from 0.5 to 0.125 ms, moves the arrival by {100 * min(shifts):+.1f} % to "
-                 f"{100 * max(shifts):+.1f} % depending on l0" + (" (earlier at every l0)" if max(shifts) < 0 else "") +
-                 ": the tip of the surge, a few particles thick, runs faster with more, smaller steps, so the step, not "
-                 "only l0, sets how well its timing is resolved.")
+                 f"{100 * max(shifts):+.1f} % depending on l0" +
+                 (" (earlier at every l0)" if max(shifts) < 0 else " (later at every l0)" if min(shifts) > 0 else "") + ".")
 at_default = [at(l, 0.5) for l in sizes if at(l, 0.5)]
 if at_default:
     findings += (f" At the example's dt_max 0.5 ms the arrival lies within {100 * max(abs(a / expected - 1) for a in at_default):.1f} % "
@@ -127,23 +130,29 @@ for o in ("pressure.source=mixed", "shifting.enabled=false"):
     a, b = at(0.01, 0.5, o), at(0.01, 0.125, o)
     if a and b:
         findings += f" With {o} at H/30: {100 * (a / expected - 1):+.1f} % (0.5 ms), {100 * (b / expected - 1):+.1f} % (0.125 ms)."
+def budget_of(l0, dt, overrides="-"):
+    return next((e["_budget"] for e in table if abs(e["_l0"] - l0) < 1e-9 and e["_dt"] == dt and e["overrides"] == overrides), None)
+plain_budgets = [e["_budget"] for e in table if e["overrides"] == "-" and e["_budget"] is not None]
+if plain_budgets:
+    findings += (f" Before the impact, at the default settings, the kinetic energy is {min(plain_budgets):.3f} to "
+                 f"{max(plain_budgets):.3f} times the potential energy released over every l0 and step (1 without "
+                 "viscosity, a little below 1 with it).")
+classic = [e for e in table if e["overrides"] == "pressure.density_step_factor=0" and e["_budget"] is not None]
+if classic:
+    findings += (" With pressure.density_step_factor=0, the classic density term rho/dt^2 of the step itself, which "
+                 "corrects a fixed share of the density error in every step however short the step: "
+                 + ", ".join(f"{e['l0']} at {e['dt_max [ms]']} ms {e['E_k / released at T = 2']}"
+                             + (f" (default: {budget_of(e['_l0'], e['_dt']):.3f})" if budget_of(e['_l0'], e['_dt']) else "")
+                             for e in classic) + ".")
 gaining = [e for e in table if e["_budget"] is not None and e["_budget"] > 1.05]
 if gaining:
-    findings += (" Before the impact the kinetic energy exceeds the potential energy released by more than 5 % in "
+    findings += (" More than 5 % above the energy released: "
                  + ", ".join(f"{e['l0']} at {e['dt_max [ms]']} ms{' with ' + e['overrides'] if e['overrides'] != '-' else ''} "
                              f"({e['E_k / released at T = 2']})" for e in gaining)
                  + ": a numerical energy source, larger than viscosity could hide.")
-    def budget_of(l0, dt, overrides="-"):
-        return next((e["_budget"] for e in table if abs(e["_l0"] - l0) < 1e-9 and e["_dt"] == dt and e["overrides"] == overrides), None)
-    ladders = [[budget_of(l, dt) for dt in (0.5, 0.25, 0.125)] for l in sizes]
-    if all(None not in b and b[0] < b[1] < b[2] for b in ladders):
-        findings += (" At every l0 it grows as the step falls. Likely cause: the density source corrects a fixed "
-                     "share (pressure.relaxation) of the density error in every step, whatever the step, so the same "
-                     "particle disorder kicks the particles harder the shorter the step.")
-    mixed = [e["_budget"] for e in table if e["overrides"] == "pressure.source=mixed" and e["_budget"] is not None]
-    if mixed and max(mixed) <= 1.0:
-        findings += (f" With pressure.source=mixed the budget stays at {', '.join(f'{b:.3f}' for b in mixed)} at both "
-                     "steps (some energy lost, none gained).")
+mixed = [e["_budget"] for e in table if e["overrides"] == "pressure.source=mixed" and e["_budget"] is not None]
+if mixed:
+    findings += f" With pressure.source=mixed the budget is {', '.join(f'{b:.3f}' for b in mixed)} (0.5 and 0.125 ms)."
 try:
     mm = json.load(open("build/release/verification/dam_break_2d.json"))
     findings += (f" For comparison, the lead over Martin & Moyce in dam_break_2d is {mm['error'].split(',')[0].replace('front ', '')}"

@@ -383,6 +383,7 @@ Scenario load_scenario_table(const toml::table& root, std::string_view text, con
   sc.pressure.relaxation = pv.real("relaxation");
   sc.pressure.mixed_weight = pv.real("mixed_weight");
   sc.pressure.density_step_factor = pv.real("density_step_factor");
+  sc.pressure.density_step_ratio = pv.real("density_step_ratio");
   sc.pressure.compressibility = pv.real("compressibility");
   const std::string& sd = pv.string("surface_detection");
   sc.pressure.surface_detection = sd == "number_density"   ? SurfaceDetection::NumberDensity

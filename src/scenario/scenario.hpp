@@ -122,6 +122,7 @@ struct PressureSettings {
   double mixed_weight{};
   // Caps the density term's step at factor sqrt(l0 / a_p) (pressure.density_step_factor).
   double density_step_factor{};
+  double density_step_ratio{};  // and at ratio dt (pressure.density_step_ratio)
   double compressibility{};  // [1/Pa]
   SurfaceDetection surface_detection{};
   double surface_threshold{};

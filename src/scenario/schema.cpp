@@ -116,30 +116,37 @@ const Schema& pressure() {
       .name = "pressure",
       .doc = "Pressure Poisson equation (semi-implicit MPS, SPEC §3).",
       .params = {
-          choice(
-              "source", "density", {"density", "mixed"},
-              "density: relaxation (rho/dt_s^2)(n* - n0)/n0 (Koshizuka & Oka 1996; dt_s: see "
-              "density_step_factor); mixed: velocity divergence plus a weighted density term (Tanaka & "
-              "Masunaga 2010)"),
+          choice("source", "density", {"density", "mixed"},
+                 "density: relaxation (rho/dt_s^2)(n* - n0)/n0 (Koshizuka & Oka 1996; dt_s: see "
+                 "density_step_factor); mixed: velocity divergence plus a weighted density term (Tanaka & "
+                 "Masunaga 2010)"),
           real("relaxation", u::kDimensionless, 0.2, Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
                "density source only: relaxation coefficient that scales the source (0.2 in the reference MPS "
                "code of Koshizuka's group; 1 is the unrelaxed source of Koshizuka & Oka 1996)"),
           real("mixed_weight", u::kDimensionless, 0.05, between(0.0, 1.0),
                "mixed source only: weight gamma of the density term"),
-          real("density_step_factor", u::kDimensionless, 0.1, between(0.0, 1.0),
-               "the density term's stiffness is rho/dt_s^2 (both sources), with dt_s the step that the Courant "
-               "and acceleration limits of [time_step] allow (dt_max, the viscous and capillary limits and the "
-               "landing on frame times left out), no shorter than dt, and no longer than this factor times "
-               "sqrt(l0 / a_p), a_p the largest acceleration the pressure gave a fluid particle in the last "
-               "step (|g| before the first). So a step forced below those limits corrects the density error "
-               "at the same rate in time, not the same share per step. 0 is the classic form, dt_s = dt, "
-               "where the same particle disorder kicks harder the shorter the step: a dam break at l0 = H/20 "
-               "with dt_max 0.125 ms then holds, before the impact, seven times the kinetic energy that the "
-               "fall released (docs/VERIFICATION.md, dam_break_lobovsky_2d_study). The cap keeps a fluid at "
-               "rest, whose Courant limit grows without bound, stiff enough to carry its weight: capped at "
-               "3 dt instead, the 3-D hydrostatic column at dt = 2 ms lost particles through its floor. The "
-               "density source removes the share relaxation of the velocity divergence in every step "
-               "whatever dt_s"),
+          real(
+              "density_step_factor", u::kDimensionless, 0.1, between(0.0, 1.0),
+              "the density term's stiffness is rho/dt_s^2 (both sources), with dt_s the step that the "
+              "Courant "
+              "and acceleration limits of [time_step] allow (dt_max, the viscous and capillary limits and "
+              "the "
+              "landing on frame times left out), no shorter than dt, no longer than this factor times "
+              "sqrt(l0 / a_p), a_p the largest acceleration the pressure gave a fluid particle in the last "
+              "step (|g| before the first), and no longer than density_step_ratio dt. So a step forced below "
+              "those limits corrects the density error at the same rate in time, not the same share per "
+              "step. 0 is the classic form, dt_s = dt, where the same particle disorder kicks harder the "
+              "shorter the step: a dam break at l0 = H/20 with dt_max 0.125 ms then holds, before the "
+              "impact, "
+              "twice to seven times the kinetic energy that the fall released (docs/VERIFICATION.md, "
+              "dam_break_lobovsky_2d_study). The factor keeps a fluid at rest, whose Courant limit grows "
+              "without bound, stiff enough to carry its weight: with dt_s capped at 3 dt instead, the 3-D "
+              "hydrostatic column at dt = 2 ms lost particles through its floor. The density source removes "
+              "the share relaxation of the velocity divergence in every step whatever dt_s"),
+          real("density_step_ratio", u::kDimensionless, 8.0, at_least(1.0),
+               "the largest dt_s / dt (see density_step_factor; 1 is the classic form): the density error "
+               "piles up over the steps of one dt_s. Without this cap the dam break at l0 = H/20 with dt_max "
+               "0.0625 ms ran early in the collapse at dt_s = 38 dt and shot a particle out of the domain"),
           real("compressibility", Dimension{1, -1, 2}, 0.45e-9, at_least(0.0),
                "artificial compressibility alpha [1/Pa] added to the diagonal as alpha rho/dt^2 (Ikeda et "
                "al. 2001)"),

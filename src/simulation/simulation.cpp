@@ -241,9 +241,10 @@ Simulation::StepChoice Simulation::choose_dt() const {
                                             sc_.surface_tension.time_step_factor));
   }
   // Land exactly on frame times and on the end time by spreading the rest
-  // evenly over the steps still needed, never by one short step: the
-  // density source scales with 1/dt^2, so a sliver of a step before each
-  // frame kicks the pressure.
+  // evenly over the steps still needed, never by one short step: with the
+  // classic density term (pressure.density_step_factor = 0), which scales
+  // with the step's own 1/dt^2, a sliver of a step before each frame kicks
+  // the pressure.
   const double to_end = sc_.end_time - state_.time;
   const double to_frame = state_.next_frame_time - state_.time;
   const double target = (to_frame > 0 && to_frame < to_end) ? to_frame : to_end;
@@ -264,8 +265,9 @@ double Simulation::density_step(double dt, double stability_limit) const {
                            : std::numeric_limits<double>::infinity();
   const double dts = std::min(stability_limit, cap);
   // Where nothing binds (no motion and no pressure) the step is all there
-  // is to go by.
-  return std::isfinite(dts) ? std::max(dt, dts) : dt;
+  // is to go by; and never more than the ratio's steps: the density error
+  // piles up over the steps of one dt_s.
+  return std::isfinite(dts) ? std::clamp(dts, dt, std::max(dt, sc_.pressure.density_step_ratio * dt)) : dt;
 }
 
 void Simulation::advance_fluid(double dt) {

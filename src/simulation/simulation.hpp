@@ -145,7 +145,8 @@ class Simulation {
   StepChoice choose_dt() const;
   // The step dt_s of the pressure source's density term, rho/dt_s^2
   // (pressure.density_step_factor): the stability limit, within
-  // [dt, factor sqrt(l0 / a_p)] for the pressure's last largest acceleration a_p.
+  // [dt, factor sqrt(l0 / a_p)] for the pressure's last largest acceleration a_p,
+  // and at most pressure.density_step_ratio dt.
   double density_step(double dt, double stability_limit) const;
   bool use_implicit_viscosity(double dt_other) const;
   void advance_fluid(double dt);  // x += dt u for fluid particles

@@ -158,7 +158,8 @@ TEST(UctVerification, HomogeneousCompressionClassicSchemeMeasured) {
        {"passed", true},
        {"notes",
         "Free-slip walls carry no viscous stress in the classic scheme and the density-source pressure "
-        "scales with 1/dt^2, so at the quasi-static step the plate sees almost nothing."},
+        "scales with 1/dt_s^2 (dt_s >= dt, pressure.density_step_factor), so at the quasi-static step the "
+        "plate sees almost nothing."},
        {"table", rows}});
 }
 

@@ -8,11 +8,13 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dam_break_fluid.hpp"
@@ -148,12 +150,12 @@ TEST(VerificationDamBreak, SurgeReachesTheFarWallWhenLobovskyMeasuredIt) {
             "here and there start alike. The same solver leads Martin & Moyce's front by far more "
             "(dam_break_2d): much of that lead belongs to how their column was released, which their paper "
             "does not describe well enough to model. How the arrival depends on l0, on the step and on the "
-            "pressure settings: dam_break_lobovsky_2d_study below (the tip runs faster with smaller steps). "
-            "From H/20 to H/30 the arrival moves by "
-            "{:+.4f} (earlier as l0 falls). Fluid particles lost: {} (H/20), {} (H/30). The series is in "
+            "pressure settings: dam_break_lobovsky_2d_study below. From H/20 to H/30 the arrival moves by "
+            "{:+.4f} ({} as l0 falls). Fluid particles lost: {} (H/20), {} (H/30). The series is in "
             "build/release/verification/dam_break_lobovsky_2d_front.csv.",
             fine.H, fine.tank_length, fine.tank_height / fine.H, fine.T.back(), half_width,
-            fine.arrival - coarse.arrival, coarse.lost, fine.lost)},
+            fine.arrival - coarse.arrival, fine.arrival < coarse.arrival ? "earlier" : "later", coarse.lost,
+            fine.lost)},
        {"table", table},
        {"columns",
         {"l0", "arrival T", "relative error", "against the sensor's bracket", "front at the face T"}},
@@ -170,4 +172,74 @@ TEST(VerificationDamBreak, SurgeReachesTheFarWallWhenLobovskyMeasuredIt) {
   EXPECT_LE(std::abs(error), tol);
   EXPECT_EQ(fine.lost, 0u);
   EXPECT_EQ(coarse.lost, 0u);
+}
+
+namespace {
+
+// Kinetic energy over the potential energy released at T = t sqrt(g/H) = 2,
+// just before the surge meets the far wall, of the example at l0 = H/20
+// with its step forced to `dt_max`; `overrides` go on top.
+double energy_before_impact(const std::string& dt_max, const std::vector<std::string>& overrides) {
+  std::vector<std::string> sets = {"simulation.particle_spacing=15mm", "time_step.dt_max=" + dt_max};
+  sets.insert(sets.end(), overrides.begin(), overrides.end());
+  Scenario sc = load_scenario_file(MPSOIL_SOURCE_DIR "/examples/dam_break_lobovsky_2d.toml", sets);
+  const double H = sc.bodies.at(0).max[1];
+  sc.end_time = 2.0 / std::sqrt(9.81 / H);
+  Simulation sim(sc, {});
+  const double l0 = sc.spacing;
+  const double potential0 = mpsoil::testing::measure_fluid(sim.state().particles, 2, l0, 1.0).potential;
+  while (sim.state().time < sc.end_time - 1e-12) sim.step();
+  const auto m = mpsoil::testing::measure_fluid(sim.state().particles, 2, l0, 1.0);
+  return m.kinetic / (potential0 - m.potential);
+}
+
+}  // namespace
+
+// A step forced far below the Courant limit must not feed the flow energy.
+// The classic density source (pressure.density_step_factor = 0) corrects
+// the same share of the density error in every step, so the shorter the
+// step the harder the same disorder kicks; run alongside as the control
+// that shows this measure sees the gain.
+TEST(VerificationDamBreak, ForcedShortStepsAddNoEnergyBeforeTheImpact) {
+  const double at_example = energy_before_impact("0.5ms", {}), forced = energy_before_impact("0.125ms", {}),
+               classic = energy_before_impact("0.125ms", {"pressure.density_step_factor=0"});
+  const double tol = 0.05;
+  const double error = std::max(forced, at_example) - 1.0;
+  nlohmann::json table = nlohmann::json::array();
+  for (const auto& [label, value] :
+       std::vector<std::pair<std::string, double>>{{"0.5 ms (the example's), default", at_example},
+                                                   {"0.125 ms, default", forced},
+                                                   {"0.125 ms, density_step_factor = 0 (classic)", classic}})
+    table.push_back({{"dt_max", label}, {"E_k / released at T = 2", value}});
+  mpsoil::testing::record_verification(
+      "dam_break_lobovsky_2d_short_step_energy",
+      {{"title", "2-D dam break: no energy gained when the step is forced far below the Courant limit"},
+       {"quantity", "E_k over the potential energy released at T = t sqrt(g/H) = 2, l0 = H/20"},
+       {"measured",
+        fmt::format("{:.3f} at dt_max 0.125 ms, {:.3f} at 0.5 ms (classic source at 0.125 ms: {:.2f})",
+                    forced, at_example, classic)},
+       {"reference", "E_k = E_p(0) - E_p - D, D >= 0 the viscous dissipation: at most 1"},
+       {"error", fmt::format("{:+.1f} % (the larger of the two)", 100 * error)},
+       {"tolerance", "5 % above 1"},
+       {"passed", error <= tol},
+       {"notes",
+        fmt::format(
+            "examples/dam_break_lobovsky_2d.toml at l0 = H/20 = 15 mm, run to T = 2 (the front some 4.5 H "
+            "out, "
+            "before it meets the far wall) with dt_max 0.5 ms and 0.125 ms; the Courant limit (0.2 l0 / "
+            "|u|max) lies near 0.3 to 0.5 ms during the collapse, so 0.125 ms forces the step a quarter of "
+            "it and below. The density term of the pressure source takes its stiffness from the step the "
+            "Courant and acceleration limits allow (pressure.density_step_factor, docs/scenario.md). The "
+            "classic form, rho/dt^2 of the step itself, is run as the control: {:.2f} times the energy the "
+            "fall released.",
+            classic)},
+       {"table", table},
+       {"columns", {"dt_max", "E_k / released at T = 2"}}});
+  EXPECT_LE(forced, 1.0 + tol);
+  EXPECT_LE(at_example, 1.0 + tol);
+  // Some energy goes to viscosity and to the particles' own disorder, but
+  // not most of it.
+  EXPECT_GE(forced, 0.85);
+  // The control: the measure sees the gain where it exists.
+  EXPECT_GT(classic, 1.5);
 }
