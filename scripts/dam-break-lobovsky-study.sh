@@ -100,7 +100,8 @@ for k, spec in enumerate(open(f"{work}/runs.txt").read().splitlines()):
     entry["steps taken [ms]"] = f"{1e3 * min(steps):.3g} to {1e3 * max(steps):.3g}" if steps else "-"
     entry["_arrival"], entry["_dt"], entry["_l0"], entry["_budget"] = arrival, float(dt), l0, budget
     entry["E_k / released at T = 2"] = f"{budget:.3f}" if budget is not None else "-"
-    if arrival is not None:
+    # A run that failed before the wall has no arrival, whatever its front did.
+    if arrival is not None and status == "ok":
         arrivals.append((arrival, entry))
         entry["arrival T"] = f"{arrival:.4f}"
         entry["relative error"] = f"{100 * (arrival / expected - 1):+.1f} %"

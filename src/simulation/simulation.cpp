@@ -256,18 +256,24 @@ Simulation::StepChoice Simulation::choose_dt() const {
 }
 
 double Simulation::density_step(double dt, double stability_limit) const {
+  const PressureSettings& p = sc_.pressure;
+  if (p.density_step_factor == 0.0 || p.density_step_ratio == 1.0) return dt;  // the classic form
   // A fluid at rest has no Courant limit to speak of, but its pressure
-  // still carries its weight: the cap keeps the density error that does
-  // so small (under a (cap)^2 / l0 ~ factor^2 of a spacing, times the
-  // share the source corrects per step).
+  // still carries its weight, and the density error that does so grows
+  // with dt_s^2: the cap is the time in which the pressure's largest
+  // acceleration moves a particle factor^2 / 2 of a spacing.
   const double a = state_.last_pressure_accel;
-  const double cap = a > 0 ? sc_.pressure.density_step_factor * std::sqrt(consts_.spacing / a)
-                           : std::numeric_limits<double>::infinity();
-  const double dts = std::min(stability_limit, cap);
+  double dts = stability_limit;
+  if (a > 0) dts = std::min(dts, p.density_step_factor * std::sqrt(consts_.spacing / a));
+  // Viscosity damps a velocity over a spacing within the explicit limit
+  // rho l0^2 / (2 d eta) (of the least viscous particle): past it the kicks
+  // the density term gives die out anyway, and a longer dt_s would only let
+  // the density error pile up (a quasi-static UCT would compact).
+  dts = std::min(dts, explicit_viscosity_limit(consts_, props_.reference_density, props_.min_viscosity));
   // Where nothing binds (no motion and no pressure) the step is all there
   // is to go by; and never more than the ratio's steps: the density error
   // piles up over the steps of one dt_s.
-  return std::isfinite(dts) ? std::clamp(dts, dt, std::max(dt, sc_.pressure.density_step_ratio * dt)) : dt;
+  return std::isfinite(dts) ? std::clamp(dts, dt, std::max(dt, p.density_step_ratio * dt)) : dt;
 }
 
 void Simulation::advance_fluid(double dt) {

@@ -27,9 +27,12 @@ void update_properties(const Scenario& sc, const ParticleSet& ps, std::span<cons
   props.reference_density = wall_density;
   props.uniform_density = !(lightest < wall_density);
 
-  double eta_max = 0.0, rho_min = std::numeric_limits<double>::infinity();
+  double eta_max = 0.0, eta_min = std::numeric_limits<double>::infinity(),
+         rho_min = std::numeric_limits<double>::infinity();
   const auto sn = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static) reduction(max : eta_max) reduction(min : rho_min) if (sn > 8192)
+#pragma omp parallel for schedule(static) reduction(max                      \
+                                                    : eta_max) reduction(min \
+                                                                         : eta_min, rho_min) if (sn > 8192)
   for (std::ptrdiff_t k = 0; k < sn; ++k) {
     const auto i = static_cast<std::size_t>(k);
     const MaterialSpec& m = sc.materials[ps.material[i]];
@@ -38,6 +41,7 @@ void update_properties(const Scenario& sc, const ParticleSet& ps, std::span<cons
       props.viscosity[i] = m.instance->viscosity(shear_rate.empty() ? 0.0 : shear_rate[i]);
       props.no_slip[i] = 0;
       eta_max = std::max(eta_max, props.viscosity[i]);
+      eta_min = std::min(eta_min, props.viscosity[i]);
       rho_min = std::min(rho_min, m.density);
     } else {
       props.density[i] = wall_density;
@@ -46,6 +50,7 @@ void update_properties(const Scenario& sc, const ParticleSet& ps, std::span<cons
     }
   }
   props.max_viscosity = eta_max;
+  props.min_viscosity = std::isfinite(eta_min) ? eta_min : 0.0;
   props.min_density = std::isfinite(rho_min) ? rho_min : wall_density;
 }
 

@@ -18,6 +18,7 @@ struct ParticleProperties {
   std::vector<double> viscosity;  // [Pa*s]; walls: unused
   std::vector<std::uint8_t> no_slip;  // walls: 1 if the wall holds the fluid by viscous stress
   double max_viscosity = 0.0;     // over fluid particles
+  double min_viscosity = 0.0;     // over fluid particles
   double min_density = 0.0;       // over fluid particles
   // The largest fluid density of the scenario: the scale of the pressure
   // equation, and the density of every wall while all fluids share one.

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <vector>
 
 #include "mps/operators.hpp"
 #include "scenario/loader.hpp"
@@ -78,4 +80,53 @@ TEST(PressureStep, CarriedOverSolveStartsFromTheUnclampedSolution) {
                                               run.sim.constants(), run.sc.pressure, dt, dt, s);
   EXPECT_TRUE(from_clamped.converged);
   EXPECT_GT(from_clamped.iterations, 0);
+}
+
+// The density term's stiffness step (pressure.density_step_factor): with
+// the fluid at rest the divergence of u* is zero, so a stiffness step
+// three times dt divides the whole source, and with it the pressure, by
+// nine (the same matrix without the compressibility, which scales with dt).
+TEST(PressureStep, DensityTermTakesTheStiffnessOfItsOwnStep) {
+  RunningDamBreak run;
+  const double dt = run.sim.state().dt;
+  LinearSolveSettings s = run.sim.pressure_solve_settings();
+  s.tolerance = 1e-12;  // so the comparisons below see the source, not the solver
+  PressureSettings settings = run.sc.pressure;
+  settings.clamp_negative = false;
+  settings.compressibility = 0.0;
+  ParticleSet at_rest = run.particles();
+  std::fill(at_rest.vx.begin(), at_rest.vx.end(), 0.0);
+  std::fill(at_rest.vy.begin(), at_rest.vy.end(), 0.0);
+  const auto solve = [&](ParticleSet ps, const PressureSettings& p, double density_dt) {
+    PressureStep step;
+    EXPECT_TRUE(
+        step.solve(ps, run.sim.neighbors(), run.sim.properties(), run.sim.constants(), p, dt, density_dt, s)
+            .converged);
+    return ps.pressure;
+  };
+  const std::vector<double> classic = solve(at_rest, settings, dt), slow = solve(at_rest, settings, 3 * dt);
+  double norm = 0.0, diff = 0.0;
+  for (std::size_t i = 0; i < classic.size(); ++i) {
+    norm = std::max(norm, std::abs(classic[i]));
+    diff = std::max(diff, std::abs(slow[i] - classic[i] / 9.0));
+  }
+  ASSERT_GT(norm, 100.0);        // Pa: the column's weight
+  EXPECT_LT(diff, 1e-6 * norm);  // against 8/9 of it, were dt_s ignored
+
+  // Moving particles: as the stiffness step grows without bound the
+  // density source keeps only its divergence part, relaxation times the
+  // mixed source's with no density term, rho/dt div u*.
+  const ParticleSet moving = run.particles();
+  PressureSettings divergence_only = settings;
+  divergence_only.source = PressureSource::Mixed;
+  divergence_only.mixed_weight = 0.0;
+  const std::vector<double> far = solve(moving, settings, 1e6 * dt),
+                            mixed = solve(moving, divergence_only, dt);
+  norm = diff = 0.0;
+  for (std::size_t i = 0; i < far.size(); ++i) {
+    norm = std::max(norm, std::abs(settings.relaxation * mixed[i]));
+    diff = std::max(diff, std::abs(far[i] - settings.relaxation * mixed[i]));
+  }
+  ASSERT_GT(norm, 1.0);
+  EXPECT_LT(diff, 1e-5 * norm);
 }
