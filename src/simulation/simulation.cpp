@@ -445,8 +445,8 @@ void Simulation::step_classic(double dt) {
   number_density(ps, nl_, consts_.r_nd, ps.number_density);
   number_density_stale_ = false;
   report_.t_neighbors += seconds_since(t0);
-  report_.pressure = pressure_.solve(ps, nl_, props_, consts_, sc_.pressure, dt, density_dt_,
-                                     pressure_solve_settings());
+  report_.pressure =
+      pressure_.solve(ps, nl_, props_, consts_, sc_.pressure, dt, density_dt_, pressure_solve_settings());
   report_.t_pressure_assembly = pressure_.assembly_seconds();
   report_.t_pressure_solve = pressure_.solve_seconds();
   report_.surface_particles = pressure_.surface_count();

@@ -23,8 +23,9 @@ class PressureStep {
   // is the step whose 1/dt^2 sets the density term's stiffness
   // (pressure.density_step_factor). Returns the solve's statistics; the caller
   // decides what a failed solve means.
-  SolveStats solve(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props, const MpsConstants& c,
-                   const PressureSettings& settings, double dt, double density_dt, const LinearSolveSettings& solve);
+  SolveStats solve(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props,
+                   const MpsConstants& c, const PressureSettings& settings, double dt, double density_dt,
+                   const LinearSolveSettings& solve);
 
   // u <- u - (dt/rho) grad p and x <- x + dt * du for fluid particles, with
   // the gradient of solver/pressure_gradient.hpp. Returns the largest

@@ -52,16 +52,17 @@ TEST(PressureStep, CarriedOverSolveStartsFromTheUnclampedSolution) {
     PressureSettings keep = run.sc.pressure;
     keep.clamp_negative = false;
     PressureStep step;
-    ASSERT_TRUE(step.solve(raw, run.sim.neighbors(), run.sim.properties(), run.sim.constants(), keep, dt, dt, s)
-                    .converged);
+    ASSERT_TRUE(
+        step.solve(raw, run.sim.neighbors(), run.sim.properties(), run.sim.constants(), keep, dt, dt, s)
+            .converged);
     ASSERT_TRUE(std::any_of(raw.pressure.begin(), raw.pressure.end(), [](double p) { return p < 0.0; }));
   }
 
   ParticleSet ps = run.particles();
   PressureStep step;
   ASSERT_TRUE(step.next_solve_is_fresh(s));  // no set-up yet
-  const SolveStats first =
-      step.solve(ps, run.sim.neighbors(), run.sim.properties(), run.sim.constants(), run.sc.pressure, dt, dt, s);
+  const SolveStats first = step.solve(ps, run.sim.neighbors(), run.sim.properties(), run.sim.constants(),
+                                      run.sc.pressure, dt, dt, s);
   ASSERT_TRUE(first.converged);
   ASSERT_GT(first.iterations, 0);
   // The next solve of the same system carries the hierarchy over, so it
@@ -70,8 +71,8 @@ TEST(PressureStep, CarriedOverSolveStartsFromTheUnclampedSolution) {
   // need some (shown below with a fresh step, which must start there).
   ASSERT_FALSE(step.next_solve_is_fresh(s));
   ParticleSet again = ps;  // the clamped pressures
-  const SolveStats carried =
-      step.solve(ps, run.sim.neighbors(), run.sim.properties(), run.sim.constants(), run.sc.pressure, dt, dt, s);
+  const SolveStats carried = step.solve(ps, run.sim.neighbors(), run.sim.properties(), run.sim.constants(),
+                                        run.sc.pressure, dt, dt, s);
   EXPECT_TRUE(carried.converged);
   EXPECT_EQ(carried.iterations, 0);
 
