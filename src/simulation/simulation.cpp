@@ -335,12 +335,11 @@ const StepReport& Simulation::step() {
   report_ = StepReport{};
   const StepChoice choice = choose_dt();
   const double dt = choice.dt;
-  density_dt_ = density_step(dt, choice.stability_limit);
   if (dt < sc_.time_step.dt_min && sc_.end_time - state_.time > sc_.time_step.dt_min)
     throw NumericalFault(fmt::format("step {}, t = {:.6g} s: the step size {:.3g} s fell below dt_min = {:.3g} s",
                                      state_.step, state_.time, dt, sc_.time_step.dt_min));
   report_.dt = dt;
-  report_.density_dt = density_dt_;
+  report_.density_dt = density_step(dt, choice.stability_limit);
   u0x_.resize(ps.size());
   u0y_.resize(ps.size());
   u0z_.resize(ps.size());
@@ -445,8 +444,8 @@ void Simulation::step_classic(double dt) {
   number_density(ps, nl_, consts_.r_nd, ps.number_density);
   number_density_stale_ = false;
   report_.t_neighbors += seconds_since(t0);
-  report_.pressure =
-      pressure_.solve(ps, nl_, props_, consts_, sc_.pressure, dt, density_dt_, pressure_solve_settings());
+  report_.pressure = pressure_.solve(ps, nl_, props_, consts_, sc_.pressure, dt, report_.density_dt,
+                                     pressure_solve_settings());
   report_.t_pressure_assembly = pressure_.assembly_seconds();
   report_.t_pressure_solve = pressure_.solve_seconds();
   report_.surface_particles = pressure_.surface_count();

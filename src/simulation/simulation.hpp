@@ -144,9 +144,10 @@ class Simulation {
   };
   StepChoice choose_dt() const;
   // The step dt_s of the pressure source's density term, rho/dt_s^2
-  // (pressure.density_step_factor): the stability limit, within
-  // [dt, factor sqrt(l0 / a_p)] for the pressure's last largest acceleration a_p,
-  // and at most pressure.density_step_ratio dt.
+  // (pressure.density_step_factor): the stability limit, no shorter than
+  // dt and no longer than factor sqrt(l0 / a_p) (a_p: the pressure's last
+  // largest acceleration), the viscous time of the least viscous particle
+  // and pressure.density_step_ratio dt.
   double density_step(double dt, double stability_limit) const;
   bool use_implicit_viscosity(double dt_other) const;
   void advance_fluid(double dt);  // x += dt u for fluid particles
@@ -177,9 +178,6 @@ class Simulation {
   std::optional<WallDistance> wall_distance_;
   GradientStencil shear_stencil_;  // classic scheme: for the shear rate of shear-dependent materials
   bool shear_dependent_ = false;
-  // The step whose 1/dt^2 sets the pressure source's density term this
-  // step (pressure.density_step_factor); follows from the state, as the step does.
-  double density_dt_ = 0.0;
   std::vector<int> free_slip_axis_;  // per body: the normal axis of a free-slip plate (consistent), or -1
   std::vector<BodyForce> consistent_forces_;
   ParticleShifting shifting_;

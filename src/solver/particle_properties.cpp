@@ -30,9 +30,9 @@ void update_properties(const Scenario& sc, const ParticleSet& ps, std::span<cons
   double eta_max = 0.0, eta_min = std::numeric_limits<double>::infinity(),
          rho_min = std::numeric_limits<double>::infinity();
   const auto sn = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static) reduction(max                      \
-                                                    : eta_max) reduction(min \
-                                                                         : eta_min, rho_min) if (sn > 8192)
+  // clang-format off
+#pragma omp parallel for schedule(static) reduction(max : eta_max) reduction(min : eta_min, rho_min) if (sn > 8192)
+  // clang-format on
   for (std::ptrdiff_t k = 0; k < sn; ++k) {
     const auto i = static_cast<std::size_t>(k);
     const MaterialSpec& m = sc.materials[ps.material[i]];
