@@ -11,6 +11,7 @@
 
 #include "app/commands.hpp"
 #include "app/load_input.hpp"
+#include "app/memory_estimate.hpp"
 #include "app/run_setup.hpp"
 #include "geometry/nozzle.hpp"
 #include "lab/calibration/calibration_spec.hpp"
@@ -123,7 +124,13 @@ int check_command(const ScenarioInput& input) {
   fmt::print("  Laplacian:                 R = {:g} l0 = {:g} m, n0 = {:.6g}, lambda = {:.6g} l0^2 = {:.6g} m^2, {} neighbours\n",
              sc.radius_laplacian / l0, sc.radius_laplacian, lap.n0, lap.lambda / (l0 * l0), lap.lambda, lap.neighbours);
 
-  const MemoryEstimate mem = estimate_memory(sc, total);
+  ParticleCounts counts;
+  for (const auto& c : setup.bodies) {
+    counts.fluid += double(c.fluid);
+    counts.wall += double(c.wall);
+    counts.dummy += double(c.dummy);
+  }
+  const MemoryEstimate mem = estimate_memory(sc, counts);
   fmt::print("\nmemory estimate: {:.1f} MiB ({:.0f} bytes per particle: particles {:.0f}, neighbour list {:.0f}, grid {:.0f})\n",
              mem.total_bytes() / 1048576.0, mem.total_bytes() / std::max<double>(1.0, double(total)),
              mem.particles / std::max<double>(1.0, double(total)), mem.neighbor_list / std::max<double>(1.0, double(total)),

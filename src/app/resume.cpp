@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 #include "output/atomic_file.hpp"
 #include "output/run_info.hpp"
 #include "state/checkpoint_store.hpp"
@@ -18,8 +19,9 @@ namespace mpsoil::app {
 namespace fs = std::filesystem;
 
 CheckpointPolicy checkpoint_policy(const RunOptions& opt, const ScenarioInput& input,
-                                   const std::string& command, const Scenario& sc) {
+                                   const std::string& command, const Scenario& sc, const RunFolder& folder) {
   CheckpointPolicy p;
+  p.identity.run_id = folder.run_id();
   p.every_steps = opt.checkpoint_steps;
   p.every_seconds = 60.0 * opt.checkpoint_minutes;
   p.keep = opt.checkpoint_keep;
@@ -43,7 +45,15 @@ ResumePoint load_resume_point(const RunOptions& opt) {
   std::error_code ec;
   if (!fs::is_directory(rp.dir, ec))
     throw InputError(fmt::format("--resume {}: no such output folder", rp.dir.string()));
+  rp.folder = RunFolder::reopen(rp.dir);
   rp.checkpoint = CheckpointStore(rp.dir / "checkpoints", 1).load_latest(&rp.file);
+  if (rp.checkpoint.identity.run_id != rp.folder->run_id())
+    throw InputError(fmt::format(
+        "--resume {}: the checkpoint {} was written by another run (run {}, this folder holds run {}); a "
+        "checkpoint copied between folders would mix two runs' results. Resume it in the folder it was "
+        "written in",
+        rp.dir.string(), rp.file.filename().string(), printable(rp.checkpoint.identity.run_id.substr(0, 8)),
+        rp.folder->run_id().substr(0, 8)));
   nlohmann::json input;
   try {
     input = nlohmann::json::parse(rp.checkpoint.identity.input);
@@ -69,8 +79,11 @@ std::optional<ResumePoint> matching_resume_point(const fs::path& dir, const std:
   CheckpointStore store(dir / "checkpoints", 1);
   if (store.files().empty()) return std::nullopt;
   ResumePoint rp;
+  rp.folder = RunFolder::reopen_if_present(dir);
+  if (!rp.folder) return std::nullopt;
   try {
     rp.checkpoint = store.load_latest(&rp.file);
+    if (rp.checkpoint.identity.run_id != rp.folder->run_id()) return std::nullopt;
     if (rp.checkpoint.identity.fingerprint != scenario_fingerprint(sc)) return std::nullopt;
     rp.command = nlohmann::json::parse(rp.checkpoint.identity.input).at("command").get<std::string>();
     if (rp.command != command) return std::nullopt;

@@ -7,18 +7,20 @@
 #include <string>
 
 #include "app/commands.hpp"
+#include "output/run_folder.hpp"
 #include "simulation/checkpointing.hpp"
 #include "state/checkpoint.hpp"
 
 namespace mpsoil::app {
 
 // The checkpoint policy (opt's checkpoint flags) of a run of `command`
-// ("run" or "uct") from `input`, resolving to `sc`.
+// ("run" or "uct") from `input`, resolving to `sc`, in `folder`.
 CheckpointPolicy checkpoint_policy(const RunOptions& opt, const ScenarioInput& input,
-                                   const std::string& command, const Scenario& sc);
+                                   const std::string& command, const Scenario& sc, const RunFolder& folder);
 
 struct ResumePoint {
   std::filesystem::path dir;   // the run's output folder
+  std::unique_ptr<RunFolder> folder;  // held (locked) from the moment it is read
   std::filesystem::path file;  // the checkpoint loaded
   Checkpoint checkpoint{3};
   std::string command;  // "run" or "uct": what wrote it
@@ -28,13 +30,14 @@ struct ResumePoint {
   std::optional<std::string> stored_text;  // the stored file text, when `input` is the stored one
 };
 
-// Loads the newest intact checkpoint of `opt.resume_dir`. Refuses --force
-// and an --out that names another folder.
+// Loads the newest intact checkpoint of `opt.resume_dir`. Refuses --force,
+// an --out that names another folder, a folder in use and a checkpoint of
+// another run (its run id is not the folder's).
 ResumePoint load_resume_point(const RunOptions& opt);
 
 // With --resume-or-start: the newest intact checkpoint of a `command` run
-// in `dir` when it was written for this very scenario (fingerprint); none
-// otherwise, and the run starts anew.
+// in `dir` when it was written for this very scenario (fingerprint) by the
+// run of that folder (run id); none otherwise, and the run starts anew.
 std::optional<ResumePoint> matching_resume_point(const std::filesystem::path& dir, const std::string& command,
                                                  const Scenario& sc, const ScenarioInput& input);
 

@@ -28,10 +28,8 @@ int run_command(const RunOptions& opt) {
                                                input.overrides)
                           : load_input(input);
   const fs::path out = rp ? rp->dir : opt.out_dir ? *opt.out_dir : fs::path("out") / sc.name;
-  if (rp)
-    accept_resume(*rp, sc);
-  else
-    prepare_output_dir(out, opt.force);
+  const std::unique_ptr<RunFolder> folder = rp ? std::move(rp->folder) : RunFolder::create(out, "run", opt.force);
+  if (rp) accept_resume(*rp, sc);
   set_up_threads(opt.threads, sc.threads);
   if (!opt.quiet)
     for (const auto& b : sc.bodies)
@@ -39,10 +37,11 @@ int run_command(const RunOptions& opt) {
         for (const auto& line : b.mesh->report()) fmt::print("mpsoil: body {}: {}\n", b.name, line);
   Simulation sim(sc, SimulationOptions{.out_dir = out,
                                        .quiet = opt.quiet,
-                                       .checkpoints = checkpoint_policy(opt, input, "run", sc),
+                                       .checkpoints = checkpoint_policy(opt, input, "run", sc, *folder),
                                        .resume_from = rp ? &rp->checkpoint.state : nullptr});
   if (!rp) {
     nlohmann::json info = make_run_info(sc.source_text, sc.source_path.string(), sc.resolved_json());
+    info["run_id"] = folder->run_id();
     for (const auto& b : sim.setup().bodies)
       info["particles"][b.name] = {{"fluid", b.fluid}, {"wall", b.wall}, {"dummy", b.dummy}};
     info["particles_total"] = sim.state().particles.size();

@@ -15,7 +15,7 @@ Study open_study(const StudyOptions& opt, const trials::StudyInput& input, const
   const std::string name = input.file ? input.file->stem().string() : input.lab_name;
   s.dir = opt.out_dir ? *opt.out_dir : fs::path("out") / name;
   if (world.leader()) {
-    if (opt.force && !opt.resume) fs::remove_all(s.dir / "trials");
+    s.folder = opt.resume ? RunFolder::reopen(s.dir) : RunFolder::create(s.dir, input.lab_name, opt.force);
     s.journal = std::make_unique<trials::Journal>(s.dir / "journal.jsonl", input.journal_header(), opt.resume,
                                                   opt.force);
   }

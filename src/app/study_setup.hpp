@@ -9,11 +9,13 @@
 #include "app/commands.hpp"
 #include "lab/trials/study_input.hpp"
 #include "lab/trials/trial_executor.hpp"
+#include "output/run_folder.hpp"
 
 namespace mpsoil::app {
 
 struct Study {
   std::filesystem::path dir;
+  std::unique_ptr<RunFolder> folder;         // rank 0 only: the lock and manifest of the study folder
   std::unique_ptr<trials::Journal> journal;  // rank 0 only
   std::unique_ptr<trials::TrialExecutor> executor;
 };

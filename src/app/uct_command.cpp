@@ -10,6 +10,7 @@
 #include "app/commands.hpp"
 #include "app/resume.hpp"
 #include "app/run_setup.hpp"
+#include "core/input_file.hpp"
 #include "lab/uct/uct_run.hpp"
 #include "output/run_info.hpp"
 #include "simulation/stop_request.hpp"
@@ -19,12 +20,14 @@ namespace mpsoil::app {
 namespace fs = std::filesystem;
 
 bool is_uct_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::stringstream ss;
-  ss << in.rdbuf();
+  std::string text;
   try {
-    const toml::table t = toml::parse(ss.str(), path.string());
+    text = read_input_file(path, InputKind::Scenario);
+  } catch (const InputError&) {
+    return false;  // the scenario loader reports what is wrong with the file
+  }
+  try {
+    const toml::table t = toml::parse(text, path.string());
     return t.get("uct") != nullptr;
   } catch (const toml::parse_error&) {
     return false;  // the scenario loader reports the syntax error
@@ -50,9 +53,10 @@ int uct_command(const RunOptions& opt) {
   if (!rp && opt.resume_or_start) rp = matching_resume_point(out, "uct", c.scenario, input);
   set_up_threads(opt.threads, c.scenario.threads);
 
+  const std::unique_ptr<RunFolder> folder = rp ? std::move(rp->folder) : RunFolder::create(out, "uct", opt.force);
   uct::UctRunOptions run_opt{.out_dir = out,
                              .quiet = opt.quiet,
-                             .checkpoints = checkpoint_policy(opt, input, "uct", c.scenario),
+                             .checkpoints = checkpoint_policy(opt, input, "uct", c.scenario, *folder),
                              .resume = rp ? &rp->checkpoint : nullptr};
   if (rp) {
     accept_resume(*rp, c.scenario);
@@ -60,10 +64,10 @@ int uct_command(const RunOptions& opt) {
     fmt::print("mpsoil uct: resuming {} at step {}, t = {:g} s\n", rp->file.string(), rp->checkpoint.state.step,
                  rp->checkpoint.state.time);
   } else {
-    prepare_output_dir(out, opt.force);
     nlohmann::json info =
         make_run_info(c.scenario.source_text, c.scenario.source_path.string(), c.scenario.resolved_json());
     info["test"] = "uct";
+    info["run_id"] = folder->run_id();
     write_run_json(out, info);
   }
   if (!opt.quiet)

@@ -13,6 +13,7 @@
 #include <system_error>
 
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 #include "core/text.hpp"
 
 namespace mpsoil {
@@ -37,16 +38,6 @@ bool starts_with_solid(std::string_view bytes) {
   const std::string_view rest = bytes.substr(i);
   return rest.size() >= 5 && iequals(rest.substr(0, 5), "solid") &&
          (rest.size() == 5 || std::isspace(static_cast<unsigned char>(rest[5])));
-}
-
-// A short, printable excerpt of the start of the file for messages.
-std::string excerpt(std::string_view bytes) {
-  std::string out;
-  for (const char c : bytes.substr(0, 24)) {
-    if (c == '\n' || c == '\r') break;
-    out += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
-  }
-  return out;
 }
 
 std::uint32_t read_u32(const char* p) {
@@ -188,9 +179,8 @@ TriangleSoup parse_stl(std::string_view bytes, const std::string& name) {
     return soup;
   }
   if (text)
-    throw InputError(file, fmt::format("a text file that is not an ASCII STL: an ASCII STL starts with 'solid', this "
-                                       "one starts with '{}'",
-                                       excerpt(bytes)));
+    throw InputError(file, "a text file that is not an ASCII STL: an ASCII STL starts with the keyword 'solid', "
+                           "this one does not (check that the mesh path names the STL file)");
   if (bytes.size() < kBinaryHeader)
     throw InputError(file, fmt::format("not an STL file: {} bytes is too short for a binary STL (its header and "
                                        "triangle count take 84 bytes), and it is not text",
@@ -204,26 +194,7 @@ TriangleSoup parse_stl(std::string_view bytes, const std::string& name) {
 }
 
 TriangleSoup read_stl(const std::filesystem::path& path) {
-  const std::string name = path.string();
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status))
-    throw InputError(SourceLocation{name}, "cannot open the mesh file: it does not exist");
-  if (!std::filesystem::is_regular_file(status))
-    throw InputError(SourceLocation{name}, "the mesh path is not a regular file");
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (ec) throw InputError(SourceLocation{name}, fmt::format("cannot read the mesh file: {}", ec.message()));
-  if (size > kMaxStlBytes)
-    throw InputError(SourceLocation{name}, fmt::format("the mesh file has {} bytes, more than the {} bytes mpsoil "
-                                                       "reads; simplify the mesh",
-                                                       size, kMaxStlBytes));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(SourceLocation{name}, fmt::format("cannot open the mesh file ({})", std::strerror(errno)));
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  in.read(bytes.data(), static_cast<std::streamsize>(size));
-  if (static_cast<std::uintmax_t>(in.gcount()) != size)
-    throw InputError(SourceLocation{name}, "cannot read the mesh file: it changed while it was read");
-  return parse_stl(bytes, name);
+  return parse_stl(read_input_file(path, InputKind::Mesh), path.string());
 }
 
 }  // namespace mpsoil

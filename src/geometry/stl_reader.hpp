@@ -23,9 +23,8 @@
 
 namespace mpsoil {
 
-// Largest STL file read (binary: about 43 million triangles).
-inline constexpr std::uintmax_t kMaxStlBytes = std::uintmax_t{2} << 30;
-
+// Reads through read_input_file (a regular file within the mesh limit, 2 GiB
+// by default: a binary STL of about 43 million triangles).
 TriangleSoup read_stl(const std::filesystem::path& path);
 
 // The same on bytes in memory; `name` is used in messages.

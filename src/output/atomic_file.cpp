@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "output/run_folder.hpp"
 
 namespace mpsoil {
 
@@ -39,6 +40,7 @@ AtomicFileWriter::AtomicFileWriter(std::filesystem::path target) : target_(std::
   if (name.empty() || name == "." || name == "..") {
     throw RuntimeFailure(fmt::format("cannot write '{}': not a file name", target_.string()));
   }
+  record_output(target_);
   // A dot prefix keeps the temporary out of ParaView's file dialog and out of
   // globs like frames/*.vtu while it is being written.
   for (int attempt = 0; attempt < 100; ++attempt) {

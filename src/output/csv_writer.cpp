@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "output/run_folder.hpp"
 
 namespace mpsoil {
 
@@ -116,6 +117,7 @@ CsvWriter& CsvWriter::operator=(CsvWriter&& other) noexcept {
 void CsvWriter::open_truncate() {
   // O_APPEND in both modes: every row lands at the end even if something
   // else (a second writer by mistake) moved the file offset.
+  record_output(path_);
   fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0666);
   if (fd_ < 0) {
     const int err = errno;
@@ -126,6 +128,7 @@ void CsvWriter::open_truncate() {
 }
 
 void CsvWriter::open_append() {
+  record_output(path_);
   fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0666);
   if (fd_ < 0) {
     const int err = errno;

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "output/run_folder.hpp"
 
 namespace mpsoil {
 
@@ -42,6 +43,7 @@ FrameWriter::FrameWriter(std::filesystem::path out_dir, std::string basename, Pv
 void FrameWriter::init_folders() {
   std::error_code ec;
   const auto frames = out_dir_ / kFramesDir;
+  record_output(frames);
   std::filesystem::create_directories(frames, ec);
   if (ec) throw RuntimeFailure(fmt::format("cannot create output folder '{}': {}", frames.string(), ec.message()));
 }

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "core/input_file.hpp"
 #include "params/closest.hpp"
 #include "params/toml_parse.hpp"
 #include "scenario/inflow_loader.hpp"
@@ -472,11 +473,7 @@ Scenario load_scenario_table(const toml::table& root, std::string_view text, con
 }
 
 Scenario load_scenario_file(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open the scenario file ({})", path.string(), std::strerror(errno)));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  Scenario sc = load_scenario_text(ss.str(), path.string(), overrides);
+  Scenario sc = load_scenario_text(read_input_file(path, InputKind::Scenario), path.string(), overrides);
   sc.source_path = path;
   return sc;
 }

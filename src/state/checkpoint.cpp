@@ -49,6 +49,7 @@ ParticleSet decode_particles(ByteReader& r) {
 std::string encode_checkpoint(const CheckpointIdentity& id, const SimulationState& s,
                               const CheckpointSections& sections) {
   ByteWriter w;
+  w.string(id.run_id);
   w.string(id.fingerprint);
   w.string(id.input);
   encode_particles(w, s.particles);
@@ -100,10 +101,12 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& source) 
   if (fnv1a(payload) != hash) throw damaged("its checksum does not match (the file is damaged)");
   try {
     ByteReader r(payload);
+    std::string run_id = r.string();
     std::string fingerprint = r.string();
     std::string input = r.string();
     ParticleSet particles = decode_particles(r);
     Checkpoint c(particles.dimension());
+    c.identity.run_id = std::move(run_id);
     c.identity.fingerprint = std::move(fingerprint);
     c.identity.input = std::move(input);
     SimulationState& s = c.state;

@@ -22,10 +22,14 @@ namespace mpsoil {
 
 // 2: particles carry inlet_buffer; the state carries next_id and the
 // inlet and outlet tallies. 3: the state carries last_pressure_accel.
-inline constexpr std::uint32_t kCheckpointVersion = 3;
+// 4: the identity carries the run id of the folder it was written in.
+inline constexpr std::uint32_t kCheckpointVersion = 4;
 
 // Which run a checkpoint belongs to.
 struct CheckpointIdentity {
+  // The run (output/run_folder): a checkpoint resumes only the run, and so
+  // the folder, it was written by; one copied from elsewhere is refused.
+  std::string run_id;
   // The resolved scenario (JSON text) of the run: resuming is refused when
   // the input now resolves to something else.
   std::string fingerprint;

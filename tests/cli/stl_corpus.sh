@@ -46,7 +46,7 @@ check_mesh count_lies.stl 2 "declares 10 triangles.*684 bytes.*count is too smal
 check_mesh huge_count.stl 2 "declares 4294967295 triangles"
 check_mesh nan_binary.stl 2 "1 x triangles with a coordinate that is not a finite number.*first: triangle 4"
 check_mesh nan_ascii.stl 2 "not a finite number.*first: triangle 3 \(line 16\)"
-check_mesh not_stl.txt 2 "a text file that is not an ASCII STL.*starts with 'This is a parts list"
+check_mesh not_stl.txt 2 "a text file that is not an ASCII STL: an ASCII STL starts with the keyword 'solid', this one does not"
 check_mesh two_vertices.stl 2 "two_vertices.stl:[0-9]+: ASCII STL: expected 'vertex'.*exactly three vertices"
 check_mesh not_a_number.stl 2 "'1O' is not a number"
 check_mesh open_cube.stl 2 "3 x edges used by only one triangle.*allow_open_mesh = true"

@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "core/json_diff.hpp"
+#include "output/run_folder.hpp"
 
 namespace mpsoil::trials {
 
@@ -18,6 +19,7 @@ namespace fs = std::filesystem;
 namespace {
 
 void append_line(const fs::path& path, const std::string& line) {
+  record_output(path);
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0)
     throw RuntimeFailure(

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/input_file.hpp"
 #include "params/toml_parse.hpp"
 #include "scenario/loader.hpp"
 #include "scenario/overrides.hpp"
@@ -55,13 +56,7 @@ StudyInput read_study_input(const std::optional<fs::path>& file, const std::vect
   in.lab_name = lab_name;
   in.overrides = overrides;
   if (file) {
-    std::ifstream f(*file, std::ios::binary);
-    if (!f)
-      throw InputError(
-          fmt::format("{}: cannot open the {} file ({})", file->string(), lab_name, std::strerror(errno)));
-    std::stringstream ss;
-    ss << f.rdbuf();
-    in.text = ss.str();
+    in.text = read_input_file(*file, InputKind::Scenario, fmt::format("{} file", lab_name));
     in.source_name = file->string();
   } else {
     in.text = uct::default_uct_toml();

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "output/run_folder.hpp"
 
 namespace mpsoil::trials {
 
@@ -67,6 +68,7 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  record_output(log);
   const int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (log_fd < 0)
     throw RuntimeFailure(
@@ -137,6 +139,7 @@ TrialResult collect(const TrialSetup& setup, const Running& run, int wait_status
 void run_trial_processes(const TrialSetup& setup, const std::vector<TrialJob>& jobs, int parallel,
                          const std::function<void(const TrialResult&)>& finished,
                          const std::function<void()>& idle) {
+  record_output(setup.study_dir / "trials");
   fs::create_directories(setup.study_dir / "trials");
   std::size_t next = 0;
   std::map<pid_t, Running> running;

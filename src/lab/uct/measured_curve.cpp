@@ -4,17 +4,25 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/input_file.hpp"
 
 namespace mpsoil::uct {
 
 Curve read_measured_curve(const std::filesystem::path& path, const std::string& what,
                           bool increasing_strain) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open the measured curve ({})", path.string(), what));
+  return parse_measured_curve(read_input_file(path, InputKind::Curve, fmt::format("measured curve ({})", what)),
+                              path.string(), what, increasing_strain);
+}
+
+Curve parse_measured_curve(std::string_view text, const std::string& file_name, const std::string& what,
+                           bool increasing_strain) {
+  if (text.find('\0') != std::string_view::npos)
+    throw InputError(SourceLocation{file_name},
+                     fmt::format("measured curve ({}): a binary file, not a CSV of strain and stress", what));
+  std::istringstream in{std::string(text)};
   Curve pts;
   std::string line;
   int lineno = 0;
@@ -30,22 +38,22 @@ Curve read_measured_curve(const std::filesystem::path& path, const std::string& 
     if (!(ss >> e >> s)) {
       if (header_allowed) continue;  // the first line may be a header
       throw InputError(
-          SourceLocation{path.string(), lineno, 1},
+          SourceLocation{file_name, lineno, 1},
           fmt::format("measured curve ({}): expected two numbers, strain [-] and stress [Pa]", what));
     }
     if (!std::isfinite(e) || !std::isfinite(s))
-      throw InputError(SourceLocation{path.string(), lineno, 1},
+      throw InputError(SourceLocation{file_name, lineno, 1},
                        fmt::format("measured curve ({}): strain and stress must be finite numbers", what));
     if (increasing_strain && !pts.empty() && e <= pts.back().first)
       throw InputError(
-          SourceLocation{path.string(), lineno, 1},
+          SourceLocation{file_name, lineno, 1},
           fmt::format("measured curve ({}): strain {:g} does not increase (the row before has {:g}); "
                       "a target curve must list strictly increasing strains",
                       what, e, pts.back().first));
     pts.emplace_back(e, s);
   }
   if (pts.empty())
-    throw InputError(fmt::format("{}: no data rows (strain, stress) ({})", path.string(), what));
+    throw InputError(fmt::format("{}: no data rows (strain, stress) ({})", file_name, what));
   return pts;
 }
 

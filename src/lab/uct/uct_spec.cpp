@@ -13,6 +13,7 @@
 #include <sstream>
 #include <utility>
 
+#include "core/input_file.hpp"
 #include "geometry/mesh_import.hpp"
 #include "params/toml_parse.hpp"
 #include "scenario/loader.hpp"
@@ -467,12 +468,7 @@ UctCase load_uct(const std::optional<std::filesystem::path>& path,
     UctCase c = load_uct_text(default_uct_toml(), "uct_paper_3mm", overrides);
     return c;
   }
-  std::ifstream in(*path, std::ios::binary);
-  if (!in)
-    throw InputError(fmt::format("{}: cannot open the UCT file ({})", path->string(), std::strerror(errno)));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  UctCase c = load_uct_text(ss.str(), path->string(), overrides);
+  UctCase c = load_uct_text(read_input_file(*path, InputKind::Scenario, "UCT file"), path->string(), overrides);
   c.scenario.source_path = *path;
   return c;
 }
