@@ -12,6 +12,7 @@
 #include "app/commands.hpp"
 #include "app/load_input.hpp"
 #include "app/memory_estimate.hpp"
+#include "app/resource_check.hpp"
 #include "app/run_setup.hpp"
 #include "geometry/nozzle.hpp"
 #include "lab/calibration/calibration_spec.hpp"
@@ -58,8 +59,11 @@ void check_lab_tables(const ScenarioInput& input) {
 
 }  // namespace
 
-int check_command(const ScenarioInput& input) {
+int check_command(const ScenarioInput& input, const SafetyOptions& safety) {
   const Scenario sc = load_input(input);
+  // Before any particle is made: a box of 1e9 particles is refused here at
+  // once instead of being built for minutes.
+  check_resources(sc, {.allow_large = safety.allow_large, .spacing_key = spacing_key(sc), .out_dir = {}});
   check_lab_tables(input);
   const std::string src = input.path ? input.path->string() : std::string("built-in default case");
   fmt::print("scenario {} is valid ({}-D, {} materials, {} bodies)\n\n", src, sc.dimension, sc.materials.size(),

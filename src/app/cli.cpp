@@ -6,14 +6,24 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <new>
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
+#include "core/input_file.hpp"
+#include "core/printable.hpp"
 #include "mpsoil/build_info.hpp"
 
 namespace mpsoil::app {
 
 namespace {
+
+std::string input_limits_text() {
+  std::string s;
+  for (const InputKindInfo& k : input_kinds())
+    s += fmt::format("{}{}: {} MiB", s.empty() ? "" : ", ", k.name, k.default_limit_bytes >> 20);
+  return s + " by default";
+}
 
 void add_scenario_options(CLI::App* cmd, ScenarioInput& in, bool required) {
   auto* opt = cmd->add_option("scenario", in.path, "scenario file (TOML), see docs/scenario.md");
@@ -22,6 +32,15 @@ void add_scenario_options(CLI::App* cmd, ScenarioInput& in, bool required) {
                   "override a scenario value: path=value (e.g. simulation.end_time=2s)")
       ->take_all()
       ->allow_extra_args(false);
+}
+
+void add_safety_options(CLI::App* cmd, SafetyOptions& s) {
+  cmd->add_flag(
+      "--allow-large", s.allow_large,
+      "run even when the estimate says the run will not fit in the memory (or its frames on the disk) "
+      "this machine has left; a warning instead of the refusal");
+  cmd->add_option("--input-limit", s.input_limits,
+                  fmt::format("raise the size limit of an input kind: KIND=SIZE ({})", input_limits_text()));
 }
 
 void add_checkpoint_options(CLI::App* cmd, RunOptions& r) {
@@ -123,6 +142,7 @@ int run_cli(int argc, char** argv) {
   auto* run_cmd = app.add_subcommand("run", "run a scenario and write its results to an output folder");
   add_scenario_options(run_cmd, run.input, false);
   add_checkpoint_options(run_cmd, run);
+  add_safety_options(run_cmd, run.safety);
   run_cmd->add_option("--out,-o", run.out_dir, "output folder (default: out/<scenario name>)");
   run_cmd->add_flag("--force", run.force, "write into an output folder that already holds results");
   run_cmd->add_flag("--quiet,-q", run.quiet, "no progress output");
@@ -135,6 +155,7 @@ int run_cli(int argc, char** argv) {
                                      "1 test. Exit code 3: collapsed");
   add_scenario_options(uct_cmd, uct.input, false);
   add_checkpoint_options(uct_cmd, uct);
+  add_safety_options(uct_cmd, uct.safety);
   uct_cmd->add_option("--out,-o", uct.out_dir,
                       "output folder (default: out/<file name> or out/uct_paper_3mm)");
   uct_cmd->add_flag("--force", uct.force, "write into an output folder that already holds results");
@@ -168,6 +189,7 @@ int run_cli(int argc, char** argv) {
   calibrate_cmd->add_option("--max-trials", cal_flags.max_trials, "the most simulations (default 12)")
       ->check(CLI::PositiveNumber);
   add_study_options(calibrate_cmd, calibrate, "study folder (default: out/<file name>, or out/calibrate)");
+  add_safety_options(calibrate_cmd, calibrate.safety);
 
   StudyOptions sweep;
   auto* sweep_cmd = app.add_subcommand(
@@ -180,11 +202,14 @@ int run_cli(int argc, char** argv) {
       ->take_all()
       ->allow_extra_args(false);
   add_study_options(sweep_cmd, sweep, "study folder (default: out/<file name>)");
+  add_safety_options(sweep_cmd, sweep.safety);
 
   ScenarioInput check;
+  SafetyOptions check_safety;
   auto* check_cmd = app.add_subcommand(
       "check", "validate a scenario and print resolved values, particle counts, MPS constants and memory");
   add_scenario_options(check_cmd, check, true);
+  add_safety_options(check_cmd, check_safety);
 
   std::string topic = "scenario";
   auto* docs_cmd = app.add_subcommand("docs", "print generated reference documentation (Markdown)");
@@ -198,6 +223,7 @@ int run_cli(int argc, char** argv) {
   app.add_option("--threads", def.threads, "OpenMP threads (default: every core)")
       ->check(CLI::NonNegativeNumber);
   add_checkpoint_options(&app, def);
+  add_safety_options(&app, def.safety);
 
   try {
     app.parse(argc, argv);
@@ -207,6 +233,9 @@ int run_cli(int argc, char** argv) {
   }
 
   try {
+    for (const SafetyOptions* s :
+         {&run.safety, &uct.safety, &calibrate.safety, &sweep.safety, &check_safety, &def.safety})
+      for (const std::string& limit : s->input_limits) set_input_limit_from_text(limit);
     if (*run_cmd) {
       if (def.quiet) run.quiet = true;
       if (!run.input.path && !run.resume_dir)
@@ -227,20 +256,26 @@ int run_cli(int argc, char** argv) {
       if (def.quiet) sweep.quiet = true;
       return sweep_command(sweep);
     }
-    if (*check_cmd) return check_command(check);
+    if (*check_cmd) return check_command(check, check_safety);
     if (*docs_cmd) return docs_command(topic);
     return uct_command(def);
   } catch (const InputError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    std::fprintf(stderr, "error: %s\n", terminal_safe(e.what()).c_str());
     return kExitBadInput;
   } catch (const NumericalFault& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    std::fprintf(stderr, "error: %s\n", terminal_safe(e.what()).c_str());
     return kExitNumericalFault;
   } catch (const RuntimeFailure& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    std::fprintf(stderr, "error: %s\n", terminal_safe(e.what()).c_str());
+    return kExitRuntimeFailure;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(
+        stderr,
+        "error: out of memory: the run needed more memory than this machine (or its limit) gives it; "
+        "`mpsoil check` prints the estimate of a scenario, and a larger particle spacing needs less\n");
     return kExitRuntimeFailure;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "internal error: %s\n", e.what());
+    std::fprintf(stderr, "internal error: %s\n", terminal_safe(e.what()).c_str());
     return kExitRuntimeFailure;
   }
 }

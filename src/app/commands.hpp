@@ -14,8 +14,17 @@ struct ScenarioInput {
   std::vector<std::string> overrides;         // --set path=value
 };
 
+// What every command that reads inputs or makes particles takes.
+struct SafetyOptions {
+  bool allow_large = false;               // --allow-large: run what would not fit, with a warning
+  std::vector<std::string> input_limits;  // --input-limit KIND=SIZE
+  // The same as command-line words, for the trial processes of a study.
+  std::vector<std::string> as_args() const;
+};
+
 struct RunOptions {
   ScenarioInput input;
+  SafetyOptions safety;
   std::optional<std::filesystem::path> out_dir;  // default: out/<scenario name>
   bool force = false;                            // allow writing into an existing output folder
   bool quiet = false;                            // no progress output
@@ -33,6 +42,7 @@ struct RunOptions {
 // A study made of UCT trials: a calibration or a sweep.
 struct StudyOptions {
   ScenarioInput input;                           // the calibration / study file and --set values
+  SafetyOptions safety;                          // passed on to every trial
   std::optional<std::filesystem::path> out_dir;  // default: out/<file name>
   bool force = false;                            // start anew over an existing journal
   bool resume = false;                           // continue from the journal, reusing its trials
@@ -52,7 +62,7 @@ int sweep_command(const StudyOptions& options);
 int uct_command(const RunOptions& options);
 // Whether a scenario file is a UCT file (has a [uct] table).
 bool is_uct_file(const std::filesystem::path& path);
-int check_command(const ScenarioInput& input);
+int check_command(const ScenarioInput& input, const SafetyOptions& safety);
 int docs_command(const std::string& topic);
 
 // The name of the built-in default case that `mpsoil` with no arguments

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
-#include "core/input_file.hpp"
+#include "core/printable.hpp"
 #include "output/atomic_file.hpp"
 #include "output/run_info.hpp"
 #include "state/checkpoint_store.hpp"

@@ -4,13 +4,14 @@
 
 #include "app/commands.hpp"
 #include "app/load_input.hpp"
+#include "app/resource_check.hpp"
 #include "app/resume.hpp"
 #include "app/run_setup.hpp"
 #include "output/run_info.hpp"
 #include "scenario/loader.hpp"
+#include "simulation/simulation.hpp"
 #include "simulation/stop_request.hpp"
 #include "state/checkpoint_store.hpp"
-#include "simulation/simulation.hpp"
 
 namespace mpsoil::app {
 
@@ -28,6 +29,9 @@ int run_command(const RunOptions& opt) {
                                                input.overrides)
                           : load_input(input);
   const fs::path out = rp ? rp->dir : opt.out_dir ? *opt.out_dir : fs::path("out") / sc.name;
+  if (!rp)
+    check_resources(sc,
+                    {.allow_large = opt.safety.allow_large, .spacing_key = spacing_key(sc), .out_dir = out});
   const std::unique_ptr<RunFolder> folder = rp ? std::move(rp->folder) : RunFolder::create(out, "run", opt.force);
   if (rp) accept_resume(*rp, sc);
   set_up_threads(opt.threads, sc.threads);

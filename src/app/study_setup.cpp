@@ -23,7 +23,8 @@ Study open_study(const StudyOptions& opt, const trials::StudyInput& input, const
                            .scenario = input.file,
                            .overrides = input.test_overrides,
                            .study_dir = s.dir,
-                           .checkpoint_minutes = opt.checkpoint_minutes};
+                           .checkpoint_minutes = opt.checkpoint_minutes,
+                           .extra_args = opt.safety.as_args()};
   s.executor = std::make_unique<trials::TrialExecutor>(
       setup,
       trials::ParallelOptions{.runs_at_once = opt.runs_at_once, .threads_per_run = opt.threads_per_run},

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "app/resource_check.hpp"
 #include "app/resume.hpp"
 #include "app/run_setup.hpp"
 #include "core/input_file.hpp"
@@ -34,6 +35,28 @@ bool is_uct_file(const fs::path& path) {
   }
 }
 
+namespace {
+
+// The largest strain one step may add: the steps are at most dt_max and
+// land on every frame. Past about 0.5 % the curve below q_u / 2 has a few
+// points only: the 2-D paper UCT gives E50 = 31.4 MPa at its default 100
+// steps, 12.5 MPa at 40 (q_u 75.22 and 74.73 kPa).
+void warn_of_coarse_steps(const uct::UctCase& c) {
+  constexpr double kLargestStrainPerStep = 0.005;
+  const double dt = std::min(c.scenario.time_step.dt_max, c.scenario.frame_interval);
+  const double strain = c.spec.strain_rate * dt;
+  if (strain > kLargestStrainPerStep)
+    fmt::print(
+        stderr,
+        "warning: a step may compress the specimen by up to {:.2g} % strain (time_step.dt_max = {:g} s, "
+        "output.frame_interval = {:g} s at {:g} %/min); past {:g} % per step E50 and, less, q_u depend on "
+        "the step: keep dt_max at or below {:g} s\n",
+        100 * strain, c.scenario.time_step.dt_max, c.scenario.frame_interval, c.spec.strain_rate * 6000.0,
+        100 * kLargestStrainPerStep, kLargestStrainPerStep / c.spec.strain_rate);
+}
+
+}  // namespace
+
 int uct_command(const RunOptions& opt) {
   std::optional<ResumePoint> rp;
   if (opt.resume_dir) {
@@ -53,6 +76,11 @@ int uct_command(const RunOptions& opt) {
   if (!rp && opt.resume_or_start) rp = matching_resume_point(out, "uct", c.scenario, input);
   set_up_threads(opt.threads, c.scenario.threads);
 
+  if (!rp) warn_of_coarse_steps(c);
+  if (!rp)
+    check_resources(
+        c.scenario,
+        {.allow_large = opt.safety.allow_large, .spacing_key = "uct.particle_spacing", .out_dir = out});
   const std::unique_ptr<RunFolder> folder = rp ? std::move(rp->folder) : RunFolder::create(out, "uct", opt.force);
   uct::UctRunOptions run_opt{.out_dir = out,
                              .quiet = opt.quiet,

@@ -44,10 +44,4 @@ void set_input_limit_from_text(std::string_view assignment);
 // ("UCT file", "study file") when given.
 std::string read_input_file(const std::filesystem::path& path, InputKind kind, std::string_view what = {});
 
-// A short, printable rendering of user-provided text for a message: control
-// characters and bytes outside printable ASCII are written as \xNN, and
-// anything past `max_chars` is cut with "...". For names and values that are
-// echoed back to a terminal.
-std::string printable(std::string_view text, std::size_t max_chars = 80);
-
 }  // namespace mpsoil

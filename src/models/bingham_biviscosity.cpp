@@ -29,9 +29,9 @@ const params::Schema& BinghamBiviscosityModel::schema() {
           "state "
           "eta_r = eta_p (1 + 1/(2 C_y)).",
       .params = {
-          params::real("yield_stress", units::kPressure, std::nullopt, params::greater_than(0.0),
+          params::real("yield_stress", units::kPressure, std::nullopt, params::kStressRange,
                        "yield value tau_y (paper Table 1 ground: 60 kPa)"),
-          params::real("plastic_viscosity", units::kViscosity, std::nullopt, params::greater_than(0.0),
+          params::real("plastic_viscosity", units::kViscosity, std::nullopt, params::kViscosityRange,
                        "plastic viscosity eta_p (paper Table 1 ground: 17000 Pa*s)"),
           params::real("yield_parameter", units::kDimensionless, std::nullopt,
                        params::Range{.min = 0.0, .max = 1.0, .min_inclusive = false},

@@ -6,7 +6,7 @@ const params::Schema& NewtonianModel::schema() {
   static const params::Schema s{
       .name = "newtonian",
       .doc = "Newtonian fluid with constant dynamic viscosity.",
-      .params = {params::real("viscosity", units::kViscosity, 1.0e-3, params::greater_than(0.0),
+      .params = {params::real("viscosity", units::kViscosity, 1.0e-3, params::kViscosityRange,
                               "dynamic viscosity eta (water at 20 °C: 1.0e-3 Pa*s)")}};
   return s;
 }

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "core/input_file.hpp"
+#include "core/printable.hpp"
 
 namespace mpsoil {
 
@@ -226,6 +226,21 @@ std::string describe(const Manifest& m) {
   return s;
 }
 
+// mpsoil never makes a symbolic link: one in the place of something it made
+// (frames/ pointing at the user's photos) is the user's, and a new run would
+// write through it.
+void refuse_replaced_by_links(const fs::path& given, const fs::path& root, const Manifest& m) {
+  for (const std::string& p : m.paths) {
+    std::error_code ec;
+    if (is_safe_entry(p) && fs::is_symlink(fs::symlink_status(root / p, ec)))
+      throw InputError(
+          fmt::format("{}, which the earlier run made, is now a symbolic link; mpsoil neither removes "
+                      "nor writes through links in its output folder: remove it yourself or choose "
+                      "another folder with --out",
+                      (given / p).string()));
+  }
+}
+
 [[noreturn]] void refuse_in_use(const fs::path& dir, int fd) {
   const Manifest m = parse_manifest(read_fd(fd));
   ::close(fd);
@@ -300,6 +315,7 @@ std::unique_ptr<RunFolder> RunFolder::create(const fs::path& dir_in, std::string
       throw InputError(fmt::format("output folder {} already holds results ({}); pass --force to remove them "
                                    "(only the files that run wrote), or choose another folder with --out",
                                    dir_in.string(), describe(earlier)));
+    refuse_replaced_by_links(dir_in, dir, earlier);
     clean_folder(dir, earlier);
   }
   f->start_new(command);

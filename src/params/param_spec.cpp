@@ -16,12 +16,21 @@ bool Range::contains(double v) const {
 
 bool Range::bounded() const { return std::isfinite(min) || std::isfinite(max); }
 
+namespace {
+// Whole numbers up to a million in full (iteration limits), the rest short
+// (1e+14, not 100000000000000).
+std::string bound_text(double v) {
+  return std::abs(v) <= 1e7 && v == std::floor(v) ? fmt::format("{:.0f}", v) : fmt::format("{:g}", v);
+}
+}  // namespace
+
 std::string Range::str() const {
   const bool has_lo = std::isfinite(min), has_hi = std::isfinite(max);
   if (has_lo && has_hi)
-    return fmt::format("{}{}, {}{}", min_inclusive ? "[" : "(", min, max, max_inclusive ? "]" : ")");
-  if (has_lo) return fmt::format("{} {}", min_inclusive ? ">=" : ">", min);
-  if (has_hi) return fmt::format("{} {}", max_inclusive ? "<=" : "<", max);
+    return fmt::format("{}{}, {}{}", min_inclusive ? "[" : "(", bound_text(min), bound_text(max),
+                       max_inclusive ? "]" : ")");
+  if (has_lo) return fmt::format("{} {}", min_inclusive ? ">=" : ">", bound_text(min));
+  if (has_hi) return fmt::format("{} {}", max_inclusive ? "<=" : "<", bound_text(max));
   return "any";
 }
 

@@ -87,6 +87,14 @@ Range at_least(double v);
 Range greater_than(double v);
 Range between(double lo, double hi);
 
+// The ranges of material properties: positive, and bounded by what a
+// material can be, so that a mistyped exponent (1e308 Pa*s) is refused here
+// and not by a linear solve that overflows. Glacier ice is 1e13 Pa*s, the
+// densest element 2.3e4 kg/m^3, the strongest steels 2e9 Pa.
+inline constexpr Range kViscosityRange{.min = 0.0, .max = 1e14, .min_inclusive = false};
+inline constexpr Range kDensityRange{.min = 0.0, .max = 1e5, .min_inclusive = false};
+inline constexpr Range kStressRange{.min = 0.0, .max = 1e10, .min_inclusive = false};
+
 // The name of a kind as shown in messages and docs ("number", "integer", ...).
 std::string kind_name(const ParamSpec& spec);
 // A value rendered for messages, docs and `mpsoil check`, in SI units.

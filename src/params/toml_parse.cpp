@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cmath>
 
+#include "core/printable.hpp"
 #include "params/closest.hpp"
 
 namespace mpsoil::params {
@@ -22,7 +24,8 @@ namespace {
 
 std::string describe_node(const toml::node& node) {
   switch (node.type()) {
-    case toml::node_type::string: return fmt::format("string \"{}\"", node.as_string()->get());
+    case toml::node_type::string:
+      return fmt::format("string \"{}\"", printable(node.as_string()->get()));
     case toml::node_type::integer: return fmt::format("integer {}", node.as_integer()->get());
     case toml::node_type::floating_point: return fmt::format("number {}", node.as_floating_point()->get());
     case toml::node_type::boolean: return fmt::format("boolean {}", node.as_boolean()->get());
@@ -75,7 +78,8 @@ std::string parse_choice(const toml::node& node, const ParamSpec& spec, const Pa
   for (const auto& c : spec.choices)
     if (c == v) return v;
   fail(node, spec, ctx,
-       fmt::format("\"{}\" is not allowed{}; allowed: \"{}\"", v, did_you_mean(v, spec.choices), fmt::join(spec.choices, "\", \"")));
+       fmt::format("\"{}\" is not allowed{}; allowed: \"{}\"", printable(v), did_you_mean(v, spec.choices),
+                   fmt::join(spec.choices, "\", \"")));
 }
 
 // Rows [t, v_1, .., v_d]: each cell a number in SI or a string with a unit,
@@ -141,6 +145,17 @@ Value parse_value(const toml::node& node, const ParamSpec& spec, const ParseCont
       auto s = node.as_string();
       if (!s) fail(node, spec, ctx, fmt::format("expected a string, got {}", describe_node(node)));
       if (s->get().empty()) fail(node, spec, ctx, "must not be empty");
+      // A name or path with an ESC or a NUL in it would drive the terminal
+      // it is printed on, or be cut short by the system.
+      if (std::any_of(s->get().begin(), s->get().end(), [](char c) {
+            const auto u = static_cast<unsigned char>(c);
+            return u < 0x20 || u == 0x7f;
+          }))
+        fail(
+            node, spec, ctx,
+            fmt::format("\"{}\" holds a control character; names, paths and other strings may hold printable "
+                        "characters only",
+                        printable(s->get())));
       return s->get();
     }
     case Kind::Vector: {

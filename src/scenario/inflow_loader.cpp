@@ -8,6 +8,7 @@
 #include <limits>
 #include <set>
 
+#include "core/printable.hpp"
 #include "geometry/nozzle.hpp"
 #include "params/closest.hpp"
 #include "params/toml_parse.hpp"
@@ -49,7 +50,7 @@ const toml::array* array_of_tables(const toml::table& root, std::string_view key
 ParseContext context_for(const toml::table& t, const Scenario& sc, const char* kind, std::size_t index) {
   ParseContext ctx{.dimension = sc.dimension, .label = fmt::format("{} #{}", kind, index + 1)};
   if (const toml::node* n = t.get("name"); n && n->is_string())
-    ctx.label = fmt::format("{} '{}'", kind, n->as_string()->get());
+    ctx.label = fmt::format("{} '{}'", kind, printable(n->as_string()->get()));
   return ctx;
 }
 

@@ -2,18 +2,19 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "core/input_file.hpp"
+#include "core/printable.hpp"
 #include "params/closest.hpp"
 #include "params/toml_parse.hpp"
 #include "scenario/inflow_loader.hpp"
@@ -74,8 +75,17 @@ MaterialSpec load_material(const std::string& name, const toml::table& user, int
     return {};
   };
 
+  // The merged table's nodes are copies, which toml++ makes without their
+  // place in the file: the user's own keys are checked first, where a fault
+  // can still name its line, and keep their lines in the values.
+  for (auto&& [key, node] : user)
+    if (const params::ParamSpec* spec = schema.find(key.str())) (void)params::parse_value(node, *spec, ctx);
   ParamValues values = params::parse_table(merged, schema, ctx);
   values.set_table_location(params::location_of(user.source()));
+  for (auto&& [key, node] : user)
+    if (values.has(std::string(key.str())))
+      values.set(std::string(key.str()), values.get(std::string(key.str())),
+                 params::location_of(node.source()), false);
   MaterialSpec m;
   m.name = name;
   m.model = model;
@@ -138,7 +148,8 @@ BodySpec load_body(const toml::table& t, const Scenario& sc, std::size_t index, 
   ParseContext ctx{.dimension = sc.dimension, .label = label0};
   const std::string shape =
       std::get<std::string>(params::parse_value(*shape_node, *scenario_schema::body_common().find("shape"), ctx));
-  if (const toml::node* n = t.get("name"); n && n->is_string()) ctx.label = fmt::format("body '{}'", n->as_string()->get());
+  if (const toml::node* n = t.get("name"); n && n->is_string())
+    ctx.label = fmt::format("body '{}'", printable(n->as_string()->get()));
   ctx.unknown_key_hint = [&](std::string_view key) -> std::string {
     for (const auto& other : scenario_schema::shape_names()) {
       if (other != shape && scenario_schema::shape_keys(other).find(key))
@@ -226,6 +237,59 @@ BodySpec load_body(const toml::table& t, const Scenario& sc, std::size_t index, 
 
 // The domain: given, or the bodies' bounding box grown by its size on
 // every side (room for a splash, while a runaway particle is still caught).
+// The box a body's particles fill, with a container's wall layers.
+std::pair<Vec3, Vec3> body_bounds(const BodySpec& b, const Scenario& sc) {
+  Vec3 lo{0, 0, 0}, hi{0, 0, 0};
+  const double thick = (b.role == BodyRole::Fluid) ? 0.0 : (b.wall_layers + b.dummy_layers) * sc.spacing;
+  for (int a = 0; a < sc.dimension; ++a) {
+    double blo, bhi;
+    if (b.shape == ShapeKind::Box) {
+      blo = b.min[a];
+      bhi = b.max[a];
+    } else if (b.shape == ShapeKind::Mesh) {
+      blo = b.mesh->lo[a];
+      bhi = b.mesh->hi[a];
+    } else if (b.shape == ShapeKind::Sphere || a != b.axis) {
+      blo = b.center[a] - b.radius;
+      bhi = b.center[a] + b.radius;
+    } else {
+      blo = b.center[a];
+      bhi = b.center[a] + b.height;
+    }
+    if (b.wall_form == WallForm::Container) {
+      blo -= thick;
+      bhi += thick;
+    }
+    lo[a] = blo;
+    hi[a] = bhi;
+  }
+  return {lo, hi};
+}
+
+// A [domain] given by hand must hold every body: a particle outside it
+// would stop the run at its first step.
+void check_bodies_inside_domain(const Scenario& sc, const ParamValues& dv) {
+  const char* axes = "xyz";
+  for (const auto& b : sc.bodies) {
+    const auto [lo, hi] = body_bounds(b, sc);
+    for (int a = 0; a < sc.dimension; ++a) {
+      if (sc.domain.periodic[a]) continue;  // a periodic wall box runs through the period
+      const double slack = 1e-9 * std::max(1.0, std::abs(sc.domain.max[a] - sc.domain.min[a]));
+      if (lo[a] < sc.domain.min[a] - slack || hi[a] > sc.domain.max[a] + slack)
+        throw InputError(
+            b.where,
+            fmt::format("body '{}' reaches from {:g} to {:g} m along {}{}, outside the [domain] "
+                        "({:g} .. {:g} m, {}): its particles would leave the domain at once; make "
+                        "the domain larger, or leave min and max out to have it sized from the bodies",
+                        printable(b.name), lo[a], hi[a], axes[a],
+                        b.role != BodyRole::Fluid && b.wall_form == WallForm::Container
+                            ? " with its wall layers"
+                            : "",
+                        sc.domain.min[a], sc.domain.max[a], dv.where(dv.has("min") ? "min" : "max").str()));
+    }
+  }
+}
+
 void resolve_domain(Scenario& sc, const ParamValues& dv) {
   const int dim = sc.dimension;
   Vec3 lo{0, 0, 0}, hi{0, 0, 0};
@@ -234,28 +298,10 @@ void resolve_domain(Scenario& sc, const ParamValues& dv) {
     hi[a] = -std::numeric_limits<double>::infinity();
   }
   for (const auto& b : sc.bodies) {
-    const double thick = (b.role == BodyRole::Fluid) ? 0.0 : (b.wall_layers + b.dummy_layers) * sc.spacing;
+    const auto [blo, bhi] = body_bounds(b, sc);
     for (int a = 0; a < dim; ++a) {
-      double blo, bhi;
-      if (b.shape == ShapeKind::Box) {
-        blo = b.min[a];
-        bhi = b.max[a];
-      } else if (b.shape == ShapeKind::Mesh) {
-        blo = b.mesh->lo[a];
-        bhi = b.mesh->hi[a];
-      } else if (b.shape == ShapeKind::Sphere || a != b.axis) {
-        blo = b.center[a] - b.radius;
-        bhi = b.center[a] + b.radius;
-      } else {
-        blo = b.center[a];
-        bhi = b.center[a] + b.height;
-      }
-      if (b.wall_form == WallForm::Container) {
-        blo -= thick;
-        bhi += thick;
-      }
-      lo[a] = std::min(lo[a], blo);
-      hi[a] = std::max(hi[a], bhi);
+      lo[a] = std::min(lo[a], blo[a]);
+      hi[a] = std::max(hi[a], bhi[a]);
     }
   }
   const bool has_min = dv.has("min"), has_max = dv.has("max");
@@ -286,6 +332,7 @@ void resolve_domain(Scenario& sc, const ParamValues& dv) {
                       "of one neighbour; make the domain at least {:g} m long on that axis",
                       axis, period, period / sc.spacing, radius, radius / sc.spacing, 2 * radius));
   }
+  if (has_min || has_max) check_bodies_inside_domain(sc, dv);
 }
 
 // A fluid under gravity with no wall at all falls out of the domain: refuse

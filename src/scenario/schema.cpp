@@ -329,11 +329,12 @@ const Schema& material_common() {
           }(),
           choice("model", "newtonian", model_names(), "constitutive model, see the model sections below"),
           [] {
-            auto p = real("density", u::kDensity, std::nullopt, greater_than(0.0), "mass density rho");
+            auto p = real("density", u::kDensity, std::nullopt, kDensityRange, "mass density rho");
             p.default_note = "required unless a preset gives it";
             return p;
           }(),
-          real("surface_tension", u::kSurfaceTension, 0.0, at_least(0.0), "surface tension coefficient sigma"),
+          real("surface_tension", u::kSurfaceTension, 0.0, at_least(0.0),
+               "surface tension coefficient sigma"),
       }};
   return s;
 }

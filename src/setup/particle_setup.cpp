@@ -1,11 +1,19 @@
 #include "setup/particle_setup.hpp"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "core/error.hpp"
+#include "core/printable.hpp"
 #include "geometry/body_builder.hpp"
 #include "geometry/lattice.hpp"
 #include "geometry/mesh_bodies.hpp"
-
-#include <algorithm>
-#include <stdexcept>
 
 namespace mpsoil {
 
@@ -46,6 +54,66 @@ WallCounts add_periodic_box_wall(ParticleSet& ps, const Scenario& sc, const Body
   ps.renumber_ids();
   return c;
 }
+// Fluid bodies fill the one global lattice, so two that overlap put two
+// particles on the same lattice points: the pressure solve would fail a few
+// dozen steps later, blaming itself.
+void refuse_overlapping_fluids(const Scenario& sc, const ParticleSet& ps) {
+  const double inv = 1.0 / sc.spacing;
+  std::vector<std::pair<std::array<std::int64_t, 3>, std::uint16_t>> points;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.role[i] == ParticleRole::Fluid)
+      points.push_back({{std::llround(ps.x[i] * inv - 0.5), std::llround(ps.y[i] * inv - 0.5),
+                         std::llround(ps.z[i] * inv - 0.5)},
+                        ps.body[i]});
+  std::sort(points.begin(), points.end());
+  std::map<std::pair<std::uint16_t, std::uint16_t>, std::size_t> shared;
+  for (std::size_t k = 1; k < points.size(); ++k)
+    if (points[k].first == points[k - 1].first && points[k].second != points[k - 1].second)
+      ++shared[{points[k - 1].second, points[k].second}];
+  if (shared.empty()) return;
+  const auto& [bodies, count] = *shared.begin();
+  const BodySpec& a = sc.bodies[bodies.first];
+  const BodySpec& b = sc.bodies[bodies.second];
+  throw InputError(
+      b.where,
+      fmt::format("fluid bodies '{}' and '{}' overlap: {} lattice points would hold a particle of "
+                  "each ({} is the other body). Fluid bodies must not overlap; move or shrink one of "
+                  "them (boxes that only touch, max of one = min of the other, are fine)",
+                  printable(a.name), printable(b.name), count, a.where.str()));
+}
+
+std::string extent_text(const BodySpec& b, const Scenario& sc) {
+  const auto shape = b.shape == ShapeKind::Mesh ? nullptr : make_shape(b, sc.dimension);
+  const Vec3 lo = shape ? shape->bounds().lo() : b.mesh->lo;
+  const Vec3 hi = shape ? shape->bounds().hi() : b.mesh->hi;
+  std::vector<std::string> parts;
+  for (int a = 0; a < sc.dimension; ++a) parts.push_back(fmt::format("{:.3g}", hi[a] - lo[a]));
+  return fmt::format("{} m", fmt::join(parts, " x "));
+}
+
+// A body without a particle is a mistake: a mesh in metres read as
+// millimetres, a body smaller than one particle, a fluid wholly inside a wall.
+void refuse_empty_bodies(const Scenario& sc, const ParticleSetup& setup) {
+  for (std::size_t bi = 0; bi < sc.bodies.size(); ++bi) {
+    const BodySpec& b = sc.bodies[bi];
+    const BodyParticleCounts& c = setup.bodies[bi];
+    if (c.total() > 0) continue;
+    std::string why =
+        fmt::format("it spans {}, against a particle spacing of {:g} m", extent_text(b, sc), sc.spacing);
+    if (b.shape == ShapeKind::Mesh)
+      why += fmt::format(
+          "; its mesh is read with unit = {:g} m per file unit: if the file is in other units, set "
+          "`unit` to match (\"m\", \"mm\", ...)",
+          b.mesh_transform.unit);
+    if (b.role == BodyRole::Fluid && c.removed_fluid == 0 && setup.removed_overlaps > 0)
+      why += "; or it lies wholly inside a solid wall, which removes the fluid inside it";
+    throw InputError(b.where,
+                     fmt::format("body '{}' makes no particle: {}. Make the body larger than the spacing "
+                                 "or the spacing smaller",
+                                 printable(b.name), why));
+  }
+}
+
 }  // namespace
 
 ParticleSetup build_particles(const Scenario& sc) {
@@ -110,6 +178,8 @@ ParticleSetup build_particles(const Scenario& sc) {
   }
   for (std::size_t i = 0; i < setup.particles.size(); ++i)
     if (setup.particles.role[i] == ParticleRole::Fluid) ++setup.bodies[setup.particles.body[i]].fluid;
+  refuse_overlapping_fluids(sc, setup.particles);
+  refuse_empty_bodies(sc, setup);
   return setup;
 }
 

@@ -223,8 +223,14 @@ Simulation::StepChoice Simulation::choose_dt() const {
   // the consistent step is implicit in velocity and pressure.
   if (state_.last_max_accel > 0 && sc_.scheme == Scheme::Classic)
     limit = std::min(limit, ts.courant * std::sqrt(consts_.spacing / state_.last_max_accel));
-  if (state_.step == 0 && ts.dt_initial > 0) return {ts.dt_initial, limit};
-  double dt = std::min(ts.dt_max, limit);
+  // The first step: dt_initial as given, unless it would overrun the first
+  // frame or the end time (then it lands on them like any other step).
+  const double to_end = sc_.end_time - state_.time;
+  const double to_frame = state_.next_frame_time - state_.time;
+  const double target = (to_frame > 0 && to_frame < to_end) ? to_frame : to_end;
+  if (state_.step == 0 && ts.dt_initial > 0 && !(target > 0 && ts.dt_initial > target))
+    return {ts.dt_initial, limit};
+  double dt = state_.step == 0 && ts.dt_initial > 0 ? ts.dt_initial : std::min(ts.dt_max, limit);
   if (sc_.scheme == Scheme::Classic && !use_implicit_viscosity(dt))
     dt = std::min(dt, explicit_viscosity_limit(consts_, props_.min_density, props_.max_viscosity));
   if (!sigma_.empty()) {
@@ -245,9 +251,6 @@ Simulation::StepChoice Simulation::choose_dt() const {
   // classic density term (pressure.density_step_factor = 0), which scales
   // with the step's own 1/dt^2, a sliver of a step before each frame kicks
   // the pressure.
-  const double to_end = sc_.end_time - state_.time;
-  const double to_frame = state_.next_frame_time - state_.time;
-  const double target = (to_frame > 0 && to_frame < to_end) ? to_frame : to_end;
   if (target > 0) {
     const double steps = std::ceil(target / dt - 1e-9);
     dt = target / std::max(1.0, steps);

@@ -48,7 +48,8 @@ SimulationState sample_state() {
 }
 
 std::string bytes_of(const SimulationState& s) {
-  return encode_checkpoint({"fp", "in"}, s, {{"uct", std::string("\0\1\2", 3)}});
+  return encode_checkpoint({.run_id = "run", .fingerprint = "fp", .input = "in"}, s,
+                           {{"uct", std::string("\0\1\2", 3)}});
 }
 
 // The scenario's dam break, short, in the classic or the consistent scheme.
@@ -75,6 +76,7 @@ std::size_t differing_particles(const Simulation& p, const Simulation& q) {
 TEST(Checkpoint, RoundTripIsBitExact) {
   const SimulationState s = sample_state();
   const Checkpoint c = decode_checkpoint(bytes_of(s), "test");
+  EXPECT_EQ(c.identity.run_id, "run");
   EXPECT_EQ(c.identity.fingerprint, "fp");
   EXPECT_EQ(c.identity.input, "in");
   ASSERT_EQ(c.sections.size(), 1u);
@@ -122,7 +124,7 @@ TEST(CheckpointStore, KeepsTheNewestAndFallsBackPastADamagedOne) {
   SimulationState s = sample_state();
   for (std::uint64_t step : {10, 20, 30}) {
     s.step = step;
-    store.save({"fp", "in"}, s, {});
+    store.save({.run_id = "run", .fingerprint = "fp", .input = "in"}, s, {});
   }
   const auto files = store.files();
   ASSERT_EQ(files.size(), 2u);
@@ -152,13 +154,13 @@ TEST(CheckpointStore, AFailedWriteLeavesTheLastGoodCheckpoint) {
   CheckpointStore store(dir / "checkpoints", 1);
   SimulationState s = sample_state();
   s.step = 1;
-  const fs::path good = store.save({"fp", "in"}, s, {});
+  const fs::path good = store.save({.run_id = "run", .fingerprint = "fp", .input = "in"}, s, {});
   const std::string before = read_file(good);
   // A folder where the new file should go makes its rename fail, as a full
   // disk makes its write fail (tests/cli/checkpoint_resume.sh does that).
   s.step = 2;
   fs::create_directories(dir / "checkpoints" / CheckpointStore::file_name(2) / "x");
-  EXPECT_THROW(store.save({"fp", "in"}, s, {}), RuntimeFailure);
+  EXPECT_THROW(store.save({.run_id = "run", .fingerprint = "fp", .input = "in"}, s, {}), RuntimeFailure);
   EXPECT_EQ(read_file(good), before);
   ASSERT_EQ(store.files().size(), 1u);
   EXPECT_EQ(store.load_latest().state.step, 1u);

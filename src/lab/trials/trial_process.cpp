@@ -29,6 +29,7 @@ std::vector<std::string> trial_command(const TrialSetup& setup, const TrialJob& 
   if (setup.scenario) args.push_back(setup.scenario->string());
   for (const std::string& o : setup.overrides) args.insert(args.end(), {"--set", o});
   for (const Setting& s : job.request.settings) args.insert(args.end(), {"--set", s.path + "=" + s.value});
+  args.insert(args.end(), setup.extra_args.begin(), setup.extra_args.end());
   // --resume-or-start: a trial cut short by a killed study continues from
   // its last checkpoint when the study resumes (same settings only).
   args.insert(args.end(), {"--out", (setup.study_dir / trial_dir_name(job.index)).string(), "--force",

@@ -19,6 +19,7 @@ struct TrialSetup {
   std::vector<std::string> overrides;             // --set of the whole study, before each trial's own
   std::filesystem::path study_dir;
   double checkpoint_minutes = 10.0;  // of each trial (a trial of a killed study resumes from its last)
+  std::vector<std::string> extra_args;  // the study's own --allow-large and --input-limit, for each trial
 };
 
 struct TrialJob {
