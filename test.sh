@@ -37,7 +37,7 @@ fi
 SANITIZE_EXCLUDE='^(cli\.|fuzz\.libfuzzer_short$|Verification|UctFromMesh\.|Poiseuille\.|OutputFrames\.)'
 start=$SECONDS
 cmake --build --preset asan -j "$jobs" --target mpsoil_tests fuzz_units_replay fuzz_scenario_replay \
-  fuzz_uct_replay fuzz_stl_replay
+  fuzz_uct_replay fuzz_stl_replay fuzz_curve_replay
 echo "test.sh --sanitize: build $((SECONDS - start)) s"
 start=$SECONDS
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}

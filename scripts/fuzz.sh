@@ -3,13 +3,14 @@
 # with ASan + UBSan). Every command runs under `nice -n 19`.
 #
 #   scripts/fuzz.sh build                 configure and build build/fuzz
-#   scripts/fuzz.sh run TARGET [SECONDS]  fuzz TARGET (units, scenario, uct, stl; default 600 s),
+#   scripts/fuzz.sh run TARGET [SECONDS]  fuzz TARGET (units, scenario, uct, stl, curve; default 600 s),
 #                                         starting from fuzz/corpus/TARGET; new inputs go to
 #                                         build/fuzz/corpus/TARGET, crashes to build/fuzz/artifacts/TARGET
 #   scripts/fuzz.sh merge TARGET          minimise fuzz/corpus/TARGET + build/fuzz/corpus/TARGET
 #                                         into fuzz/corpus/TARGET (libFuzzer -merge=1, by edges)
 #   scripts/fuzz.sh smoke [SECONDS]       every target for SECONDS (default 10) on a scratch copy
 #                                         of its corpus; exit 77 (skipped) when build/fuzz is missing
+#                                         (a target missing from an older build/fuzz is skipped)
 #   scripts/fuzz.sh replay TARGET FILE... run inputs once (a crash reproducer, say)
 #
 # A crash, a leak, UB, a timeout (-timeout, 10 s per input) or more than
@@ -18,10 +19,16 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=build/fuzz/bin
-targets=(units scenario uct stl)
+targets=(units scenario uct stl curve)
 
-dict_of() { case $1 in units) echo fuzz/dict/units.dict ;; stl) echo fuzz/dict/stl.dict ;; *) echo fuzz/dict/toml.dict ;; esac; }
-# Inputs longer than this are not tried: an STL of 160 binary triangles, a scenario of a few pages.
+dict_of() {
+  case $1 in
+    units | stl | curve) echo "fuzz/dict/$1.dict" ;;
+    *) echo fuzz/dict/toml.dict ;;
+  esac
+}
+# Inputs longer than this are not tried: an STL of 160 binary triangles, a scenario of a few pages,
+# a measured curve of some 200 rows.
 max_len_of() { case $1 in units) echo 256 ;; stl) echo 8192 ;; *) echo 4096 ;; esac; }
 common_flags() {
   echo "-dict=$(dict_of "$1") -max_len=$(max_len_of "$1") -timeout=10 -rss_limit_mb=2048 -print_final_stats=1"
@@ -68,7 +75,11 @@ case $cmd in
     secs=${2:-10}
     if [[ ! -x $bin/fuzz_units ]]; then echo "fuzz.sh smoke: no fuzz build ($bin); skipped"; exit 77; fi
     for t in "${targets[@]}"; do
-      check_target "$t"
+      # A fuzz build from before a target was added: that target is skipped, not failed.
+      if [[ ! -x $bin/fuzz_$t ]]; then
+        echo "== fuzz_$t: not in $bin (built before it was added? scripts/fuzz.sh build); skipped"
+        continue
+      fi
       tmp=$(mktemp -d)
       cp "fuzz/corpus/$t"/* "$tmp"/ 2>/dev/null || true
       echo "== fuzz_$t, $secs s"
@@ -88,7 +99,7 @@ case $cmd in
     nice -n 19 "$bin/fuzz_$t" -timeout=10 -rss_limit_mb=2048 "$@"
     ;;
   *)
-    sed -n '2,20p' "$0" >&2
+    sed -n '2,18p' "$0" >&2
     exit 2
     ;;
 esac
