@@ -1,6 +1,7 @@
 #include "app/resource_check.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <sys/resource.h>
 #include <sys/statvfs.h>
 
@@ -87,7 +88,8 @@ BodyGeometry geometry_of(const BodySpec& b, int dim) {
 
 std::string bytes_text(double b) {
   if (b >= 1024.0 * 1024 * 1024) return fmt::format("{:.1f} GiB", b / (1024.0 * 1024 * 1024));
-  return fmt::format("{:.0f} MiB", b / (1024.0 * 1024));
+  if (b >= 1024.0 * 1024) return fmt::format("{:.1f} MiB", b / (1024.0 * 1024));
+  return fmt::format("{:.0f} KiB", b / 1024.0);
 }
 
 // Reads "Key:   123 kB" from a /proc file.
@@ -198,38 +200,32 @@ MemoryLimit available_memory() {
 void check_resources(const Scenario& sc, const ResourceCheckOptions& opt) {
   const ParticleCounts counts = estimate_particle_counts(sc);
   const MemoryEstimate mem = estimate_memory(sc, counts);
-  const double per_particle = mem.total_bytes() / std::max(1.0, counts.total());
-  const std::string why_not_fit_hint = fmt::format(
-      "Make {} larger (the particle count falls as its {}) or the bodies smaller; or pass --allow-large to "
-      "run anyway",
-      opt.spacing_key, sc.dimension == 2 ? "square" : "cube");
   std::vector<std::string> problems;
   const MemoryLimit limit = available_memory();
   if (mem.total_bytes() > limit.bytes)
     problems.push_back(fmt::format(
-        "the run would need about {} of memory ({:.3g} particles estimated from the geometry, about {:.0f} "
-        "bytes "
-        "each at the peak; `mpsoil check` prints the breakdown), more than the {} that {} leaves",
-        bytes_text(mem.total_bytes()), counts.total(), per_particle, bytes_text(limit.bytes), limit.source));
+        "the run would need about {} of memory ({:.3g} particles estimated from the geometry, about {:.0f} bytes "
+        "each at the peak; `mpsoil check` prints the breakdown), more than the {} that {} leaves: make {} larger "
+        "(the particle count falls as its {}) or the bodies smaller",
+        bytes_text(mem.total_bytes()), counts.total(), mem.total_bytes() / std::max(1.0, counts.total()),
+        bytes_text(limit.bytes), limit.source, opt.spacing_key, sc.dimension == 2 ? "square" : "cube"));
   if (!opt.out_dir.empty() && sc.frame_interval > 0) {
     const double frames = std::floor(sc.end_time / sc.frame_interval + 1e-9) + 1.0;
     const double disk = frames * mem.frame_bytes;
     const double free = free_disk_bytes(opt.out_dir);
     if (free >= 0 && disk > free)
-      problems.push_back(fmt::format(
-          "its {:.0f} frames would take about {} on disk ({} each), more than the {} free where {} lies; "
-          "make "
-          "output.frame_interval longer, or choose another --out",
-          frames, bytes_text(disk), bytes_text(mem.frame_bytes), bytes_text(free), opt.out_dir.string()));
+      problems.push_back(fmt::format("its {:.0f} frames would take about {} on disk ({} each), more than the {} "
+                                     "free where {} lies: make output.frame_interval longer, or choose another --out",
+                                     frames, bytes_text(disk), bytes_text(mem.frame_bytes), bytes_text(free),
+                                     opt.out_dir.string()));
   }
   if (problems.empty()) return;
-  std::string text;
-  for (const std::string& p : problems) text += (text.empty() ? "" : "; and ") + p;
+  const std::string text = fmt::format("{}", fmt::join(problems, "; and "));
   if (opt.allow_large) {
     fmt::print(stderr, "warning: {} (--allow-large: running anyway)\n", text);
     return;
   }
-  throw InputError(fmt::format("refused before the run: {}. {}", text, why_not_fit_hint));
+  throw InputError(fmt::format("refused before the run: {}; or pass --allow-large to run anyway", text));
 }
 
 }  // namespace mpsoil::app

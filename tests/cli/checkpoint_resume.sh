@@ -95,16 +95,22 @@ rm -r term_copy/checkpoints/step_*.ckpt/
 "$bin" uct --resume term_copy --quiet >/dev/null || fail "resume after the failed checkpoint write failed"
 same_uct ref term_copy
 
-# 5. A disk that fills (tmpfs, where this machine lets root mount one).
+# 5. A disk that fills (tmpfs, where this machine lets root mount one). Its
+# frames would not fit, which is refused before the run (exit 2); with
+# --allow-large the run goes on and the disk fills while it writes.
 mkdir full
 if mount -t tmpfs -o size=600k tmpfs full 2>/dev/null; then
   out=$("$bin" uct "${uct[@]}" --out full/run --checkpoint-steps 2 2>&1); rc=$?
+  [[ $rc == 2 ]] && grep -q "frames would take about .* more than the .* free" <<<"$out" ||
+    fail "frames that do not fit on the disk: exit $rc: $out"
+  [[ ! -e full/run ]] || fail "the refused run created its folder"
+  out=$("$bin" uct "${uct[@]}" --out full/run --checkpoint-steps 2 --allow-large 2>&1); rc=$?
   [[ $rc == 1 ]] && grep -qi "no space left on device" <<<"$out" || fail "a full disk: exit $rc: $out"
   echo "full disk: $(tail -1 <<<"$out")"
   # A read-only file system stops even root (permissions do not).
   mkdir readonly
   mount -t tmpfs -o size=100k,ro tmpfs readonly || fail "mounting a read-only tmpfs failed"
-  out=$("$bin" uct "${uct[@]}" --out readonly/run 2>&1); rc=$?
+  out=$("$bin" uct "${uct[@]}" --out readonly/run --allow-large 2>&1); rc=$?
   [[ $rc == 1 ]] && grep -qi "read-only file system" <<<"$out" || fail "a read-only folder: exit $rc: $out"
 else
   echo "note: cannot mount a tmpfs here; the full-disk and read-only cases were not run"
