@@ -135,10 +135,32 @@ int check_command(const ScenarioInput& input, const SafetyOptions& safety) {
     counts.dummy += double(c.dummy);
   }
   const MemoryEstimate mem = estimate_memory(sc, counts);
-  fmt::print("\nmemory estimate: {:.1f} MiB ({:.0f} bytes per particle: particles {:.0f}, neighbour list {:.0f}, grid {:.0f})\n",
-             mem.total_bytes() / 1048576.0, mem.total_bytes() / std::max<double>(1.0, double(total)),
-             mem.particles / std::max<double>(1.0, double(total)), mem.neighbor_list / std::max<double>(1.0, double(total)),
-             mem.grid / std::max<double>(1.0, double(total)));
+  // The model of the run's peak resident memory, term by term
+  // (app/memory_estimate.hpp), and the size of one frame on disk.
+  const double per = std::max(1.0, counts.total());
+  const double mib = 1048576.0;
+  fmt::print(
+      "\nmemory estimate: {:.1f} MiB at the peak of the run ({:.0f} bytes per particle); one frame {:.1f} "
+      "MiB "
+      "on disk ({:.0f} bytes per particle)\n",
+      mem.total_bytes() / mib, mem.total_bytes() / per, mem.frame_bytes / mib, mem.frame_bytes / per);
+  const std::pair<const char*, double> terms[] = {
+      {"process (binary, libraries, threads)", mem.baseline},
+      {"particle arrays (state, spare, set-up)", mem.particles},
+      {"per-particle step arrays", mem.particle_work},
+      {"neighbour list", mem.neighbor_list},
+      {"cell grid", mem.grid},
+      {"gradient stencil", mem.stencil},
+      {"coupled solve (pairs, rows)", mem.coupled_solve},
+      {"pressure matrix", mem.pressure_matrix},
+      {"viscosity matrix", mem.viscosity_matrix},
+      {"preconditioners (AMG, Jacobi, ...)", mem.preconditioner},
+      {"Krylov vectors", mem.krylov},
+      {"freed heap kept by malloc", mem.heap_retained},
+      {"transient (reallocation or frame)", mem.transient},
+  };
+  for (const auto& [name, bytes] : terms)
+    if (bytes > 0) fmt::print("  {:<40} {:>9.1f} MiB {:>7.0f} B/particle\n", name, bytes / mib, bytes / per);
   return kExitSuccess;
 }
 
