@@ -41,6 +41,10 @@
 #   --soak-set K=V             another --set for the soak run (repeatable)
 #   --kills N                  (100)
 #   --kill-seed N              seed of bash's RANDOM for the kill moments (default: from the clock)
+#   --kill-window-ms MS        kill moments uniform in [0, MS] after each start or resume (default:
+#                              the uninterrupted run's wall time, so most runs finish after a kill
+#                              or two; a window of a few times the start-up time instead kills one
+#                              UCT run all N times before it ends)
 #   --kill-checkpoint-steps N  --checkpoint-steps of the UCT (5)
 #   --kill-set K=V             replaces the UCT's default settings (repeatable): uct.dimension=2,
 #                              uct.particle_spacing=3mm, uct.duration=600s, time_step.dt_max=0.5s
@@ -76,6 +80,7 @@ soak_end_time="1000 s"
 soak_sets=()
 kills=100
 kill_seed=""
+kill_window_ms=""
 kill_ckpt_steps=5
 kill_sets=()
 kill_threads=""
@@ -101,6 +106,7 @@ while (($#)); do
     --soak-set) soak_sets+=(--set "$2"); shift 2 ;;
     --kills) kills=$2; shift 2 ;;
     --kill-seed) kill_seed=$2; shift 2 ;;
+    --kill-window-ms) kill_window_ms=$2; shift 2 ;;
     --kill-checkpoint-steps) kill_ckpt_steps=$2; shift 2 ;;
     --kill-set) kill_sets+=(--set "$2"); shift 2 ;;
     --kill-threads) kill_threads=$2; shift 2 ;;
@@ -495,7 +501,12 @@ step_kill() {
   fact reference.wall_s n "$(awk -v m="$w_ms" 'BEGIN { printf "%.3f", m / 1000 }')"
   fact reference.steps n "$(($(rows "$dir/ref/uct.csv") - 2))"
   fact reference.frames n "$(ls "$dir/ref/frames" | wc -l)"
-  fact kill_window s "uniform in [0, $w_ms ms] after each start or resume (the uninterrupted run's wall time)"
+  if [[ -n $kill_window_ms ]]; then
+    fact kill_window s "uniform in [0, $kill_window_ms ms] after each start or resume (--kill-window-ms; the uninterrupted run takes $w_ms ms)"
+    w_ms=$kill_window_ms
+  else
+    fact kill_window s "uniform in [0, $w_ms ms] after each start or resume (the uninterrupted run's wall time)"
+  fi
 
   local run="$dir/run" fresh=1 nkill=0 attempt=0 nrun=0 run_kills=0 run_restarts=0 before_first=0 failures=0
   local identical=0 completed=0 finished_before_kill=0 pid d rc ck rows_now diff launch
