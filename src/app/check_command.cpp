@@ -134,6 +134,16 @@ int check_command(const ScenarioInput& input, const SafetyOptions& safety) {
     counts.wall += double(c.wall);
     counts.dummy += double(c.dummy);
   }
+  // What the refusal of a run too large to fit goes by, before any particle
+  // exists (app/resource_check), against what the bodies made.
+  const ParticleCounts guessed = estimate_particle_counts(sc);
+  const double emitted = inlet_particles(sc);
+  fmt::print(
+      "\nparticles estimated from the geometry (before building): {:.0f} fluid, {:.0f} wall, {:.0f} dummy; "
+      "the bodies {:.0f} ({:+.1f} % of the {:.0f} built){}\n",
+      guessed.fluid, guessed.wall, guessed.dummy, guessed.total() - emitted,
+      100.0 * ((guessed.total() - emitted) / std::max(1.0, counts.total()) - 1.0), counts.total(),
+      emitted > 0 ? fmt::format(", and up to {:.0f} from the inlets by the end time", emitted) : "");
   const MemoryEstimate mem = estimate_memory(sc, counts);
   // The model of the run's peak resident memory, term by term
   // (app/memory_estimate.hpp), and the size of one frame on disk.

@@ -33,9 +33,13 @@ std::array<double, 3> extents(const Vec3& lo, const Vec3& hi, int dim) {
 
 double box_volume(const std::array<double, 3>& e) { return e[0] * e[1] * e[2]; }
 
-// A box grown (t > 0) or shrunk (t < 0) by t on every face, never below 0.
-double offset_box_volume(std::array<double, 3> e, double t, int dim) {
-  for (int a = 0; a < dim; ++a) e[a] = std::max(0.0, e[a] + 2 * t);
+// A box grown (t > 0) or shrunk (t < 0) by t on each of its faces that
+// `faces` holds (bit 2 axis: the - face, 2 axis + 1: the + face), never below 0.
+double offset_box_volume(std::array<double, 3> e, double t, int dim, unsigned faces = ~0u) {
+  for (int a = 0; a < dim; ++a) {
+    const int n = ((faces >> (2 * a)) & 1u) + ((faces >> (2 * a + 1)) & 1u);
+    e[a] = std::max(0.0, e[a] + n * t);
+  }
   return box_volume(e);
 }
 
@@ -153,23 +157,38 @@ ParticleCounts estimate_particle_counts(const Scenario& sc) {
     }
     const int layers = b.wall_layers + b.dummy_layers;
     const double t = layers * l0;
+    // The faces that carry layers: a container's open faces and a solid's
+    // faces across a periodic axis have none.
+    unsigned faces = 0;
+    for (int a = 0; a < dim; ++a)
+      if (!sc.domain.periodic[a]) faces |= 3u << (2 * a);
+    if (b.wall_form == WallForm::Container) faces &= ~b.open_faces;
     // The shell of `layers` particle layers: outside the box of a container,
     // inside the surface of a solid (at most the solid itself).
-    const double shell = b.wall_form == WallForm::Container && b.shape == ShapeKind::Box
-                             ? offset_box_volume(g.hull, t, dim) - box_volume(g.hull)
-                             : std::min(g.volume, box_volume(g.hull) - offset_box_volume(g.hull, -t, dim));
+    const double shell =
+        b.wall_form == WallForm::Container && b.shape == ShapeKind::Box
+            ? offset_box_volume(g.hull, t, dim, faces) - box_volume(g.hull)
+            : std::min(g.volume, box_volume(g.hull) - offset_box_volume(g.hull, -t, dim, faces));
     const double n = shell / cell;
     const double wall_share = layers > 0 ? double(b.wall_layers) / layers : 0.0;
     c.wall += n * wall_share;
     c.dummy += n * (1.0 - wall_share);
   }
+  c.fluid += inlet_particles(sc);
+  return c;
+}
+
+double inlet_particles(const Scenario& sc) {
+  const int dim = sc.dimension;
+  const double l0 = sc.spacing;
+  double n = 0;
   for (const InletSpec& in : sc.inlets) {
     // Layers of the nozzle's exit emitted over the time it is open in the run.
     const double open = std::max(0.0, std::min(in.end_time, sc.end_time) - in.start_time);
     const double per_layer = static_cast<double>(exit_offsets(in.direction, in.diameter, l0, dim).size());
-    c.fluid += per_layer * std::ceil(in.speed * open / l0);
+    n += per_layer * std::ceil(in.speed * open / l0);
   }
-  return c;
+  return n;
 }
 
 MemoryLimit available_memory() {

@@ -18,6 +18,9 @@ namespace mpsoil::app {
 // Particles of every body and inlet, from the geometry alone (no lattice is
 // walked: a box of 1e9 points costs nothing to estimate).
 ParticleCounts estimate_particle_counts(const Scenario& sc);
+// Of those, what the inlets emit by the end time (outlets not subtracted:
+// the estimate is of the most there can be).
+double inlet_particles(const Scenario& sc);
 
 struct MemoryLimit {
   double bytes = 0;    // what may still be allocated
