@@ -18,6 +18,10 @@ namespace mpsoil::app {
 
 namespace {
 
+constexpr const char* kForceHelp =
+    "start anew in an output folder that holds an earlier run: remove what that run wrote (the files its "
+    "manifest lists, nothing else) first";
+
 std::string input_limits_text() {
   std::string s;
   for (const InputKindInfo& k : input_kinds())
@@ -63,7 +67,9 @@ void add_study_options(CLI::App* cmd, StudyOptions& s, const char* default_out) 
   cmd->add_option("--out,-o", s.out_dir, default_out);
   cmd->add_flag("--resume", s.resume,
                 "continue the study in --out from its journal: finished trials are reused, not run again");
-  cmd->add_flag("--force", s.force, "start anew over an existing journal in --out");
+  cmd->add_flag("--force", s.force,
+                "start the study anew in a --out that holds an earlier one: remove what that study wrote (the "
+                "files its manifest lists, nothing else) first");
   cmd->add_flag("--quiet,-q", s.quiet, "no progress lines");
   cmd->add_option("--runs-at-once,-j", s.runs_at_once,
                   "trial processes at once (per MPI rank; default: as many as there are trials to run, up to "
@@ -144,7 +150,7 @@ int run_cli(int argc, char** argv) {
   add_checkpoint_options(run_cmd, run);
   add_safety_options(run_cmd, run.safety);
   run_cmd->add_option("--out,-o", run.out_dir, "output folder (default: out/<scenario name>)");
-  run_cmd->add_flag("--force", run.force, "write into an output folder that already holds results");
+  run_cmd->add_flag("--force", run.force, kForceHelp);
   run_cmd->add_flag("--quiet,-q", run.quiet, "no progress output");
   run_cmd->add_option("--threads", run.threads, "OpenMP threads (default: the scenario's, or every core)")
       ->check(CLI::NonNegativeNumber);
@@ -158,7 +164,7 @@ int run_cli(int argc, char** argv) {
   add_safety_options(uct_cmd, uct.safety);
   uct_cmd->add_option("--out,-o", uct.out_dir,
                       "output folder (default: out/<file name> or out/uct_paper_3mm)");
-  uct_cmd->add_flag("--force", uct.force, "write into an output folder that already holds results");
+  uct_cmd->add_flag("--force", uct.force, kForceHelp);
   uct_cmd->add_flag("--quiet,-q", uct.quiet, "no progress output");
   uct_cmd->add_option("--threads", uct.threads, "OpenMP threads (default: every core)")
       ->check(CLI::NonNegativeNumber);
@@ -218,7 +224,7 @@ int run_cli(int argc, char** argv) {
   // Global options of the default case.
   RunOptions def;
   app.add_option("--out,-o", def.out_dir, "output folder of the default case (default: out/uct_paper_3mm)");
-  app.add_flag("--force", def.force, "write into an output folder that already holds results");
+  app.add_flag("--force", def.force, kForceHelp);
   app.add_flag("--quiet,-q", def.quiet, "no progress output");
   app.add_option("--threads", def.threads, "OpenMP threads (default: every core)")
       ->check(CLI::NonNegativeNumber);
