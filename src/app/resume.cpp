@@ -105,10 +105,7 @@ void accept_resume(const ResumePoint& rp, const Scenario& sc) {
   } catch (const std::exception&) {
     info = make_run_info(sc.source_text, sc.source_path.string(), sc.resolved_json());
   }
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  char stamp[32];
-  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  info["resumed"].push_back({{"time_utc", stamp},
+  info["resumed"].push_back({{"time_utc", utc_now_iso8601()},
                              {"checkpoint", rp.file.filename().string()},
                              {"step", rp.checkpoint.state.step},
                              {"simulated_time_s", rp.checkpoint.state.time}});

@@ -76,11 +76,12 @@ int uct_command(const RunOptions& opt) {
   if (!rp && opt.resume_or_start) rp = matching_resume_point(out, "uct", c.scenario, input);
   set_up_threads(opt.threads, c.scenario.threads);
 
-  if (!rp) warn_of_coarse_steps(c);
-  if (!rp)
-    check_resources(
-        c.scenario,
-        {.allow_large = opt.safety.allow_large, .spacing_key = "uct.particle_spacing", .out_dir = out});
+  if (!rp) {
+    warn_of_coarse_steps(c);
+    check_resources(c.scenario, {.allow_large = opt.safety.allow_large,
+                                 .spacing_key = spacing_key(c.scenario),
+                                 .out_dir = out});
+  }
   const std::unique_ptr<RunFolder> folder = rp ? std::move(rp->folder) : RunFolder::create(out, "uct", opt.force);
   uct::UctRunOptions run_opt{.out_dir = out,
                              .quiet = opt.quiet,

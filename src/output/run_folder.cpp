@@ -8,10 +8,8 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <chrono>
 #include <cstdlib>
 #include <cstring>
-#include <ctime>
 #include <map>
 #include <random>
 #include <set>
@@ -20,6 +18,7 @@
 
 #include "core/error.hpp"
 #include "core/printable.hpp"
+#include "output/run_info.hpp"
 
 namespace mpsoil {
 
@@ -29,15 +28,6 @@ namespace {
 
 std::mutex g_active_mutex;
 RunFolder* g_active = nullptr;
-
-std::string utc_now() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 std::string new_run_id() {
   std::random_device rd;
@@ -360,7 +350,7 @@ void RunFolder::start_new(std::string_view command) {
   if (::ftruncate(fd_, 0) != 0 || ::lseek(fd_, 0, SEEK_SET) < 0)
     throw RuntimeFailure(fmt::format("cannot reset the run manifest {}: {}", manifest.string(), std::strerror(errno)));
   write_all(fd_,
-            fmt::format("mpsoil-run 1\nrun_id {}\ncommand {}\nstarted {}\npid {}\n", run_id_, command_, utc_now(),
+            fmt::format("mpsoil-run 1\nrun_id {}\ncommand {}\nstarted {}\npid {}\n", run_id_, command_, utc_now_iso8601(),
                         static_cast<long>(::getpid())),
             manifest);
   ::fsync(fd_);

@@ -21,6 +21,9 @@ namespace mpsoil {
 //   scenario_text     verbatim copy of the input file, so the run can be
 //                     reproduced even after the input file has changed
 // Callers may add their own keys to the returned object before writing.
+// Now, as "2026-12-24T18:00:00Z".
+std::string utc_now_iso8601();
+
 nlohmann::json make_run_info(std::string_view scenario_text, std::string_view scenario_path,
                              const nlohmann::json& resolved_parameters);
 
