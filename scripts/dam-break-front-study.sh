@@ -64,8 +64,8 @@ variants=(
   "no collision|0.0073|collision.enabled=false"
   "wall: wall velocity|0.0073|viscosity.no_slip_wall=wall_velocity"
   "tank free-slip|0.0073|bodies.tank.slip=free_slip"
-  "scheme consistent|0.0073|solver.scheme=consistent solver.max_pressure_iterations=400"
-  "scheme consistent, l0 = a/40|0.00365|solver.scheme=consistent solver.max_pressure_iterations=400 simulation.particle_spacing=3.65mm"
+  "scheme consistent|0.0073|solver.scheme=consistent consistent.max_pressure_iterations=400"
+  "scheme consistent, l0 = a/40|0.00365|solver.scheme=consistent consistent.max_pressure_iterations=400 simulation.particle_spacing=3.65mm"
   "gate lifted at 1.2 m/s|0.0073||$gate_scenario"
   "Martin & Moyce's column, a = 2.25 in|0.0028575|simulation.particle_spacing=2.8575mm simulation.end_time=0.21591s time_step.dt_max=0.3128ms bodies.column.max=[0.05715,0.1143] bodies.tank.max=[0.2286,0.2286]||0.05715"
 )

@@ -21,11 +21,11 @@ namespace fs = std::filesystem;
 namespace {
 
 // The free parameters' values in a test (the start of an NLopt search).
-std::vector<double> base_values(const cal::CalibrationSpec& spec, const uct::UctCase& c) {
+std::vector<double> base_values(const cal::CalibrationSpec& spec, const lab::LabCase& c) {
   std::vector<double> v;
   const MaterialSpec* soil = nullptr;
   for (const MaterialSpec& m : c.scenario.materials)
-    if (m.name == c.spec.material) soil = &m;
+    if (m.name == c.material) soil = &m;
   for (const cal::FreeParameter& p : spec.free) {
     // The middle of the bounds when the soil has no such value.
     double x = p.log_scale ? std::sqrt(p.lower * p.upper) : 0.5 * (p.lower + p.upper);
@@ -46,11 +46,11 @@ void check_bounds_make_valid_tests(const trials::StudyInput& input, const cal::C
       (void)input.load_test(cal::trial_settings(spec, x));
     } catch (const InputError& e) {
       throw InputError(
-          fmt::format("[calibrate]: the {} bounds{} do not make a valid UCT: {}", upper ? "upper" : "lower",
+          fmt::format("[calibrate]: the {} bounds{} do not make a valid {}: {}", upper ? "upper" : "lower",
                       spec.extra_settings.empty()
                           ? std::string()
                           : " with " + spec.extra_settings[0].path + " = " + spec.extra_settings[0].value,
-                      e.what()));
+                      input.test->title, e.what()));
     }
   }
 }
@@ -117,10 +117,11 @@ int calibrate_command(const StudyOptions& opt) {
           if (s.path == p.setting_path())
             values += fmt::format(" {} = {}", p.name, cal::format_parameter(p, std::stod(s.value)));
       }
-      const std::string err = current->target_qu && r.has_strength()
-                                  ? fmt::format(" ({:+.2f} %)", 100 * (*r.qu / *current->target_qu - 1))
-                                  : std::string();
-      print_trial_line(r, reused, values, err);
+      const std::string err =
+          current->target_qu && cal::has_strength(r)
+              ? fmt::format(" ({:+.2f} %)", 100 * (*cal::trial_qu(r) / *current->target_qu - 1))
+              : std::string();
+      print_trial_line(*input.test, r, reused, values, err);
     };
 
     bool all_converged = true;
@@ -130,7 +131,7 @@ int calibrate_command(const StudyOptions& opt) {
       current = &spec;
       // The start: the soil's own values (with this calibration's for_each value).
       const std::vector<double> start = base_values(spec, input.load_test(spec.extra_settings));
-      const uct::UctCase base = input.load_test(cal::trial_settings(spec, start));
+      const lab::LabCase base = input.load_test(cal::trial_settings(spec, start));
       const int run_before = study.executor->trials_run(), reused_before = study.executor->trials_reused();
       const auto t_spec = std::chrono::steady_clock::now();
       const cal::CalibrationOutcome out = cal::calibrate(spec, start, *study.executor, study.dir);
@@ -140,10 +141,11 @@ int calibrate_command(const StudyOptions& opt) {
       cal::write_calibration_report(
           report_dir, study.dir, spec, out,
           cal::ReportContext{
-              .input_name = input.file ? input.file->string() : std::string("the built-in paper UCT"),
-              .dimension = base.spec.dimension,
-              .particle_spacing = base.spec.spacing,
-              .scheme = base.scenario.scheme == Scheme::Consistent ? "consistent" : "classic",
+              .input_name = input.file ? input.file->string()
+                                       : fmt::format("the built-in {}", input.test->default_name),
+              .dimension = base.scenario.dimension,
+              .particle_spacing = base.scenario.spacing,
+              .scheme = base.scenario.scheme,
               .trials_run = study.executor->trials_run() - run_before,
               .trials_reused = study.executor->trials_reused() - reused_before,
               .wall_seconds =
@@ -158,7 +160,8 @@ int calibrate_command(const StudyOptions& opt) {
         continue;
       }
       const trials::TrialResult& b = out.trials[out.best];
-      const std::string qu = b.qu ? fmt::format("q_u = {:.2f} kPa", *b.qu / 1e3) : std::string("no strength");
+      const std::string qu = cal::trial_qu(b) ? fmt::format("q_u = {:.2f} kPa", *cal::trial_qu(b) / 1e3)
+                                              : std::string("no strength");
       if (out.converged)
         fmt::print("calibrated{}: {} ({}, trial {}; {} trials) -> {}\n", where, fitted_text(spec, out), qu,
                    b.index, out.trials.size(), (report_dir / "calibration.md").string());
@@ -173,14 +176,15 @@ int calibrate_command(const StudyOptions& opt) {
                            {"report", fs::relative(report_dir, study.dir).string()}};
         for (std::size_t k = 0; k < spec.free.size(); ++k)
           row["fitted"][spec.free[k].name] = out.values[out.best][k];
-        row["qu_Pa"] = b.qu ? nlohmann::json(*b.qu) : nlohmann::json(nullptr);
-        row["strain_at_qu"] = b.strain_at_qu ? nlohmann::json(*b.strain_at_qu) : nlohmann::json(nullptr);
+        row["qu_Pa"] = cal::trial_qu(b) ? nlohmann::json(*cal::trial_qu(b)) : nlohmann::json(nullptr);
+        row["strain_at_qu"] =
+            cal::trial_eps_f(b) ? nlohmann::json(*cal::trial_eps_f(b)) : nlohmann::json(nullptr);
         summary.push_back(row);
-        summary_md += fmt::format("| {} | {} | {} | {} | {} | [report]({}/calibration.md) |\n",
-                                  spec.extra_settings[0].value, fitted_text(spec, out),
-                                  b.qu ? fmt::format("{:.2f}", *b.qu / 1e3) : "-",
-                                  b.strain_at_qu ? fmt::format("{:.2f}", 100 * *b.strain_at_qu) : "-",
-                                  out.converged ? "yes" : "no", fs::relative(report_dir, study.dir).string());
+        summary_md += fmt::format(
+            "| {} | {} | {} | {} | {} | [report]({}/calibration.md) |\n", spec.extra_settings[0].value,
+            fitted_text(spec, out), cal::trial_qu(b) ? fmt::format("{:.2f}", *cal::trial_qu(b) / 1e3) : "-",
+            cal::trial_eps_f(b) ? fmt::format("{:.2f}", 100 * *cal::trial_eps_f(b)) : "-",
+            out.converged ? "yes" : "no", fs::relative(report_dir, study.dir).string());
       }
     }
     study.executor->stop_workers();

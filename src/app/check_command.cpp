@@ -39,7 +39,7 @@ void print_values(const std::string& title, const params::ParamValues& v, int in
 // with every point it will run, and say what it would do.
 void check_lab_tables(const ScenarioInput& input) {
   if (!input.path || !is_uct_file(*input.path)) return;
-  for (const char* lab : uct::kLabTables) {
+  for (const char* lab : lab::kStudyTables) {
     const trials::StudyInput study = trials::read_study_input(input.path, input.overrides, lab);
     if (study.lab_table().empty()) continue;
     if (std::string(lab) == "calibrate") {

@@ -65,8 +65,4 @@ bool is_uct_file(const std::filesystem::path& path);
 int check_command(const ScenarioInput& input, const SafetyOptions& safety);
 int docs_command(const std::string& topic);
 
-// The name of the built-in default case that `mpsoil` with no arguments
-// runs: the paper's UCT (lab/uct/uct_spec.hpp, default_uct_toml).
-inline constexpr const char* kDefaultUctName = "uct_paper_3mm";
-
 }  // namespace mpsoil::app

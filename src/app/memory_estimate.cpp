@@ -10,9 +10,10 @@
 #include <vector>
 
 #include "mps/lattice.hpp"
+#include "solver/classic/classic_settings.hpp"
+#include "solver/classic/viscosity_step.hpp"
 #include "solver/linear_solve.hpp"
 #include "solver/mps_constants.hpp"
-#include "solver/viscosity_step.hpp"
 
 // The model, term by term, was checked against the peak RSS (VmHWM) of
 // whole runs and against the sizes and resident pages of the structures
@@ -178,17 +179,134 @@ double layer_neighbours(int dimension, double r, int layers) {
   return total / layers - 1.0;  // not the particle itself
 }
 
+namespace {
+
+// The share of the wall particles that the fluid wets: that of a
+// container's inside the fluid (of volume `fluid_volume`) fills, half of a
+// solid wall.
+double wetted_wall_share(const Scenario& sc, double fluid_volume) {
+  double inside = 0;
+  for (const BodySpec& b : sc.bodies)
+    if (b.role != BodyRole::Fluid && b.wall_form == WallForm::Container && b.shape == ShapeKind::Box) {
+      double v = 1;
+      for (int a = 0; a < sc.dimension; ++a) v *= b.max[a] - b.min[a];
+      inside += v;
+    }
+  return inside > 0 ? std::min(1.0, fluid_volume / inside) : 0.5;
+}
+
+// What a run holds beside its arrays: the heap glibc keeps, the transient
+// of a growing block or a frame being written, and one frame on disk.
+void add_heap_and_output(MemoryEstimate& e, const std::vector<double>& arrays, double transient, double n,
+                         int threads, bool surface_tension) {
+  // glibc serves an allocation above its mmap threshold with its own
+  // mapping, and when such a block is freed raises the threshold to its size
+  // (up to 32 MiB) and the trim threshold to twice that: from then on the
+  // arrays below that size come from the heap, and up to twice it of freed
+  // heap memory stays mapped. Measured free in the main arena: 10.5 MB in
+  // the 3 mm UCT (pair arrays of 5.6 MB), 10.7 and 11.3 MB in the 2-D and
+  // 3-D dam breaks (matrix values of 4.9 and 5.6 MB).
+  double threshold = 128 * 1024.0;
+  for (const double a : arrays)
+    if (a <= 32 * 1048576.0) threshold = std::max(threshold, a);
+  e.heap_retained = 2 * threshold;
+
+  // A neighbour-list block that grows is copied into a new one: one
+  // thread's share of the list.
+  transient = std::max(transient, e.neighbor_list / threads);
+  // Writing a frame: the free-surface flags and the four extra fields as
+  // doubles (33 B a particle, 8 more for the curvature), the xyz scratch of
+  // at most 64 Ki points and the file's 1 MiB write buffer.
+  const double frame_memory = n * (33 + (surface_tension ? 8 : 0)) + 24.0 * std::min(n, 65536.0) + 1048576.0;
+  e.transient = std::max(transient, frame_memory);
+
+  // One frame on disk (output/vtu_writer.cpp), per particle: velocity (3
+  // Float64), pressure and number density (Float64), material (UInt16),
+  // role (UInt8), id (UInt32), body (UInt16), the extra fields free_surface,
+  // shear_rate, viscosity, flow_state and inlet_buffer (Float64 each, and
+  // curvature with surface tension), the points (3 Float64), connectivity
+  // and offsets (Int64) and the cell types (UInt8): 130 B (138). The XML
+  // header and the 8-byte size of each array add ~2.1 kB a file.
+  const double per_frame_particle =
+      24 + 8 + 8 + 2 + 1 + 4 + 2 + 5 * 8 + (surface_tension ? 8 : 0) + 24 + 8 + 8 + 1;
+  e.frame_bytes = n * per_frame_particle + 2100;
+}
+
+// The classic scheme's linear solves: the pressure Poisson equation every
+// step and the implicit viscosity where it is used, with their
+// preconditioners and Krylov vectors; rho_min, eta_max of the fluids.
+void add_classic_solves(MemoryEstimate& e, std::vector<double>& arrays, double& transient, const Scenario& sc,
+                        const ParticleCounts& counts, const MpsConstants& c, double rho_min, double eta_max,
+                        int wall_layers) {
+  const ClassicSettings settings = read_classic_settings(sc.sections, sc.spacing);
+  const int d = sc.dimension;
+  const double fluid = counts.fluid, wall = counts.wall, n = counts.total();
+  const double r_lap = c.r_lap / sc.spacing;
+  // The pressure Poisson equation (solver/pressure_step.cpp) over the
+  // fluid and wall particles off the free surface: a wall particle is off
+  // it where the layers on both sides of it are there, so the inner wall
+  // layer only where the fluid wets it. The wetted share: that of a
+  // container's inside the fluid fills (fluid particles x l0^d over its
+  // volume; 8 % in the dam breaks, whose rows it gives within 1-6 %), half
+  // of a solid wall (the UCT's plates). A fluid row couples to the ball
+  // within r_lap, a wall row to the wall layers within it (dummy
+  // particles carry no pressure).
+  const double wet = wetted_wall_share(sc, fluid * c.volume);
+  const double dry = (1 - wet) / std::max(1, wall_layers);
+  const double wall_rows = wall * (1 - dry);
+  const double rows = fluid + wall_rows;
+  const double fluid_entries = 1 + fluid_neighbours(d, r_lap);
+  const double wall_entries = 1 + layer_neighbours(d, r_lap, wall_layers) * (1 - dry);
+  const double entries = fluid * fluid_entries + wall_rows * wall_entries;
+  // The matrix (resident up to its largest size; its capacity beyond that
+  // is never touched), and per row the particle, the last solve's row by
+  // id, the carried-over row map, right-hand side, solution, the last
+  // solution and the entries the fill used (4 + 4 + 4 + 8 + 8 + 8 + 8).
+  e.pressure_matrix = kEntry * entries + kRow * rows + 44 * rows;
+  const double per_row = rows > 0 ? entries / rows : 0.0;
+  e.preconditioner += preconditioner_bytes(
+      chosen(settings.pressure.preconditioner, rows, double(kPressureAmgMinRows)), d, rows, per_row, r_lap);
+  e.krylov += kKrylovPerRow * rows;
+  // A step whose matrix outgrows its buffers copies them into new ones
+  // of twice the size.
+  transient = std::max(transient, kEntry * entries);
+  arrays.insert(arrays.end(), {4 * entries, 8 * entries});
+
+  // The implicit viscosity (solver/viscosity_step.cpp): one row per fluid
+  // particle, coupled to the fluid within r_lap (walls go to the
+  // right-hand side), d right-hand sides, the solution and the rows by
+  // particle; used where the explicit limit is shorter than dt_max (auto).
+  bool implicit = settings.viscosity.method == ViscosityMethod::Implicit;
+  if (settings.viscosity.method == ViscosityMethod::Auto && std::isfinite(rho_min) && eta_max > 0)
+    implicit = explicit_viscosity_limit(c, rho_min, eta_max) < sc.time_step.dt_max;
+  if (implicit && fluid > 0) {
+    const double v_entries = 1 + fluid_neighbours(d, r_lap);
+    e.viscosity_matrix = fluid * (kEntry * v_entries + kRow + 8.0 * d + 8 + 4) + 4 * n;
+    e.preconditioner += preconditioner_bytes(
+        chosen(settings.viscosity.preconditioner, fluid, double(LinearSolveSettings{}.amg_min_rows)), d,
+        fluid, v_entries, r_lap);
+    e.krylov += kKrylovPerRow * fluid;
+    transient = std::max(transient, kEntry * fluid * v_entries);
+    arrays.push_back(8 * fluid * v_entries);
+  }
+}
+
+}  // namespace
+
 MemoryEstimate estimate_memory(const Scenario& sc, const ParticleCounts& counts) {
   const MpsConstants c = make_mps_constants(sc);
   const int d = sc.dimension;
   const double l0 = sc.spacing;
-  const double fluid = counts.fluid, wall = counts.wall, boundary = counts.wall + counts.dummy;
+  const double fluid = counts.fluid, boundary = counts.wall + counts.dummy;
   const double n = counts.total();
-  const double r_nd = c.r_nd / l0, r_lap = c.r_lap / l0, r_max = c.r_max / l0;
+  const double r_nd = c.r_nd / l0, r_max = c.r_max / l0;
   const bool near_rows = c.r_nd < c.r_max;
   const int layers = boundary_layers(sc, false);
   const int wall_layers = std::min(layers, boundary_layers(sc, true));
-  const bool classic = sc.scheme == Scheme::Classic;
+  const bool classic = sc.scheme == "classic";
+  // The classic scheme's settings (read whichever scheme runs: every
+  // section is parsed).
+  const ClassicSettings settings = read_classic_settings(sc.sections, sc.spacing);
   const int threads = sc.threads > 0 ? sc.threads : std::max(1, omp_get_max_threads());
 
   bool shear_dependent = false;
@@ -214,12 +332,13 @@ MemoryEstimate estimate_memory(const Scenario& sc, const ParticleCounts& counts)
   e.particles = 3 * kParticleBytes * n;
 
   // Per particle, every step: u^n (3 doubles), density, viscosity and the
-  // no-slip flag of the properties (17), the wall patches of the force
-  // measurement (a Vec3 by id), the grid's cell of each particle and sort
-  // order (8), the list's row offsets (8, and 8 for the near rows).
-  double per_particle = 24 + 17 + 24 + 8 + 8 + (near_rows ? 8 : 0);
-  // The mirrored no-slip walls' surface points (depth and normal by id).
-  if (sc.viscosity.wall == NoSlipWall::Mirror) per_particle += 32;
+  // no-slip flag of the properties (17), the grid's cell of each particle
+  // and sort order (8), the list's row offsets (8, and 8 for the near rows).
+  double per_particle = 24 + 17 + 8 + 8 + (near_rows ? 8 : 0);
+  // The classic scheme's wall patches of the force measurement (a Vec3 by
+  // id) and the mirrored no-slip walls' surface points (depth and normal by id).
+  if (classic) per_particle += 24;
+  if (classic && settings.viscosity.wall == NoSlipWall::Mirror) per_particle += 32;
   // Surface tension: gradient, normal, depth, curvature and acceleration
   // (11 doubles) and the band flags.
   if (surface_tension) per_particle += 11 * 8 + 1;
@@ -229,8 +348,8 @@ MemoryEstimate estimate_memory(const Scenario& sc, const ParticleCounts& counts)
     // (row of a particle, row by id: 8), the velocity divergence (8) and
     // the surface flags (1); the explicit viscosity's acceleration (24).
     per_particle += 28 + 24 + 8 + 8 + 1 + 24;
-    if (sc.collision.enabled) per_particle += 24 + 4;  // velocity change and hit count
-    if (sc.shifting.enabled) per_particle += 24 + 1;   // shift and the rows it reads
+    if (settings.collision.enabled) per_particle += 24 + 4;  // velocity change and hit count
+    if (settings.shifting.enabled) per_particle += 24 + 1;   // shift and the rows it reads
   } else {
     // The coupled solve: fixed components (1, and 1 for the copy the step
     // passes), the block-Jacobi inverse blocks (9 doubles), the velocity,
@@ -283,92 +402,9 @@ MemoryEstimate estimate_memory(const Scenario& sc, const ParticleCounts& counts)
     // resized): 24 B a pair, measured 22-46 above the steady resident set.
     transient = std::max(transient, 24 * pairs);
   } else {
-    // The pressure Poisson equation (solver/pressure_step.cpp) over the
-    // fluid and wall particles off the free surface: a wall particle is off
-    // it where the layers on both sides of it are there, so the inner wall
-    // layer only where the fluid wets it. The wetted share: that of a
-    // container's inside the fluid fills (fluid particles x l0^d over its
-    // volume; 8 % in the dam breaks, whose rows it gives within 1-6 %), half
-    // of a solid wall (the UCT's plates). A fluid row couples to the ball
-    // within r_lap, a wall row to the wall layers within it (dummy
-    // particles carry no pressure).
-    double inside = 0;
-    for (const BodySpec& b : sc.bodies)
-      if (b.role != BodyRole::Fluid && b.wall_form == WallForm::Container && b.shape == ShapeKind::Box) {
-        double v = 1;
-        for (int a = 0; a < d; ++a) v *= b.max[a] - b.min[a];
-        inside += v;
-      }
-    const double wet = inside > 0 ? std::min(1.0, fluid * c.volume / inside) : 0.5;
-    const double dry = (1 - wet) / std::max(1, wall_layers);
-    const double wall_rows = wall * (1 - dry);
-    const double rows = fluid + wall_rows;
-    const double fluid_entries = 1 + fluid_neighbours(d, r_lap);
-    const double wall_entries = 1 + layer_neighbours(d, r_lap, wall_layers) * (1 - dry);
-    const double entries = fluid * fluid_entries + wall_rows * wall_entries;
-    // The matrix (resident up to its largest size; its capacity beyond that
-    // is never touched), and per row the particle, the last solve's row by
-    // id, the carried-over row map, right-hand side, solution, the last
-    // solution and the entries the fill used (4 + 4 + 4 + 8 + 8 + 8 + 8).
-    e.pressure_matrix = kEntry * entries + kRow * rows + 44 * rows;
-    const double per_row = rows > 0 ? entries / rows : 0.0;
-    e.preconditioner += preconditioner_bytes(
-        chosen(sc.pressure.preconditioner, rows, double(kPressureAmgMinRows)), d, rows, per_row, r_lap);
-    e.krylov += kKrylovPerRow * rows;
-    // A step whose matrix outgrows its buffers copies them into new ones
-    // of twice the size.
-    transient = std::max(transient, kEntry * entries);
-    arrays.insert(arrays.end(), {4 * entries, 8 * entries});
-
-    // The implicit viscosity (solver/viscosity_step.cpp): one row per fluid
-    // particle, coupled to the fluid within r_lap (walls go to the
-    // right-hand side), d right-hand sides, the solution and the rows by
-    // particle; used where the explicit limit is shorter than dt_max (auto).
-    bool implicit = sc.viscosity.method == ViscosityMethod::Implicit;
-    if (sc.viscosity.method == ViscosityMethod::Auto && std::isfinite(rho_min) && eta_max > 0)
-      implicit = explicit_viscosity_limit(c, rho_min, eta_max) < sc.time_step.dt_max;
-    if (implicit && fluid > 0) {
-      const double v_entries = 1 + fluid_neighbours(d, r_lap);
-      e.viscosity_matrix = fluid * (kEntry * v_entries + kRow + 8.0 * d + 8 + 4) + 4 * n;
-      e.preconditioner += preconditioner_bytes(
-          chosen(sc.viscosity.preconditioner, fluid, double(LinearSolveSettings{}.amg_min_rows)), d, fluid,
-          v_entries, r_lap);
-      e.krylov += kKrylovPerRow * fluid;
-      transient = std::max(transient, kEntry * fluid * v_entries);
-      arrays.push_back(8 * fluid * v_entries);
-    }
+    add_classic_solves(e, arrays, transient, sc, counts, c, rho_min, eta_max, wall_layers);
   }
-  // glibc serves an allocation above its mmap threshold with its own
-  // mapping, and when such a block is freed raises the threshold to its size
-  // (up to 32 MiB) and the trim threshold to twice that: from then on the
-  // arrays below that size come from the heap, and up to twice it of freed
-  // heap memory stays mapped. Measured free in the main arena: 10.5 MB in
-  // the 3 mm UCT (pair arrays of 5.6 MB), 10.7 and 11.3 MB in the 2-D and
-  // 3-D dam breaks (matrix values of 4.9 and 5.6 MB).
-  double threshold = 128 * 1024.0;
-  for (const double a : arrays)
-    if (a <= 32 * 1048576.0) threshold = std::max(threshold, a);
-  e.heap_retained = 2 * threshold;
-
-  // A neighbour-list block that grows is copied into a new one: one
-  // thread's share of the list.
-  transient = std::max(transient, e.neighbor_list / threads);
-  // Writing a frame: the free-surface flags and the four extra fields as
-  // doubles (33 B a particle, 8 more for the curvature), the xyz scratch of
-  // at most 64 Ki points and the file's 1 MiB write buffer.
-  const double frame_memory = n * (33 + (surface_tension ? 8 : 0)) + 24.0 * std::min(n, 65536.0) + 1048576.0;
-  e.transient = std::max(transient, frame_memory);
-
-  // One frame on disk (output/vtu_writer.cpp), per particle: velocity (3
-  // Float64), pressure and number density (Float64), material (UInt16),
-  // role (UInt8), id (UInt32), body (UInt16), the extra fields free_surface,
-  // shear_rate, viscosity, flow_state and inlet_buffer (Float64 each, and
-  // curvature with surface tension), the points (3 Float64), connectivity
-  // and offsets (Int64) and the cell types (UInt8): 130 B (138). The XML
-  // header and the 8-byte size of each array add ~2.1 kB a file.
-  const double per_frame_particle =
-      24 + 8 + 8 + 2 + 1 + 4 + 2 + 5 * 8 + (surface_tension ? 8 : 0) + 24 + 8 + 8 + 1;
-  e.frame_bytes = n * per_frame_particle + 2100;
+  add_heap_and_output(e, arrays, transient, n, threads, surface_tension);
   return e;
 }
 

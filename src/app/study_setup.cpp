@@ -20,6 +20,7 @@ Study open_study(const StudyOptions& opt, const trials::StudyInput& input, const
                                                   opt.force);
   }
   trials::TrialSetup setup{.program = trials::current_executable(),
+                           .test = input.test,
                            .scenario = input.file,
                            .overrides = input.test_overrides,
                            .study_dir = s.dir,
@@ -32,13 +33,19 @@ Study open_study(const StudyOptions& opt, const trials::StudyInput& input, const
   return s;
 }
 
-void print_trial_line(const trials::TrialResult& r, bool reused, const std::string& what,
-                      const std::string& after_qu) {
-  const std::string qu = r.qu
-                             ? fmt::format("q_u = {:.2f} kPa at {:.2f} %", *r.qu / 1e3, 100 * *r.strain_at_qu)
-                             : std::string("no strength");
-  fmt::print("trial {}{}:{} -> {}{}, {}, {:.1f} s\n", r.index, reused ? " (from the journal)" : "", what, qu,
-             after_qu, r.status, r.wall_seconds);
+void print_trial_line(const lab::LabTestInfo& test, const trials::TrialResult& r, bool reused,
+                      const std::string& what, const std::string& after_first) {
+  std::string results;
+  for (const lab::ResultSpec& res : test.results) {
+    const std::optional<double> v = r.result(res.key);
+    if (!v) continue;
+    results += fmt::format("{}{} = {} {}{}", results.empty() ? "" : ", ", res.label,
+                           fmt::format(fmt::runtime(res.format), *v * res.unit_scale), res.unit,
+                           results.empty() ? after_first : "");
+  }
+  if (results.empty()) results = "no result";
+  fmt::print("trial {}{}:{} -> {}, {}, {:.1f} s\n", r.index, reused ? " (from the journal)" : "", what,
+             results, r.status, r.wall_seconds);
   std::fflush(stdout);
 }
 

@@ -24,9 +24,10 @@ struct Study {
 Study open_study(const StudyOptions& options, const trials::StudyInput& input, const trials::MpiWorld& world);
 
 // The progress line of one finished trial: "trial 3 (from the journal):
-// <what> -> q_u = 60.08 kPa at 15.00 %<after_qu>, completed, 16.1 s".
-void print_trial_line(const trials::TrialResult& r, bool reused, const std::string& what,
-                      const std::string& after_qu = "");
+// <what> -> q_u = 60.08 kPa<after_first>, eps_f = 15.00 %, E50 = 9.8 MPa,
+// completed, 16.1 s": the test's results that the trial gave.
+void print_trial_line(const lab::LabTestInfo& test, const trials::TrialResult& r, bool reused,
+                      const std::string& what, const std::string& after_first = "");
 
 // Runs `body`; under MPI an exception on any rank ends every rank with the
 // code the CLI would give it (so no rank waits forever for a dead leader).

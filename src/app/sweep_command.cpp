@@ -1,4 +1,5 @@
-// `mpsoil sweep`: a UCT parameter study over lists or ranges of values.
+// `mpsoil sweep`: a parameter study of a lab test (the UCT by default) over
+// lists or ranges of values.
 #include <fmt/format.h>
 
 #include "app/commands.hpp"
@@ -13,7 +14,7 @@ int sweep_command(const StudyOptions& opt) {
     const trials::MpiWorld& world = trials::MpiWorld::get();
     const trials::StudyInput input = trials::read_study_input(opt.input.path, opt.input.overrides, "sweep");
     const sweep::SweepSpec spec = sweep::read_sweep_spec(input);
-    const uct::UctCase base = input.load_test({});
+    const lab::LabCase base = input.load_test({});
     Study study = open_study(opt, input, world);
     if (!world.leader()) {
       study.executor->serve();
@@ -26,14 +27,14 @@ int sweep_command(const StudyOptions& opt) {
       study.executor->on_result = [&](const trials::TrialResult& r, bool reused) {
         std::string label;
         for (const trials::Setting& s : r.request.settings) label += fmt::format(" {}={}", s.path, s.value);
-        print_trial_line(r, reused, label);
+        print_trial_line(*input.test, r, reused, label);
       };
     }
     std::vector<trials::TrialRequest> batch;
     for (const auto& p : spec.points) batch.push_back(trials::TrialRequest{p});
     const std::vector<trials::TrialResult> results = study.executor->run(batch);
     study.executor->stop_workers();
-    sweep::write_sweep_report(study.dir, spec, results, base.spec.dimension);
+    sweep::write_sweep_report(study.dir, spec, results, *input.test, base.scenario.dimension);
     int failed = 0;
     for (const auto& r : results) failed += r.status == "failed" || r.status == "rejected";
     if (!opt.quiet)

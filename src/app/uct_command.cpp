@@ -67,11 +67,12 @@ int uct_command(const RunOptions& opt) {
                                    rp->dir.string(), rp->command, rp->command));
   }
   const ScenarioInput input = rp ? rp->input : opt.input;
-  const uct::UctCase c = rp && rp->stored_text
-                             ? uct::load_uct_text(*rp->stored_text,
-                                                  input.path ? input.path->string() : kDefaultUctName, input.overrides)
-                             : uct::load_uct(input.path, input.overrides);
-  const std::string name = input.path ? input.path->stem().string() : kDefaultUctName;
+  const uct::UctCase c =
+      rp && rp->stored_text
+          ? uct::load_uct_text(*rp->stored_text, input.path ? input.path->string() : uct::kDefaultUctName,
+                               input.overrides)
+          : uct::load_uct(input.path, input.overrides);
+  const std::string name = input.path ? input.path->stem().string() : uct::kDefaultUctName;
   const fs::path out = rp ? rp->dir : opt.out_dir ? *opt.out_dir : fs::path("out") / name;
   if (!rp && opt.resume_or_start) rp = matching_resume_point(out, "uct", c.scenario, input);
   set_up_threads(opt.threads, c.scenario.threads);
@@ -105,7 +106,7 @@ int uct_command(const RunOptions& opt) {
         "{}\n",
         c.spec.dimension, c.spec.diameter * 1e3, c.spec.height * 1e3, c.spec.spacing * 1e3,
         c.spec.strain_rate * 6000.0, c.spec.duration, c.spec.free_slip ? "free-slip" : "no-slip",
-        c.scenario.scheme == Scheme::Consistent ? "consistent" : "classic", out.string());
+        c.scenario.scheme, out.string());
   const StopRequestGuard stop_on_signal;
   const uct::UctOutcome o = uct::run_uct(c, run_opt);
   if (o.status == uct::UctStatus::Interrupted)

@@ -1,6 +1,6 @@
 #pragma once
 // The wall surface a particle of a mesh wall stands for (the mesh
-// counterpart of the primitive rules in measure/wall_patches.hpp): `area`
+// counterpart of the primitive rules in solver/classic/wall_patches.hpp): `area`
 // times the sum, over the faces within one spacing of the particle, of each
 // face's outward unit normal. A face is a group of nearby triangles whose
 // normals lie within 45° of each other (the facets of a curved surface are

@@ -21,6 +21,12 @@ FlowState BinghamBiviscosityModel::state(double shear_rate) const {
 const params::Schema& BinghamBiviscosityModel::schema() {
   // No defaults: a soil without its three primary parameters is an input
   // error, never a silent guess (the preset 'ground' gives the paper's).
+  // Search intervals of a calibration: wide enough for the soils of the
+  // paper and of JIS practice (q_u of a few kPa to a few hundred), narrow
+  // enough that a bracketing search needs few trials. Strength laws: in the
+  // rigid state the soil's viscosity is eta_p (1 + 1/(2 C_y)), so q_u ~ eta_p
+  // and ~ 1/C_y (for small C_y); tau_y sets the stress of the fluid state,
+  // q_u ~ tau_y.
   static const params::Schema s{
       .name = "bingham",
       .doc =
@@ -29,14 +35,24 @@ const params::Schema& BinghamBiviscosityModel::schema() {
           "state "
           "eta_r = eta_p (1 + 1/(2 C_y)).",
       .params = {
-          params::real("yield_stress", units::kPressure, std::nullopt, params::kStressRange,
-                       "yield value tau_y (paper Table 1 ground: 60 kPa)"),
-          params::real("plastic_viscosity", units::kViscosity, std::nullopt, params::kViscosityRange,
-                       "plastic viscosity eta_p (paper Table 1 ground: 17000 Pa*s)"),
-          params::real("yield_parameter", units::kDimensionless, std::nullopt,
-                       params::Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
-                       "yield parameter C_y: the rigid state is 1 + 1/(2 C_y) times as viscous as eta_p "
-                       "(paper Table 1 ground: 1e-4)")}};
+          params::with_search(
+              params::real("yield_stress", units::kPressure, std::nullopt, params::kStressRange,
+                           "yield value tau_y (paper Table 1 ground: 60 kPa)"),
+              {.lower = 1e4,
+               .upper = 3e5,
+               .log_scale = true,
+               .strength_exponent = 1.0,
+               .unit = "kPa",
+               .unit_scale = 1e-3}),
+          params::with_search(
+              params::real("plastic_viscosity", units::kViscosity, std::nullopt, params::kViscosityRange,
+                           "plastic viscosity eta_p (paper Table 1 ground: 17000 Pa*s)"),
+              {.lower = 1e3, .upper = 1e5, .log_scale = true, .strength_exponent = 1.0, .unit = "Pa*s"}),
+          params::with_search(params::real("yield_parameter", units::kDimensionless, std::nullopt,
+                                           params::Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
+                                           "yield parameter C_y: the rigid state is 1 + 1/(2 C_y) times as "
+                                           "viscous as eta_p (paper Table 1 ground: 1e-4)"),
+                              {.lower = 1e-6, .upper = 1e-2, .log_scale = true, .strength_exponent = -1.0})}};
   return s;
 }
 

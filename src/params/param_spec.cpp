@@ -107,6 +107,11 @@ ParamSpec with_default_note(ParamSpec spec, std::string note) {
   return spec;
 }
 
+ParamSpec with_search(ParamSpec spec, SearchHint hint) {
+  spec.search = std::move(hint);
+  return spec;
+}
+
 Range at_least(double v) { return Range{.min = v}; }
 Range greater_than(double v) { return Range{.min = v, .min_inclusive = false}; }
 Range between(double lo, double hi) { return Range{.min = lo, .max = hi}; }

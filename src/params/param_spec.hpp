@@ -39,6 +39,18 @@ struct Range {
   std::string str() const;  // "[2, 4.5]", "> 0", ...
 };
 
+// How a calibration (lab/calibration/) searches a material parameter: its
+// default interval [SI], whether on a log scale (it spans decades), how the
+// material's strength scales with it, strength ~ x^k (0: no law; it only
+// guides the first steps of a search), and the unit that tables show it in.
+struct SearchHint {
+  double lower = 0.0, upper = 0.0;
+  bool log_scale = false;
+  double strength_exponent = 0.0;
+  std::string unit;         // e.g. "kPa"
+  double unit_scale = 1.0;  // SI value x unit_scale = shown value
+};
+
 struct ParamSpec {
   std::string key;
   Kind kind = Kind::Real;
@@ -50,6 +62,7 @@ struct ParamSpec {
   int table_columns = 0;             // TimeTable: values per row after t; 0: one per spatial dimension
   std::string doc;
   std::string default_note;  // for defaults derived at load ("bounding box of the bodies")
+  std::optional<SearchHint> search;  // a material parameter a calibration may fit
 
   bool required() const { return !value && default_note.empty(); }
 };
@@ -82,6 +95,8 @@ ParamSpec scalar_time_table(std::string key, units::Dimension dim, Range range, 
 // A parameter without a default whose absence means something: `note` says
 // what (e.g. "the material's", "none"); docs and `mpsoil check` show it.
 ParamSpec with_default_note(ParamSpec spec, std::string note);
+// A material parameter that calibrations may fit, searched as `hint` says.
+ParamSpec with_search(ParamSpec spec, SearchHint hint);
 
 Range at_least(double v);
 Range greater_than(double v);

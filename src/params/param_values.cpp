@@ -61,4 +61,10 @@ std::vector<std::string> ParamValues::keys() const {
   return k;
 }
 
+const ParamValues& section(const Sections& sections, std::string_view name) {
+  for (const auto& [n, v] : sections)
+    if (n == name) return v;
+  throw std::logic_error("section [" + std::string(name) + "] was not parsed");
+}
+
 }  // namespace mpsoil::params

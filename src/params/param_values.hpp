@@ -4,6 +4,8 @@
 // where it came from so that later checks can point at the line.
 #include <map>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/error.hpp"
@@ -48,5 +50,12 @@ class ParamValues {
   std::map<std::string, Entry> values_;
   SourceLocation table_where_;
 };
+
+// Every section of a scenario, parsed, by name, in the order of the docs.
+// The components that own a section (a scheme, the loop) read their values
+// from here.
+using Sections = std::vector<std::pair<std::string, ParamValues>>;
+// The section `name`; a section that was never parsed is a bug (logic_error).
+const ParamValues& section(const Sections& sections, std::string_view name);
 
 }  // namespace mpsoil::params

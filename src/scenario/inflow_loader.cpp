@@ -13,6 +13,7 @@
 #include "params/closest.hpp"
 #include "params/toml_parse.hpp"
 #include "scenario/schema.hpp"
+#include "solver/scheme.hpp"
 
 namespace mpsoil {
 
@@ -183,13 +184,14 @@ void load_inlets_and_outlets(const toml::table& root, Scenario& sc, const std::s
   refuse_duplicate_names(sc.outlets, "outlet");
   // The consistent scheme keeps per-particle tables over the run (wall
   // distances, reactions) that a changing particle count would break.
-  if (sc.scheme == Scheme::Consistent && (!sc.inlets.empty() || !sc.outlets.empty())) {
+  if (!find_solver_scheme(sc.scheme)->inflow && (!sc.inlets.empty() || !sc.outlets.empty())) {
     const bool inlet = !sc.inlets.empty();
     throw InputError(
         inlet ? sc.inlets.front().where : sc.outlets.front().where,
-        fmt::format("{} '{}': inlets and outlets need [solver] scheme = \"classic\"; the consistent "
+        fmt::format("{} '{}': inlets and outlets need [solver] scheme = {}; the {} "
                     "scheme does not support them",
-                    inlet ? "inlet" : "outlet", inlet ? sc.inlets.front().name : sc.outlets.front().name));
+                    inlet ? "inlet" : "outlet", inlet ? sc.inlets.front().name : sc.outlets.front().name,
+                    schemes_supporting(&SchemeInfo::inflow), sc.scheme));
   }
 }
 

@@ -20,6 +20,7 @@
 #include "scenario/inflow_loader.hpp"
 #include "scenario/overrides.hpp"
 #include "scenario/schema.hpp"
+#include "solver/scheme.hpp"
 #include "units/units.hpp"
 
 namespace mpsoil {
@@ -335,6 +336,16 @@ void resolve_domain(Scenario& sc, const ParamValues& dv) {
   if (has_min || has_max) check_bodies_inside_domain(sc, dv);
 }
 
+// For a key unknown in [section] that another section declares (the
+// consistent scheme's keys were in [solver] before they got [consistent]).
+std::string key_of_other_section(std::string_view key, const std::string& section) {
+  std::vector<std::string> owners;
+  for (const params::Schema* other : scenario_schema::section_schemas())
+    if (other->name != section && other->find(key)) owners.push_back(fmt::format("[{}]", other->name));
+  if (owners.empty()) return {};
+  return fmt::format(" ('{}' is a key of {})", key, fmt::join(owners, ", "));
+}
+
 // A fluid under gravity with no wall at all falls out of the domain: refuse
 // it before the run instead of stopping it at the first escaped particle.
 void check_fluid_is_held(const Scenario& sc, const SourceLocation& where) {
@@ -387,7 +398,9 @@ Scenario load_scenario_table(const toml::table& root, std::string_view text, con
   auto parse_section = [&](const params::Schema& schema) {
     const toml::table empty;
     const toml::table* t = sub_table(root, schema.name, source_name);
-    ParamValues v = params::parse_table(t ? *t : empty, schema, ParseContext{.dimension = dim, .label = fmt::format("[{}]", schema.name)});
+    ParseContext ctx{.dimension = dim, .label = fmt::format("[{}]", schema.name)};
+    ctx.unknown_key_hint = [&](std::string_view key) { return key_of_other_section(key, schema.name); };
+    ParamValues v = params::parse_table(t ? *t : empty, schema, ctx);
     if (!t) v.set_table_location(SourceLocation{source_name});
     sc.sections.emplace_back(schema.name, v);
     return v;
@@ -426,68 +439,26 @@ Scenario load_scenario_table(const toml::table& root, std::string_view text, con
                                                           "[{:g}, {:g}] s", sc.time_step.dt_initial, sc.time_step.dt_min,
                                                           sc.time_step.dt_max));
 
-  const ParamValues pv = parse_section(scenario_schema::pressure());
-  sc.pressure.source = pv.string("source") == "density" ? PressureSource::Density : PressureSource::Mixed;
-  sc.pressure.relaxation = pv.real("relaxation");
-  sc.pressure.mixed_weight = pv.real("mixed_weight");
-  sc.pressure.density_step_factor = pv.real("density_step_factor");
-  sc.pressure.density_step_ratio = pv.real("density_step_ratio");
-  sc.pressure.compressibility = pv.real("compressibility");
-  const std::string& sd = pv.string("surface_detection");
-  sc.pressure.surface_detection = sd == "number_density"   ? SurfaceDetection::NumberDensity
-                                  : sd == "neighbor_count" ? SurfaceDetection::NeighborCount
-                                                           : SurfaceDetection::Asymmetry;
-  sc.pressure.asymmetry_threshold = pv.real("asymmetry_threshold");
-  sc.pressure.sparse_threshold = pv.real("sparse_threshold");
-  sc.pressure.gradient = pv.string("gradient") == "p_hat" ? GradientForm::PHat : GradientForm::Corrected;
-  sc.pressure.correction_threshold = pv.real("correction_threshold");
-  sc.pressure.surface_threshold = pv.real("surface_threshold");
-  sc.pressure.neighbor_threshold = pv.real("neighbor_threshold");
-  sc.pressure.clamp_negative = pv.boolean("clamp_negative");
-  sc.pressure.tolerance = pv.real("tolerance");
-  sc.pressure.max_iterations = static_cast<int>(pv.integer("max_iterations"));
-  sc.pressure.continue_on_failure = pv.string("on_failure") == "continue";
-  sc.pressure.preconditioner = pv.string("preconditioner");
-  sc.pressure.preconditioner_reuse = static_cast<int>(pv.integer("preconditioner_reuse"));
-
-  const ParamValues vv = parse_section(scenario_schema::viscosity());
-  const std::string& vm = vv.string("method");
-  sc.viscosity.method = vm == "auto" ? ViscosityMethod::Auto : vm == "explicit" ? ViscosityMethod::Explicit : ViscosityMethod::Implicit;
-  sc.viscosity.wall = vv.string("no_slip_wall") == "mirror" ? NoSlipWall::Mirror : NoSlipWall::WallVelocity;
-  sc.viscosity.tolerance = vv.real("tolerance");
-  sc.viscosity.max_iterations = static_cast<int>(vv.integer("max_iterations"));
-  sc.viscosity.preconditioner = vv.string("preconditioner");
-
-  const ParamValues cv = parse_section(scenario_schema::collision());
-  sc.collision.enabled = cv.boolean("enabled");
-  sc.collision.distance = cv.real("distance") * sc.spacing;
-  sc.collision.restitution = cv.real("restitution");
-
   const ParamValues solv = parse_section(scenario_schema::solver());
-  sc.scheme = solv.string("scheme") == "consistent" ? Scheme::Consistent : Scheme::Classic;
-  sc.consistent.penalty = solv.real("penalty");
-  sc.consistent.stabilization = solv.real("stabilization");
-  sc.consistent.tolerance = solv.real("tolerance");
-  sc.consistent.max_iterations = static_cast<int>(solv.integer("max_iterations"));
-  sc.consistent.divergence_tolerance = solv.real("divergence_tolerance");
-  sc.consistent.max_pressure_iterations = static_cast<int>(solv.integer("max_pressure_iterations"));
+  sc.scheme = solv.string("scheme");
+  // Every scheme's sections, whichever is chosen: a key mistyped in the
+  // sections of the other scheme is still an error, and one key switches.
+  for (const SchemeInfo& info : solver_schemes())
+    for (const params::Schema* section : info.sections()) parse_section(*section);
+  const SchemeInfo& scheme = *find_solver_scheme(sc.scheme);
 
-  const ParamValues shv = parse_section(scenario_schema::shifting());
-  sc.shifting.enabled = shv.boolean("enabled");
-  sc.shifting.coefficient = shv.real("coefficient");
-  sc.shifting.max_shift = shv.real("max_shift") * sc.spacing;
-
-  const ParamValues stv = parse_section(scenario_schema::surface_tension());
-  sc.surface_tension.enabled = stv.boolean("enabled");
-  sc.surface_tension.time_step_factor = stv.real("time_step_factor");
-  if (sc.surface_tension.enabled && sc.scheme == Scheme::Classic)
+  const ParamValues stv = parse_section(surface_tension_schema());
+  sc.surface_tension = read_surface_tension_settings(stv);
+  if (sc.surface_tension.enabled && !scheme.surface_tension)
     // Measured (docs/VERIFICATION.md, surface tension): with p = 0 fixed on
     // its surface particles the classic step loses about a quarter of the
     // Laplace pressure of a droplet and sheds the corners of a square one.
-    throw InputError(stv.where("enabled"),
-                     "[surface_tension] enabled = true needs [solver] scheme = \"consistent\": the classic scheme's "
-                     "p = 0 surface condition loses about a quarter of the Laplace pressure sigma kappa (see "
-                     "solver/surface_tension.hpp)");
+    throw InputError(
+        stv.where("enabled"),
+        fmt::format("[surface_tension] enabled = true needs [solver] scheme = {}: the {} scheme's "
+                    "p = 0 surface condition loses about a quarter of the Laplace pressure sigma "
+                    "kappa (see solver/surface_tension.hpp)",
+                    schemes_supporting(&SchemeInfo::surface_tension), sc.scheme));
 
   const ParamValues dv = parse_section(scenario_schema::domain());
 

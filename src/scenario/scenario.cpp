@@ -4,25 +4,6 @@
 
 namespace mpsoil {
 
-const char* to_string(ShapeKind k) {
-  switch (k) {
-    case ShapeKind::Box: return "box";
-    case ShapeKind::Cylinder: return "cylinder";
-    case ShapeKind::Sphere: return "sphere";
-    case ShapeKind::Mesh: return "mesh";
-  }
-  return "?";
-}
-
-const char* to_string(BodyRole r) {
-  switch (r) {
-    case BodyRole::Fluid: return "fluid";
-    case BodyRole::FixedWall: return "fixed_wall";
-    case BodyRole::MovingWall: return "moving_wall";
-  }
-  return "?";
-}
-
 namespace {
 nlohmann::json to_json(const params::ParamValues& v) {
   nlohmann::json j = nlohmann::json::object();
@@ -127,6 +108,18 @@ nlohmann::json Scenario::resolved_json() const {
       j["outlets"].push_back({{"name", out.name}, {"min", vec(out.min)}, {"max", vec(out.max)}});
   }
   return j;
+}
+
+Domain domain_of(const Scenario& sc) {
+  Domain d;
+  d.lo = sc.domain.min;
+  d.hi = sc.domain.max;
+  d.periodic = sc.domain.periodic;
+  return d;
+}
+
+MpsConstants make_mps_constants(const Scenario& sc) {
+  return make_mps_constants(sc.dimension, sc.spacing, sc.radius_number_density, sc.radius_laplacian);
 }
 
 }  // namespace mpsoil

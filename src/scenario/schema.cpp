@@ -5,6 +5,8 @@
 #include <stdexcept>
 
 #include "models/material_model.hpp"
+#include "solver/scheme.hpp"
+#include "solver/surface_tension_settings.hpp"
 
 namespace mpsoil::scenario_schema {
 
@@ -111,193 +113,20 @@ const Schema& time_step() {
   return s;
 }
 
-const Schema& pressure() {
-  static const Schema s{
-      .name = "pressure",
-      .doc = "Pressure Poisson equation (semi-implicit MPS, SPEC §3).",
-      .params = {
-          choice("source", "density", {"density", "mixed"},
-                 "density: relaxation (rho/dt_s^2)(n* - n0)/n0 (Koshizuka & Oka 1996; dt_s: see "
-                 "density_step_factor); mixed: velocity divergence plus a weighted density term (Tanaka & "
-                 "Masunaga 2010)"),
-          real("relaxation", u::kDimensionless, 0.2, Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
-               "density source only: relaxation coefficient that scales the source (0.2 in the reference MPS "
-               "code of Koshizuka's group; 1 is the unrelaxed source of Koshizuka & Oka 1996)"),
-          real("mixed_weight", u::kDimensionless, 0.05, between(0.0, 1.0),
-               "mixed source only: weight gamma of the density term"),
-          real(
-              "density_step_factor", u::kDimensionless, 0.1, between(0.0, 1.0),
-              "the density term's stiffness is rho/dt_s^2 (both sources), with dt_s the step that the "
-              "Courant and acceleration limits of [time_step] allow (dt_max, the viscous and capillary "
-              "limits and the landing on frame times left out), no shorter than dt and no longer than (a) "
-              "this factor times sqrt(l0 / a_p), a_p the largest acceleration the pressure gave a fluid "
-              "particle in the last step (|g| before the first), (b) the viscous time rho l0^2 / (2 d eta) "
-              "of the least viscous fluid particle, (c) density_step_ratio dt. So a step forced below those "
-              "limits corrects the density error at the same rate in time, not the same share per step. 0 is "
-              "the classic form, dt_s = dt, where the same particle disorder kicks harder the shorter the "
-              "step: a dam break at l0 = H/20 with dt_max 0.125 ms then holds, before the impact, twice to "
-              "seven times the kinetic energy that the fall released (docs/VERIFICATION.md, "
-              "dam_break_lobovsky_2d_study). (a) keeps a fluid at rest, whose Courant limit grows without "
-              "bound, stiff enough to carry its weight: with dt_s capped at 3 dt instead, the 3-D "
-              "hydrostatic column at dt = 2 ms lost particles through its floor. (b): past the viscous time "
-              "viscosity damps the kicks anyway, and a longer dt_s only lets the density error pile up (the "
-              "quasi-static UCT of the classic scheme, whose steps are far beyond it, keeps the classic "
-              "form). The density source removes the share relaxation of the velocity divergence in every "
-              "step whatever dt_s"),
-          real("density_step_ratio", u::kDimensionless, 8.0, at_least(1.0),
-               "the largest dt_s / dt (see density_step_factor; 1 is the classic form): the density error "
-               "piles up over the steps of one dt_s. Without this cap the dam break at l0 = H/20 with dt_max "
-               "0.0625 ms ran early in the collapse at dt_s = 38 dt and shot a particle out of the domain"),
-          real("compressibility", Dimension{1, -1, 2}, 0.45e-9, at_least(0.0),
-               "artificial compressibility alpha [1/Pa] added to the diagonal as alpha rho/dt^2 (Ikeda et "
-               "al. 2001)"),
-          choice("surface_detection", "asymmetry", {"number_density", "neighbor_count", "asymmetry"},
-                 "number_density: surface if n < beta n0; neighbor_count: surface if n < beta n0 or the "
-                 "neighbour count is below neighbor_threshold times the lattice count; asymmetry: surface if "
-                 "n < beta n0 and either |sum_j w_ij x_ij| / (n0 l0) > asymmetry_threshold (a one-sided "
-                 "neighbourhood) or n < sparse_threshold n0 (after Khayyer, Gotoh & Shao 2009)"),
-          real("surface_threshold", u::kDimensionless, 0.97, between(0.5, 1.0),
-               "beta of the number-density test"),
-          real("neighbor_threshold", u::kDimensionless, 0.85, between(0.5, 1.0),
-               "of the neighbour-count test"),
-          real("asymmetry_threshold", u::kDimensionless, 0.2, between(0.0, 1.0),
-               "of the asymmetry test; on the lattice a particle of the top row has 0.33 (R = 2.1 l0), one "
-               "row below 0.015"),
-          real("sparse_threshold", u::kDimensionless, 0.8, between(0.0, 1.0),
-               "of the asymmetry test: below this n/n0 a particle is surface whatever its neighbourhood"),
-          choice("gradient", "corrected", {"p_hat", "corrected"},
-                 "pressure gradient against p_hat = min over the neighbours: p_hat is paper Eq. 5 "
-                 "(Koshizuka & Oka 1996); corrected multiplies it by the corrective matrix (Khayyer & Gotoh "
-                 "2011), exact for a linear pressure on any particle arrangement"),
-          [] {
-            auto p = real("correction_threshold", u::kDimensionless, 0.8, between(0.05, 1.0),
-                          "corrected gradient only: the corrective matrix is used where its determinant is at "
-                          "least this fraction of the lattice value (1/d)^d, elsewhere (at and next to the free "
-                          "surface) the p_hat form; on the lattice the top row has 0.43 (2-D) and 0.35 (3-D). "
-                          "In 3-D, 0.5 left the hydrostatic column's pressure about 1 cm low at every l0 and "
-                          "threw particles out of the 3-D dam-break tank (docs/VERIFICATION.md, hydrostatic_3d)");
-            p.value_2d = Value{0.5};
-            return p;
-          }(),
-          boolean("clamp_negative", true, "set negative pressures to zero after the solve"),
-          real("tolerance", u::kDimensionless, 1e-8, Range{.min = 0.0, .max = 0.1, .min_inclusive = false},
-               "relative residual of the pressure solve"),
-          integer("max_iterations", 2000, between(1, 1000000), "iteration limit of the pressure solve"),
-          choice("preconditioner", "auto", {"auto", "none", "jacobi", "ssor", "ic0", "amg"},
-                 "preconditioner of the CG solve; auto: jacobi below 10000 unknowns, amg (smoothed "
-                 "aggregation) above"),
-          integer(
-              "preconditioner_reuse", 20, between(0, 1000),
-              "steps in a row that may carry the last AMG hierarchy over to the new pressure matrix (its "
-              "aggregates follow the particles) before a fresh set-up, sooner when the iterations grew by "
-              "half; 0: a fresh set-up every step. Carrying it over halved the 2-D dam-break benchmark's "
-              "pressure solve; 20 against 10 saves another 3 % of it (5 % in 3-D), 30 is slower again "
-              "(docs/PERFORMANCE.md). A checkpoint holds no hierarchy, so checkpoints and stop "
-              "requests wait for the next step whose solve sets up afresh (at most this many steps): a "
-              "resumed run is then bitwise the uninterrupted one"),
-          choice("on_failure", "stop", {"stop", "continue"},
-                 "what a solve that does not converge does: stop the run (final frame written) or continue"),
-      }};
-  return s;
-}
-
-const Schema& viscosity() {
-  static const Schema s{
-      .name = "viscosity",
-      .doc = "Viscous term of the predictor.",
-      .params = {
-          choice("method", "auto", {"auto", "explicit", "implicit"},
-                 "auto: implicit (backward Euler) whenever the explicit limit rho l0^2/(2 d eta) would force a "
-                 "smaller step than the other limits, else explicit"),
-          choice("no_slip_wall", "mirror", {"mirror", "wall_velocity"},
-                 "how no-slip walls hold the fluid. mirror: wall and dummy particles take the fluid particle's "
-                 "velocity mirrored through the wall surface (Morris et al. 1997), so no-slip holds on the surface "
-                 "half a spacing outside the last fluid row (channel-flow error second order in l0); "
-                 "wall_velocity: they carry the wall's own velocity (classic MPS), which moves the no-slip plane "
-                 "about 0.85 l0 into the wall (first order in l0, see docs/VERIFICATION.md)"),
-          real("tolerance", u::kDimensionless, 1e-8, Range{.min = 0.0, .max = 0.1, .min_inclusive = false},
-               "relative residual of the implicit viscosity solve"),
-          integer("max_iterations", 2000, between(1, 1000000), "iteration limit of the viscosity solve"),
-          choice("preconditioner", "auto", {"auto", "none", "jacobi", "ssor", "ic0", "amg"},
-                 "preconditioner of the CG solve; auto: jacobi below 20000 unknowns, amg (smoothed "
-                 "aggregation) above"),
-      }};
-  return s;
-}
-
-const Schema& collision() {
-  static const Schema s{
-      .name = "collision",
-      .doc = "Collision term against particle clumping (Lee et al. 2011): pairs closer than distance x l0 "
-             "that approach each other exchange momentum.",
-      .params = {
-          boolean("enabled", true, "apply the collision term"),
-          real("distance", u::kDimensionless, 0.5, between(0.1, 1.0), "collision distance, in units of l0"),
-          real("restitution", u::kDimensionless, 0.2, between(0.0, 1.0), "coefficient of restitution"),
-      }};
-  return s;
-}
-
 const Schema& solver() {
   static const Schema s{
       .name = "solver",
-      .doc = "Which formulation advances the flow (SPEC §4), and the settings of the consistent one.",
+      .doc =
+          "Which formulation advances the flow (SPEC §4). Each scheme has its own sections: classic "
+          "[pressure], [viscosity], [collision] and [shifting]; consistent [consistent]. Every section is "
+          "read and checked whichever scheme is chosen, so one key switches a file between them.",
       .params = {
-          choice("scheme", "classic", {"classic", "consistent"},
-                 "classic: semi-implicit MPS as in Koshizuka & Oka (1996) and the paper's MPS-CAE (pressure "
-                 "Poisson equation, Laplacian viscosity, p = 0 at the free surface); consistent: one implicit, "
-                 "coupled velocity-pressure solve per step in the energy form, with the full viscous stress "
-                 "2 eta D, a traction-free surface and wall forces as exact reactions (needed for viscous "
-                 "soil, see docs/VERIFICATION.md)"),
-          real("penalty", u::kDimensionless, 10.0, between(0.1, 1e4),
-               "consistent: augmented-Lagrangian penalty kappa in units of the particle's stiffness "
-               "eta + rho l0^2/dt; larger converges in fewer pressure updates, each velocity solve harder"),
-          real("stabilization", u::kDimensionless, 0.5, between(0.0, 10.0),
-               "consistent: weight c_s of the term that suppresses zero-energy (hourglass) velocity modes; "
-               "it vanishes for linear velocity fields"),
-          real("tolerance", u::kDimensionless, 1e-5, Range{.min = 0.0, .max = 0.1, .min_inclusive = false},
-               "consistent: relative residual of each velocity solve (block-Jacobi CG), relative to the whole load"),
-          integer("max_iterations", 5000, between(1, 10000000), "consistent: CG iterations per velocity solve"),
-          real("divergence_tolerance", u::kDimensionless, 1e-3, Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
-               "consistent: the pressure iteration stops when rms(div u) falls below this times the rms shear rate"),
-          integer("max_pressure_iterations", 40, between(1, 10000),
-                  "consistent: pressure (Uzawa) updates per step; reaching it without meeting "
-                  "divergence_tolerance is a failed solve"),
-      }};
-  return s;
-}
-
-const Schema& shifting() {
-  static const Schema s{
-      .name = "shifting",
-      .doc = "Particle shifting (after Xu et al. 2009, Lind et al. 2012): after the correction each interior "
-             "fluid particle moves by -coefficient l0^2 (d/n0) sum_j x_ij w_ij / r_ij^2, away from the crowded "
-             "side of its neighbourhood, at most max_shift; next to the free surface only along it.",
-      .params = {
-          boolean("enabled", true, "apply particle shifting"),
-          real("coefficient", u::kDimensionless, 0.05, between(0.0, 1.0), "D / l0^2 of the shift per step"),
-          real("max_shift", u::kDimensionless, 0.05, between(0.0, 1.0), "largest shift per step, in units of l0"),
-      }};
-  return s;
-}
-
-const Schema& surface_tension() {
-  static const Schema s{
-      .name = "surface_tension",
-      .doc = "Surface tension of the free surface (paper Eq. 2, the continuum-surface-force term sigma kappa "
-             "delta n; solver/surface_tension.hpp): each fluid particle near the surface feels sigma kappa grad C / "
-             "S, with C the smoothed fluid fraction, kappa the divergence of its outward normal and S the lattice "
-             "integral of |grad C| across a flat surface. sigma is the particle's material's surface_tension. "
-             "Interfaces between two fluids carry no tension.",
-      .params = {
-          boolean("enabled", false,
-                  "apply surface tension to the materials with surface_tension > 0 (off by default: the presets "
-                  "carry the paper's sigma, and for soil the paper found it negligible)"),
-          real("time_step_factor", u::kDimensionless, 1.0, between(0.01, 1.0),
-               "the step stays below this times the capillary limit of Galusinski & Vigneaux (2008), "
-               "(C2 tau_mu + sqrt((C2 tau_mu)^2 + 4 C1 tau_rho^2))/2 with tau_mu = eta l0/sigma, tau_rho = "
-               "sqrt(rho l0^3/sigma), C1 = 0.01, C2 = 10 (viscosity damps the shortest capillary waves: a soil "
-               "is not limited)"),
+          [] {
+            std::string doc;
+            for (const auto& info : solver_schemes())
+              doc += (doc.empty() ? "" : "; ") + info.name + ": " + info.doc;
+            return choice("scheme", "classic", solver_scheme_names(), doc);
+          }(),
       }};
   return s;
 }
@@ -329,7 +158,11 @@ const Schema& material_common() {
           }(),
           choice("model", "newtonian", model_names(), "constitutive model, see the model sections below"),
           [] {
-            auto p = real("density", u::kDensity, std::nullopt, kDensityRange, "mass density rho");
+            // Calibrations search it over the soils of practice; it barely
+            // changes a strength (paper Table 2), so it has no law.
+            auto p =
+                with_search(real("density", u::kDensity, std::nullopt, kDensityRange, "mass density rho"),
+                            {.lower = 500.0, .upper = 2500.0, .unit = "kg/m^3"});
             p.default_note = "required unless a preset gives it";
             return p;
           }(),
@@ -365,8 +198,15 @@ std::span<const MaterialPreset> material_presets() {
 }
 
 const std::vector<const Schema*>& section_schemas() {
-  static const std::vector<const Schema*> v = {&simulation(), &mps(), &time_step(), &pressure(),
-                                               &viscosity(),  &collision(), &solver(), &shifting(), &surface_tension(), &domain(), &output()};
+  // The loop's sections, then the scheme selector followed by every
+  // scheme's own, then the physics both schemes share.
+  static const std::vector<const Schema*> v = [] {
+    std::vector<const Schema*> all = {&simulation(), &mps(), &time_step(), &solver()};
+    for (const auto& info : solver_schemes())
+      for (const Schema* section : info.sections()) all.push_back(section);
+    for (const Schema* shared : {&surface_tension_schema(), &domain(), &output()}) all.push_back(shared);
+    return all;
+  }();
   return v;
 }
 
@@ -376,9 +216,12 @@ const std::vector<std::string>& shape_names() {
 }
 
 const std::vector<std::string>& top_level_sections() {
-  static const std::vector<std::string> v = {"simulation", "mps",    "time_step", "pressure",        "viscosity",
-                                             "collision",  "solver", "shifting",  "surface_tension", "domain",
-                                             "output",     "materials", "bodies", "inlets",          "outlets"};
+  static const std::vector<std::string> v = [] {
+    std::vector<std::string> names;
+    for (const Schema* section : section_schemas()) names.push_back(section->name);
+    for (const char* table : {"materials", "bodies", "inlets", "outlets"}) names.push_back(table);
+    return names;
+  }();
   return v;
 }
 

@@ -16,12 +16,9 @@ const params::Schema& mps();
 const params::Schema& output();
 const params::Schema& domain();
 const params::Schema& time_step();
-const params::Schema& pressure();
-const params::Schema& viscosity();
-const params::Schema& collision();
+// [solver]: which scheme (solver/scheme.hpp); each scheme declares its own
+// sections, listed by section_schemas().
 const params::Schema& solver();
-const params::Schema& shifting();
-const params::Schema& surface_tension();
 // Keys common to every material; the chosen model adds its own.
 const params::Schema& material_common();
 // The full schema of a material with the given (registered) model: the
@@ -37,8 +34,9 @@ const params::Schema& shape_keys(std::string_view shape);
 const params::Schema& inlet();
 const params::Schema& outlet();
 
-// The plain sections ([simulation], [mps], ...), in the order of the docs.
-// Every top-level section but materials and bodies is one of them.
+// The plain sections ([simulation], [mps], ..., every scheme's own), in the
+// order of the docs. Every top-level section but materials, bodies, inlets
+// and outlets is one of them.
 const std::vector<const params::Schema*>& section_schemas();
 
 const std::vector<std::string>& shape_names();

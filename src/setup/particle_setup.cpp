@@ -12,20 +12,11 @@
 #include "core/error.hpp"
 #include "core/printable.hpp"
 #include "geometry/body_builder.hpp"
+#include "geometry/body_shape.hpp"
 #include "geometry/lattice.hpp"
 #include "geometry/mesh_bodies.hpp"
 
 namespace mpsoil {
-
-std::unique_ptr<Shape> make_shape(const BodySpec& b, int dim) {
-  switch (b.shape) {
-    case ShapeKind::Box: return std::make_unique<Box>(b.min, b.max, dim);
-    case ShapeKind::Cylinder: return std::make_unique<Cylinder>(b.center, b.axis, b.radius, b.height, dim);
-    case ShapeKind::Sphere: return std::make_unique<Sphere>(b.center, b.radius, dim);
-    case ShapeKind::Mesh: throw std::logic_error("make_shape: a mesh body is not a primitive shape");
-  }
-  return nullptr;
-}
 
 namespace {
 // A wall box that spans a periodic axis has no faces across it: its layers

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "geometry/shapes.hpp"
+#include "geometry/body_shape.hpp"
 #include "particles/particle_set.hpp"
 #include "scenario/scenario.hpp"
 
@@ -23,10 +23,6 @@ struct ParticleSetup {
   std::vector<BodyParticleCounts> bodies;  // in scenario order
   std::size_t removed_overlaps = 0;        // fluid particles dropped inside solid walls
 };
-
-// The primitive shape of a box, cylinder or sphere body (not of a mesh body:
-// those are built by geometry/mesh_bodies.hpp).
-std::unique_ptr<Shape> make_shape(const BodySpec& body, int dimension);
 
 // Walls are built first; fluid particles that fall inside a solid wall are
 // then removed and counted, so a fluid body may overlap a plate.

@@ -1,6 +1,9 @@
 #pragma once
 // The time loop of the incompressible MPS solver: owns the state, the
-// neighbour search and the physics steps, and writes frames and the CSV log.
+// neighbour search and the solver scheme (solver/scheme.hpp) that advances
+// it, chooses the step size, moves the bodies, runs the inlets and outlets,
+// and writes frames, the CSV log and checkpoints. What happens inside a
+// step is the scheme's; the loop offers it the services of StepContext.
 #include <chrono>
 #include <filesystem>
 #include <functional>
@@ -9,24 +12,20 @@
 #include <string>
 #include <vector>
 
-#include "measure/body_forces.hpp"
 #include "neighbors/cell_grid.hpp"
 #include "neighbors/neighbor_list.hpp"
-#include "output/csv_writer.hpp"
 #include "output/frame_writer.hpp"
 #include "scenario/scenario.hpp"
 #include "setup/particle_setup.hpp"
 #include "simulation/checkpointing.hpp"
 #include "simulation/inflow.hpp"
 #include "simulation/progress.hpp"
-#include "solver/collision.hpp"
+#include "simulation/run_log.hpp"
+#include "solver/free_surface.hpp"
 #include "solver/mps_constants.hpp"
 #include "solver/particle_properties.hpp"
-#include "solver/particle_shifting.hpp"
-#include "solver/pressure_step.hpp"
-#include "solver/stokes_step.hpp"
+#include "solver/scheme.hpp"
 #include "solver/surface_tension.hpp"
-#include "solver/viscosity_step.hpp"
 #include "state/simulation_state.hpp"
 
 namespace mpsoil {
@@ -57,7 +56,7 @@ struct SimulationOptions {
   const SimulationState* resume_from = nullptr;
 };
 
-class Simulation {
+class Simulation final : private StepContext {
  public:
   Simulation(const Scenario& scenario, SimulationOptions options);
 
@@ -81,6 +80,7 @@ class Simulation {
   const MpsConstants& constants() const { return consts_; }
   const NeighborList& neighbors() const { return nl_; }
   const ParticleProperties& properties() const { return props_; }
+  const SolverScheme& scheme() const { return *scheme_; }
   // Free-surface flags of the state as it is now, in its particle order
   // (detected afresh: the pressure step's own flags belong to the positions
   // and order before the step's closing sort by cell).
@@ -92,11 +92,10 @@ class Simulation {
   // the inlets' layer sizes and particle masses.
   const FlowReport& last_flow() const { return inflow_.last_report(); }
   const Inflow& inflow() const { return inflow_; }
-  // Between two steps where a checkpoint resumes bit for bit: the classic
-  // pressure solve may carry its AMG hierarchy over steps, and a checkpoint
-  // does not hold one, so checkpoints (and stop requests) wait for a step
-  // whose solve sets up afresh, as the resumed run's first solve does.
-  bool at_resumable_step() const;
+  // Between two steps where a checkpoint resumes bit for bit (the scheme
+  // carries nothing over that a checkpoint does not hold): checkpoints and
+  // stop requests wait for one.
+  bool at_resumable_step() const { return scheme_->at_resumable_step(); }
   // The last checkpoint written by this run (empty if none).
   const std::filesystem::path& last_checkpoint() const { return last_checkpoint_; }
   // The signal that interrupted run() (RunStatus::Interrupted), or 0.
@@ -104,63 +103,57 @@ class Simulation {
   // Per particle: the flow state of its material at its shear rate
   // (Newtonian, rigid or fluid; walls Newtonian).
   FlowState flow_state(std::size_t i) const;
-  // The settings of the classic step's pressure solve, from the scenario.
-  LinearSolveSettings pressure_solve_settings() const;
 
  private:
+  // StepContext: what the scheme's step asks of the loop.
+  SimulationState& step_state() override { return state_; }
+  NeighborList& neighbor_list() override { return nl_; }
+  ParticleProperties& particle_properties() override { return props_; }
+  StepReport& report() override { return report_; }
+  std::span<const double> start_velocity(int axis) const override;
+  void apply_surface_tension(double dt, bool recompute) override;
+  void move_particles(double dt) override;
+  void rebuild_neighbors_in_place() override;
+  void refresh_properties() override;
+  void wrap_periodic() override;
+
+  // Refuses a checkpoint's state that the scenario cannot continue.
+  void check_resumable(const SimulationState& from) const;
   // A step needs the number densities at x* only, which it computes itself;
   // those at the positions it ends on are for whoever reads the state (the
   // frames, checkpoints, observers, tests). They are computed when first
   // read, from the list the step closed with (which is at those positions
-  // until the next step moves the particles), instead of at every step:
-  // 1.7 % of a 2-D dam-break step that nobody reads. A mid-step fault frame
-  // shows the last densities computed. Logically const: it fills a cache
-  // of the state's own values.
+  // until the next step moves the particles), instead of at every step: a
+  // pass over every pair that nobody may read. A mid-step fault frame shows
+  // the last densities computed. Logically const: it fills a cache of the
+  // state's own values.
   void refresh_number_density() const;
   // Grid and list at the present positions. With sort, the particles are
   // re-sorted by cell and their properties recomputed; without, only the
-  // wall densities are: for the classic step's list at x*, where no
-  // particle changed order, material or shear rate since the sorted build.
+  // wall densities are: for a list within a step, where no particle
+  // changed order, material or shear rate since the sorted build.
   void rebuild_neighbors(bool sort);
-  // Whether the list keeps near rows (r_nd) beside the full ones: whenever
-  // r_nd is inside the list's radius (they save more than they cost, see
-  // rebuild_neighbors).
-  bool keeps_near_rows() const;
-  // Density and viscosity of every particle from its material (and shear
-  // rate); walls take the density of the fluid beside them.
-  void refresh_properties();
-  void step_classic(double dt);
-  void step_consistent(double dt);
-  // Surface tension on the current positions, as dt a added to the fluid
-  // velocities (both schemes take it as a body force).
-  void apply_surface_tension(double dt);
-  void update_shear_rates();
-  std::vector<std::uint8_t> fixed_components() const;
-  // The next step, and the longest step that the Courant and acceleration
-  // limits alone allow (infinite where neither binds).
+  // The next step, and the longest step that the Courant limit and the
+  // scheme's stability limit alone allow (infinite where neither binds).
   struct StepChoice {
     double dt;
     double stability_limit;
   };
   StepChoice choose_dt() const;
-  // The step dt_s of the pressure source's density term, rho/dt_s^2
-  // (pressure.density_step_factor): the stability limit, no shorter than
-  // dt and no longer than factor sqrt(l0 / a_p) (a_p: the pressure's last
-  // largest acceleration), the viscous time of the least viscous particle
-  // and pressure.density_step_ratio dt.
-  double density_step(double dt, double stability_limit) const;
-  bool use_implicit_viscosity(double dt_other) const;
-  void advance_fluid(double dt);  // x += dt u for fluid particles
-  void move_walls(double dt);
-  void wrap_periodic();
-  void check_state() const;
+  // dt, or the capillary limit of surface tension where that is shorter.
+  double capillary_limit(double dt) const;
+  // After the scheme's step: the clock, inlets and outlets, the check, and
+  // the neighbours at the new positions.
+  void finish_step(double dt);
   void write_frame();
   // fault_particles.vtu in the output folder: the particles of a fault.
   void write_fault_particles(const std::vector<std::uint32_t>& ids) const;
-  void open_log();
   void save_checkpoint();
   bool checkpoint_due() const;
   void log_row(double wall_seconds);
+  // Between two steps of run(): a stop request, a due checkpoint. Returns
+  // true when the run was interrupted (a checkpoint was written).
+  bool between_steps(Progress& progress, bool& stop_noted);
 
   const Scenario& sc_;
   SimulationOptions opt_;
@@ -171,26 +164,16 @@ class Simulation {
   CellGrid grid_;
   NeighborList nl_;
   ParticleProperties props_;
-  ViscosityStep viscosity_;
-  PressureStep pressure_;
-  CollisionStep collision_;
-  StokesStep stokes_;
-  std::optional<WallDistance> wall_distance_;
-  GradientStencil shear_stencil_;  // classic scheme: for the shear rate of shear-dependent materials
-  bool shear_dependent_ = false;
-  std::vector<int> free_slip_axis_;  // per body: the normal axis of a free-slip plate (consistent), or -1
-  std::vector<BodyForce> consistent_forces_;
-  ParticleShifting shifting_;
+  std::unique_ptr<SolverScheme> scheme_;
+  FreeSurfaceSettings surface_detection_;  // of [pressure], for free_surface()
   SurfaceTension surface_tension_;
   // sigma per material while [surface_tension] is enabled, else empty.
   std::vector<double> sigma_;
   Inflow inflow_;
   StepReport report_;
   std::vector<double> u0x_, u0y_, u0z_;
-  std::vector<std::uint8_t> shifted_rows_;  // the rows shifting reads (classic step, 2-D)
-  std::vector<Vec3> wall_patches_;  // by particle id, see measure/wall_patches.hpp
   std::optional<FrameWriter> frames_;
-  std::optional<CsvWriter> log_;
+  std::optional<RunLog> log_;
   bool resumed_ = false;
   mutable bool number_density_stale_ = false;
   std::filesystem::path last_checkpoint_;

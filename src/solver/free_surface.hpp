@@ -6,11 +6,32 @@
 #include <vector>
 
 #include "neighbors/neighbor_list.hpp"
+#include "params/param_spec.hpp"
+#include "params/param_values.hpp"
 #include "particles/particle_set.hpp"
-#include "scenario/scenario.hpp"
 #include "solver/mps_constants.hpp"
 
 namespace mpsoil {
+
+enum class SurfaceDetection { NumberDensity, NeighborCount, Asymmetry };
+
+// How the free surface is found. Both schemes mark it in the frames; the
+// classic one holds p = 0 on it. Its keys are part of [pressure].
+struct FreeSurfaceSettings {
+  SurfaceDetection detection{};
+  double surface_threshold{};    // beta of n < beta n0
+  double neighbor_threshold{};   // of the lattice neighbour count
+  double asymmetry_threshold{};  // of |sum w x| / (n0 l0)
+  double sparse_threshold{};     // of n / n0
+};
+
+// The declarations of those keys, and their values from a parsed section.
+std::vector<params::ParamSpec> free_surface_params();
+FreeSurfaceSettings read_free_surface_settings(const params::ParamValues& section);
+
+// Whether a particle carries pressure (fluid and wall; dummies only
+// complete the number density).
+inline bool has_pressure(ParticleRole r) { return r != ParticleRole::Dummy; }
 
 // Marks fluid and wall particles of the free surface. Uses
 // ps.number_density, which must be current. Returns the count.
@@ -25,6 +46,6 @@ namespace mpsoil {
 //     in the Poisson equation instead of becoming a p = 0 hole whose
 //     neighbours then push it out.
 std::size_t detect_free_surface(const ParticleSet& ps, const NeighborList& nl, const MpsConstants& c,
-                                const PressureSettings& settings, std::vector<std::uint8_t>& surface);
+                                const FreeSurfaceSettings& settings, std::vector<std::uint8_t>& surface);
 
 }  // namespace mpsoil

@@ -1,7 +1,6 @@
 #pragma once
 // Lattice constants and operator coefficients of a scenario (SPEC §3),
 // computed once at set-up.
-#include "scenario/scenario.hpp"
 
 namespace mpsoil {
 
@@ -20,6 +19,8 @@ struct MpsConstants {
   double volume = 0.0;     // l0^d, the volume a particle stands for [m^d]
 };
 
-MpsConstants make_mps_constants(const Scenario& sc);
+// r_nd, r_lap: the influence radii [m] of the number density (and the
+// gradient) and of the Laplacian.
+MpsConstants make_mps_constants(int dimension, double spacing, double r_nd, double r_lap);
 
 }  // namespace mpsoil

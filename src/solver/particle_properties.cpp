@@ -8,8 +8,8 @@
 
 namespace mpsoil {
 
-void update_properties(const Scenario& sc, const ParticleSet& ps, std::span<const double> shear_rate,
-                       ParticleProperties& props) {
+void update_properties(std::span<const MaterialSpec> materials, std::span<const BodySpec> bodies,
+                       const ParticleSet& ps, std::span<const double> shear_rate, ParticleProperties& props) {
   const std::size_t n = ps.size();
   props.density.resize(n);
   props.viscosity.resize(n);
@@ -18,12 +18,12 @@ void update_properties(const Scenario& sc, const ParticleSet& ps, std::span<cons
   // its own (steel would make the wall pressure 8x too large): walls take
   // the largest fluid density of the scenario.
   double wall_density = 0.0, lightest = std::numeric_limits<double>::infinity();
-  for (const auto& b : sc.bodies)
+  for (const auto& b : bodies)
     if (b.role == BodyRole::Fluid) {
-      wall_density = std::max(wall_density, sc.materials[b.material].density);
-      lightest = std::min(lightest, sc.materials[b.material].density);
+      wall_density = std::max(wall_density, materials[b.material].density);
+      lightest = std::min(lightest, materials[b.material].density);
     }
-  if (wall_density == 0.0) wall_density = sc.materials.empty() ? 1000.0 : sc.materials[0].density;
+  if (wall_density == 0.0) wall_density = materials.empty() ? 1000.0 : materials[0].density;
   props.reference_density = wall_density;
   props.uniform_density = !(lightest < wall_density);
 
@@ -35,7 +35,7 @@ void update_properties(const Scenario& sc, const ParticleSet& ps, std::span<cons
   // clang-format on
   for (std::ptrdiff_t k = 0; k < sn; ++k) {
     const auto i = static_cast<std::size_t>(k);
-    const MaterialSpec& m = sc.materials[ps.material[i]];
+    const MaterialSpec& m = materials[ps.material[i]];
     if (ps.role[i] == ParticleRole::Fluid) {
       props.density[i] = m.density;
       props.viscosity[i] = m.instance->viscosity(shear_rate.empty() ? 0.0 : shear_rate[i]);
@@ -46,7 +46,7 @@ void update_properties(const Scenario& sc, const ParticleSet& ps, std::span<cons
     } else {
       props.density[i] = wall_density;
       props.viscosity[i] = 0.0;
-      props.no_slip[i] = sc.bodies[ps.body[i]].free_slip ? 0 : 1;
+      props.no_slip[i] = bodies[ps.body[i]].free_slip ? 0 : 1;
     }
   }
   props.max_viscosity = eta_max;

@@ -7,9 +7,10 @@
 #include <span>
 #include <vector>
 
+#include "geometry/body_spec.hpp"
+#include "models/material_spec.hpp"
 #include "neighbors/neighbor_list.hpp"
 #include "particles/particle_set.hpp"
-#include "scenario/scenario.hpp"
 
 namespace mpsoil {
 
@@ -30,8 +31,8 @@ struct ParticleProperties {
 };
 
 // `shear_rate` may be empty (Newtonian materials do not need it).
-void update_properties(const Scenario& sc, const ParticleSet& ps, std::span<const double> shear_rate,
-                       ParticleProperties& props);
+void update_properties(std::span<const MaterialSpec> materials, std::span<const BodySpec> bodies,
+                       const ParticleSet& ps, std::span<const double> shear_rate, ParticleProperties& props);
 
 // With fluids of different densities a wall particle takes the mean
 // density of the fluid particles within `radius` (weighted by w), so a

@@ -36,6 +36,7 @@ end_time = 10.0
 gravity = [{g}, 0.0]
 [solver]
 scheme = "consistent"
+[consistent]
 max_pressure_iterations = 200
 [time_step]
 dt_initial = 0.01

@@ -291,16 +291,14 @@ TEST_F(CalibrationInput, JournalResumesOnlyTheSameInput) {
     r.index = 1;
     r.request.settings = {{"uct.plastic_viscosity", "17000"}};
     r.status = "completed";
-    r.qu = 54e3;
-    r.strain_at_qu = 0.15;
-    r.e50 = 1e7;
+    r.results = {{"qu_Pa", 54e3}, {"strain_at_qu", 0.15}, {"E50_Pa", 1e7}};
     j.append(r);
   }
   std::ofstream(dir / "journal.jsonl", std::ios::app) << R"({"trial": 2, "settings": [[)";  // cut by a kill
   trials::Journal resumed(dir / "journal.jsonl", header, true, false);
   ASSERT_EQ(resumed.trials().size(), 1u);
   ASSERT_NE(resumed.find("uct.plastic_viscosity=17000"), nullptr);
-  EXPECT_DOUBLE_EQ(*resumed.find("uct.plastic_viscosity=17000")->qu, 54e3);
+  EXPECT_DOUBLE_EQ(*resumed.find("uct.plastic_viscosity=17000")->result("qu_Pa"), 54e3);
   EXPECT_THROW(trials::Journal(dir / "journal.jsonl", header, false, false), InputError);  // no --force
   try {
     trials::Journal changed(dir / "journal.jsonl", nlohmann::json{{"study", "calibrate"}, {"input", "b"}},

@@ -14,11 +14,11 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "measure/wall_patches.hpp"
 #include "scenario/loader.hpp"
 #include "setup/particle_setup.hpp"
-#include "setup/wall_surface.hpp"
-#include "solver/wall_distance.hpp"
+#include "solver/classic/wall_patches.hpp"
+#include "solver/classic/wall_surface.hpp"
+#include "solver/consistent/wall_distance.hpp"
 
 using namespace mpsoil;
 namespace fs = std::filesystem;
@@ -71,7 +71,8 @@ TEST(MeshScenario, UctFromMeshesMatchesThePrimitiveUctWithinOnePercent) {
       EXPECT_EQ(a.bodies[i].dummy, b.bodies[i].dummy) << a.bodies[i].name;
     }
     // The wall surfaces the plates stand for (pressure force) are those of the primitive boxes.
-    const auto pa = wall_patches(mesh, a.particles), pb = wall_patches(prim, b.particles);
+    const auto pa = wall_patches(mesh.bodies, 3, mesh.spacing, a.particles),
+               pb = wall_patches(prim.bodies, 3, prim.spacing, b.particles);
     Vec3 sa{0, 0, 0}, sb{0, 0, 0};
     double la = 0, lb = 0;
     for (std::size_t i = 0; i < a.particles.size(); ++i)
@@ -152,7 +153,10 @@ TEST(MeshScenario, WallDistanceOfAMeshPlateIsThatOfTheBoxPlate) {
   // the faces of the top plate a mesh plate and a box plate agree.
   const Scenario mesh = load_scenario_file(kSource / "examples/uct_from_stl/uct_from_stl.toml");
   const Scenario prim = load_scenario_file(kSource / "examples/uct_specimen_3d.toml");
-  const WallDistance dm(mesh), dp(prim);
+  const auto distance = [](const Scenario& sc) {
+    return WallDistance(sc.bodies, sc.dimension, sc.spacing, make_mps_constants(sc).r_max, domain_of(sc));
+  };
+  const WallDistance dm = distance(mesh), dp = distance(prim);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> xy(-0.039, 0.039), z(0.094, 0.116);
   const Vec3 offset{0, 0, -0.002};
@@ -169,7 +173,8 @@ TEST(MeshScenario, MeshWallSurfaceIsThatOfThePrimitiveWall) {
   const Scenario mesh = load_scenario_file(kSource / "examples/uct_from_stl/uct_from_stl.toml");
   const Scenario prim = load_scenario_file(kSource / "examples/uct_specimen_3d.toml");
   const ParticleSetup a = build_particles(mesh), b = build_particles(prim);
-  const auto sa = wall_surface_points(mesh, a.particles), sb = wall_surface_points(prim, b.particles);
+  const auto sa = wall_surface_points(mesh.bodies, 3, mesh.spacing, domain_of(mesh), a.particles),
+             sb = wall_surface_points(prim.bodies, 3, prim.spacing, domain_of(prim), b.particles);
   const auto key = [&](const ParticleSet& ps, std::size_t i) {
     std::array<long, 3> k{};
     for (std::size_t d = 0; d < 3; ++d) k[d] = std::lround(ps.position(i)[d] / mesh.spacing * 2.0);

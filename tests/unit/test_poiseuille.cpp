@@ -15,7 +15,7 @@
 #include "channel_flow.hpp"
 #include "scenario/loader.hpp"
 #include "simulation/simulation.hpp"
-#include "solver/viscosity_step.hpp"
+#include "solver/classic/viscosity_step.hpp"
 #include "verification_record.hpp"
 
 using namespace mpsoil;

@@ -1,4 +1,4 @@
-// Tests of PressureStep (src/solver/pressure_step.hpp) on the particles of a
+// Tests of PressureStep (src/solver/classic/pressure_step.hpp) on the particles of a
 // running 2-D dam break: where a carried-over pressure solve starts.
 #include <gtest/gtest.h>
 
@@ -9,6 +9,7 @@
 #include "mps/operators.hpp"
 #include "scenario/loader.hpp"
 #include "simulation/simulation.hpp"
+#include "solver/classic/classic_scheme.hpp"
 
 using namespace mpsoil;
 
@@ -19,10 +20,12 @@ namespace {
 // the solution has negative values that the default clamp sets to zero.
 struct RunningDamBreak {
   Scenario sc;
+  ClassicSettings classic;
   Simulation sim;
   RunningDamBreak()
       : sc(load_scenario_file(MPSOIL_SOURCE_DIR "/examples/dam_break_2d.toml",
                               {"simulation.particle_spacing=6.25mm", "pressure.preconditioner=amg"})),
+        classic(read_classic_settings(sc.sections, sc.spacing)),
         sim(sc, {}) {
     for (int k = 0; k < 30; ++k) sim.step();
   }
@@ -39,9 +42,9 @@ struct RunningDamBreak {
 
 TEST(PressureStep, CarriedOverSolveStartsFromTheUnclampedSolution) {
   RunningDamBreak run;
-  ASSERT_TRUE(run.sc.pressure.clamp_negative);
+  ASSERT_TRUE(run.classic.pressure.clamp_negative);
   const double dt = run.sim.state().dt;
-  const LinearSolveSettings s = run.sim.pressure_solve_settings();
+  const LinearSolveSettings s = pressure_solve_settings(run.classic.pressure, run.sc.dimension);
   ASSERT_EQ(s.preconditioner, linear::Preconditioner::amg);
   ASSERT_GT(s.max_setup_reuse, 0);
 
@@ -49,7 +52,7 @@ TEST(PressureStep, CarriedOverSolveStartsFromTheUnclampedSolution) {
   // clamp throws away is not nothing.
   {
     ParticleSet raw = run.particles();
-    PressureSettings keep = run.sc.pressure;
+    PressureSettings keep = run.classic.pressure;
     keep.clamp_negative = false;
     PressureStep step;
     ASSERT_TRUE(
@@ -62,7 +65,7 @@ TEST(PressureStep, CarriedOverSolveStartsFromTheUnclampedSolution) {
   PressureStep step;
   ASSERT_TRUE(step.next_solve_is_fresh(s));  // no set-up yet
   const SolveStats first = step.solve(ps, run.sim.neighbors(), run.sim.properties(), run.sim.constants(),
-                                      run.sc.pressure, dt, dt, s);
+                                      run.classic.pressure, dt, dt, s);
   ASSERT_TRUE(first.converged);
   ASSERT_GT(first.iterations, 0);
   // The next solve of the same system carries the hierarchy over, so it
@@ -72,13 +75,13 @@ TEST(PressureStep, CarriedOverSolveStartsFromTheUnclampedSolution) {
   ASSERT_FALSE(step.next_solve_is_fresh(s));
   ParticleSet again = ps;  // the clamped pressures
   const SolveStats carried = step.solve(ps, run.sim.neighbors(), run.sim.properties(), run.sim.constants(),
-                                        run.sc.pressure, dt, dt, s);
+                                        run.classic.pressure, dt, dt, s);
   EXPECT_TRUE(carried.converged);
   EXPECT_EQ(carried.iterations, 0);
 
   PressureStep fresh;
   const SolveStats from_clamped = fresh.solve(again, run.sim.neighbors(), run.sim.properties(),
-                                              run.sim.constants(), run.sc.pressure, dt, dt, s);
+                                              run.sim.constants(), run.classic.pressure, dt, dt, s);
   EXPECT_TRUE(from_clamped.converged);
   EXPECT_GT(from_clamped.iterations, 0);
 }
@@ -90,9 +93,9 @@ TEST(PressureStep, CarriedOverSolveStartsFromTheUnclampedSolution) {
 TEST(PressureStep, DensityTermTakesTheStiffnessOfItsOwnStep) {
   RunningDamBreak run;
   const double dt = run.sim.state().dt;
-  LinearSolveSettings s = run.sim.pressure_solve_settings();
+  LinearSolveSettings s = pressure_solve_settings(run.classic.pressure, run.sc.dimension);
   s.tolerance = 1e-12;  // so the comparisons below see the source, not the solver
-  PressureSettings settings = run.sc.pressure;
+  PressureSettings settings = run.classic.pressure;
   settings.clamp_negative = false;
   settings.compressibility = 0.0;
   ParticleSet at_rest = run.particles();

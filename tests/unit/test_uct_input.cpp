@@ -84,7 +84,7 @@ TEST(UctInput, DefaultIsThePapersTest) {
   const MaterialSpec& soil = c.scenario.materials[c.scenario.bodies[0].material];
   EXPECT_EQ(soil.model, "bingham");
   EXPECT_DOUBLE_EQ(soil.density, 1600.0);
-  EXPECT_EQ(c.scenario.scheme, Scheme::Consistent);
+  EXPECT_EQ(c.scenario.scheme, "consistent");
   // --set reaches every parameter through the same checks.
   const UctCase d = load_uct(std::nullopt, {"uct.density=1172", "uct.particle_spacing=2 mm"});
   EXPECT_DOUBLE_EQ(d.scenario.materials[d.scenario.bodies[0].material].density, 1172.0);

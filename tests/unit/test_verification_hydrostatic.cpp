@@ -113,7 +113,7 @@ void run_hydrostatic(const HydrostaticCase& hc) {
         fmt::format(
             "examples/{} with end_time = {} s, l0 = {} m (test overrides: {}); averages over every step with "
             "t >= {} s ({} steps). Force: the tank's pressure force (wall pressure x face area, "
-            "measure/body_forces), vertical component. Profile: mean pressure of the fluid "
+            "solver/classic/wall_forces), vertical component. Profile: mean pressure of the fluid "
             "particles in each lattice row against rho g (h - z) at the row centre, error "
             "relative to rho g h, maximum over the rows. Largest particle speed after settling "
             "{:.3g} m/s; particles outside the tank at the end: {}.",

@@ -16,7 +16,7 @@ using trials::TrialResult;
 std::vector<trials::Setting> trial_settings(const CalibrationSpec& spec, const std::vector<double>& x) {
   std::vector<trials::Setting> s = spec.extra_settings;
   if (spec.fixed_yield_stress)
-    s.push_back({"uct.yield_stress", trials::exact_text(*spec.fixed_yield_stress)});
+    s.push_back({spec.test->name + ".yield_stress", trials::exact_text(*spec.fixed_yield_stress)});
   for (std::size_t i = 0; i < spec.free.size(); ++i)
     s.push_back({spec.free[i].setting_path(), trials::exact_text(x[i])});
   return s;
@@ -36,20 +36,20 @@ double curve_gap(const uct::Curve& target, const uct::Curve& trial) {
 namespace {
 
 double strength_error(const CalibrationSpec& spec, const TrialResult& r) {
-  const double q = r.has_strength() ? *r.qu : 0.0;
+  const double q = has_strength(r) ? *trial_qu(r) : 0.0;
   return q / *spec.target_qu - 1.0;
 }
 
 double strain_error(const CalibrationSpec& spec, const TrialResult& r) {
-  if (!r.has_strength() || !r.strain_at_qu) return 1.0;
-  return *r.strain_at_qu / *spec.target_strain - 1.0;
+  if (!has_strength(r) || !trial_eps_f(r)) return 1.0;
+  return *trial_eps_f(r) / *spec.target_strain - 1.0;
 }
 
 }  // namespace
 
 double objective(const CalibrationSpec& spec, const TrialResult& r, const uct::Curve& curve) {
   if (!spec.target_curve.empty()) {
-    const double g = r.has_strength() ? curve_gap(spec.target_curve, curve) : 1.0;
+    const double g = has_strength(r) ? curve_gap(spec.target_curve, curve) : 1.0;
     return g * g;
   }
   const double eq = strength_error(spec, r);
@@ -62,7 +62,7 @@ double objective(const CalibrationSpec& spec, const TrialResult& r, const uct::C
 }
 
 bool meets_target(const CalibrationSpec& spec, const TrialResult& r, const uct::Curve& curve) {
-  if (!r.has_strength()) return false;
+  if (!has_strength(r)) return false;
   if (!spec.target_curve.empty()) return curve_gap(spec.target_curve, curve) <= spec.curve_tolerance;
   if (std::abs(strength_error(spec, r)) > spec.tolerance) return false;
   return !spec.target_strain || std::abs(strain_error(spec, r)) <= spec.strain_tolerance;
@@ -86,7 +86,9 @@ CalibrationOutcome calibrate(const CalibrationSpec& spec, const std::vector<doub
     std::vector<TrialResult> results = executor.run(batch);
     for (std::size_t i = 0; i < results.size(); ++i) {
       const uct::Curve curve =
-          spec.target_curve.empty() ? uct::Curve{} : trials::read_trial_curve(study_dir / results[i].out_dir);
+          spec.target_curve.empty()
+              ? uct::Curve{}
+              : trials::read_trial_curve(study_dir / results[i].out_dir, spec.test->curve);
       const Score sc{objective(spec, results[i], curve), meets_target(spec, results[i], curve)};
       const double rank = sc.met ? -1.0 : sc.objective;
       if (rank < best) best = rank, out.best = static_cast<int>(out.trials.size());
@@ -121,11 +123,11 @@ CalibrationOutcome calibrate(const CalibrationSpec& spec, const std::vector<doub
       std::vector<RootSample> samples;
       for (std::size_t i = 0; i < rs.size(); ++i) {
         RootSample s{.u = us[i]};
-        if (rs[i].has_strength() && *rs[i].qu > 0) {
+        if (has_strength(rs[i]) && *trial_qu(rs[i]) > 0) {
           s.kind = RootSample::Kind::Value;
-          s.f = std::log(*rs[i].qu / *spec.target_qu);
+          s.f = std::log(*trial_qu(rs[i]) / *spec.target_qu);
         } else {
-          s.kind = rs[i].collapsed() || (rs[i].has_strength() && *rs[i].qu <= 0)
+          s.kind = rs[i].collapsed() || (has_strength(rs[i]) && *trial_qu(rs[i]) <= 0)
                        ? RootSample::Kind::BelowTarget
                        : RootSample::Kind::Unknown;
         }

@@ -88,7 +88,8 @@ void write_calibration_report(const std::filesystem::path& dir, const std::files
     for (std::size_t k = 0; k < spec.free.size(); ++k)
       md += fmt::format("{}{} = {}", k ? ", " : "", spec.free[k].name,
                         format_parameter(spec.free[k], out.values[out.best][k]));
-    md += fmt::format(" -> q_u = {} kPa at eps = {} %\n\n", optional_kpa(b.qu), optional_pct(b.strain_at_qu));
+    md += fmt::format(" -> q_u = {} kPa at eps = {} %\n\n", optional_kpa(trial_qu(b)),
+                      optional_pct(trial_eps_f(b)));
   }
   if (!out.message.empty()) md += fmt::format("{}\n\n", out.message);
   md += "| trial |";
@@ -101,17 +102,18 @@ void write_calibration_report(const std::filesystem::path& dir, const std::files
     md += fmt::format("| {}{} |", t.index, static_cast<int>(i) == out.best ? " *" : "");
     for (std::size_t k = 0; k < spec.free.size(); ++k)
       md += fmt::format(" {} |", format_parameter(spec.free[k], out.values[i][k]));
-    const std::string err = spec.target_qu && t.has_strength()
-                                ? fmt::format("{:+.2f}", 100 * (*t.qu / *spec.target_qu - 1))
+    const std::string err = spec.target_qu && has_strength(t)
+                                ? fmt::format("{:+.2f}", 100 * (*trial_qu(t) / *spec.target_qu - 1))
                                 : "-";
-    md += fmt::format(" {} | {} | {} | {} | {:.1f} |\n", t.status, optional_kpa(t.qu), err,
-                      optional_pct(t.strain_at_qu), t.wall_seconds);
+    md += fmt::format(" {} | {} | {} | {} | {:.1f} |\n", t.status, optional_kpa(trial_qu(t)), err,
+                      optional_pct(trial_eps_f(t)), t.wall_seconds);
   }
   md += "\n![every trial's curve against the target](trials.svg)\n";
   write_file_atomic(dir / "calibration.md", md);
 
   // Plot
-  trials::CurvePlot plot{.title = fmt::format("calibration: {} trials", out.trials.size()),
+  trials::CurvePlot plot{.curve = spec.test->curve,
+                         .title = fmt::format("calibration: {} trials", out.trials.size()),
                          .dimension = ctx.dimension,
                          .highlight = out.best};
   for (std::size_t i = 0; i < out.trials.size(); ++i) {

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "lab/calibration/free_parameters.hpp"
+#include "lab/uct/uct_test.hpp"
 #include "params/closest.hpp"
 #include "params/toml_parse.hpp"
 
@@ -18,15 +19,28 @@ namespace u = units;
 double FreeParameter::to_search(double v) const { return log_scale ? std::log(v) : v; }
 double FreeParameter::from_search(double s) const { return log_scale ? std::exp(s) : s; }
 
+namespace {
+// "plastic_viscosity 1e3 ... 1e5 Pa*s, ..." from the models' declarations.
+std::string default_bounds_text() {
+  std::string text;
+  for (const Calibratable& c : calibratable_parameters())
+    text += fmt::format("{}{} {:g} ... {:g}{}{}", text.empty() ? "" : ", ", c.name, c.lower * c.unit_scale,
+                        c.upper * c.unit_scale, c.unit.empty() ? "" : " ", c.unit);
+  return text;
+}
+}  // namespace
+
 const Schema& calibrate_schema() {
   static const Schema s{
       .name = "calibrate",
       .doc =
-          "Back-calculation of soil parameters (`mpsoil calibrate`): the UCT of this file is run with the "
-          "free parameters varied until it matches the target. A calibration file is a UCT file with this "
-          "table; `[calibrate.bounds]` gives `name = [lower, upper]` per free parameter (defaults: "
-          "plastic_viscosity 1e3 ... 1e5 Pa*s, yield_parameter 1e-6 ... 1e-2, yield_stress 10 ... 300 kPa, "
-          "density 500 ... 2500 kg/m^3); `[calibrate.for_each]` gives one key with a list or range of values "
+          "Back-calculation of material parameters (`mpsoil calibrate`): the lab test of this file (`test`, "
+          "the UCT by default) is run with the free parameters varied until it matches the target. A "
+          "calibration file is the test's file with this table; `[calibrate.bounds]` gives `name = [lower, "
+          "upper]` per free parameter (defaults: " +
+          default_bounds_text() +
+          "; each parameter as its material model declares it); `[calibrate.for_each]` gives one key with a "
+          "list or range of values "
           "(as in [sweep.vary]) and runs one calibration per value (e.g. per particle size). One free "
           "parameter and a strength target: a root finder on log q_u that starts from the soil's value, "
           "steps "
@@ -34,6 +48,7 @@ const Schema& calibrate_schema() {
           "otherwise "
           "NLopt minimises the objective of `optimizer`.",
       .params = {
+          trials::lab_test_param(),
           with_default_note(real("target_strength", u::kPressure, std::nullopt, greater_than(0.0),
                                  "target unconfined compressive strength q_u"),
                             "none (give this or target_curve)"),
@@ -70,9 +85,11 @@ const Schema& calibrate_schema() {
 
 namespace {
 
-FreeParameter make_free(const Calibratable& c) { return FreeParameter{c}; }
+FreeParameter make_free(const Calibratable& c, const std::string& section) {
+  return FreeParameter{c, section};
+}
 
-void read_bounds(const toml::table& bounds, std::vector<FreeParameter>& free) {
+void read_bounds(const toml::table& bounds, std::vector<FreeParameter>& free, const Schema& section) {
   std::vector<std::string> free_names;
   for (const FreeParameter& f : free) free_names.push_back(f.name);
   for (const auto& [key, node] : bounds) {
@@ -94,7 +111,7 @@ void read_bounds(const toml::table& bounds, std::vector<FreeParameter>& free) {
                        fmt::format("[calibrate.bounds]: {} must be [lower, upper], e.g. [\"1000 Pa*s\", "
                                    "\"1e5 Pa*s\"]",
                                    name));
-    const ParamSpec* spec = uct::uct_schema().find(name);
+    const ParamSpec* spec = section.find(name);
     ParamSpec bound = *spec;
     bound.range = Range{};  // checked below, as a pair
     const ParseContext ctx{.dimension = 3, .label = "[calibrate.bounds]"};
@@ -108,8 +125,8 @@ void read_bounds(const toml::table& bounds, std::vector<FreeParameter>& free) {
     if (!spec->range.contains(lo) || !spec->range.contains(hi))
       throw InputError(where,
                        fmt::format("[calibrate.bounds]: {} = [{:g}, {:g}] leaves the allowed range {} of "
-                                   "[uct] {}",
-                                   name, lo, hi, spec->range.str(), name));
+                                   "[{}] {}",
+                                   name, lo, hi, spec->range.str(), section.name, name));
     if (it->log_scale && lo <= 0)
       throw InputError(where,
                        fmt::format("[calibrate.bounds]: {} is searched on a log scale; its lower bound "
@@ -140,12 +157,19 @@ CalibrationSpec read_calibration_spec(const trials::StudyInput& input) {
           "[calibrate.for_each] must hold exactly one key with its values, e.g. particle_spacing = "
           "[\"3 mm\", \"2 mm\"]");
     for_each = sweep::read_sweep_axis(std::string(t->begin()->first.str()), t->begin()->second,
-                                      "[calibrate.for_each]");
+                                      "[calibrate.for_each]", *input.test);
     table.erase("for_each");
   }
   const ParamValues v =
       parse_table(table, calibrate_schema(), ParseContext{.dimension = 3, .label = "[calibrate]"});
+  for (const char* key : {uct::kStrengthResult, uct::kFailureStrainResult})
+    if (!input.test->find_result(key))
+      throw InputError(v.where("test"),
+                       fmt::format("[calibrate]: test '{}' reports no {}, and a calibration fits "
+                                   "the strength q_u ({}) and eps_f ({})",
+                                   input.test->name, key, uct::kStrengthResult, uct::kFailureStrainResult));
   CalibrationSpec s;
+  s.test = input.test;
   if (v.has("target_strength")) s.target_qu = v.real("target_strength");
   if (v.has("target_failure_strain")) {
     if (!s.target_qu)
@@ -174,10 +198,10 @@ CalibrationSpec read_calibration_spec(const trials::StudyInput& input) {
   for (const std::string& name : v.list("free")) {
     if (std::any_of(s.free.begin(), s.free.end(), [&](const FreeParameter& f) { return f.name == name; }))
       throw InputError(v.where("free"), fmt::format("[calibrate]: '{}' is listed twice in free", name));
-    s.free.push_back(make_free(*find_calibratable(name)));
+    s.free.push_back(make_free(*find_calibratable(name), input.test->name));
   }
   if (s.free.empty()) throw InputError(v.where("free"), "[calibrate]: free must name at least one parameter");
-  read_bounds(bounds, s.free);
+  read_bounds(bounds, s.free, input.test->schema());
   if (v.boolean("fix_yield_stress")) {
     if (std::any_of(s.free.begin(), s.free.end(),
                     [](const FreeParameter& f) { return f.name == "yield_stress"; }))

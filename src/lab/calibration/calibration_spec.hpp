@@ -1,7 +1,8 @@
 #pragma once
 // What a calibration fits and to what: the [calibrate] table of a
-// calibration file (a UCT file with this one more table), or the flags of
-// `mpsoil calibrate`, which set the same keys.
+// calibration file (a lab test's file, a UCT file by default, with this one
+// more table), or the flags of `mpsoil calibrate`, which set the same keys.
+// It fits the test's strength result q_u (and eps_f, or its curve).
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "lab/sweep/sweep_spec.hpp"
 #include "lab/trials/study_input.hpp"
 #include "lab/uct/measured_curve.hpp"
+#include "lab/uct/uct_test.hpp"
 #include "params/param_spec.hpp"
 
 namespace mpsoil::calibration {
@@ -17,7 +19,8 @@ namespace mpsoil::calibration {
 // A calibratable parameter as this calibration uses it: its declaration
 // with the bounds of [calibrate.bounds] in place of the defaults.
 struct FreeParameter : Calibratable {
-  std::string setting_path() const { return "uct." + name; }
+  std::string section;  // the test's section, whose key of this name overrides the material's
+  std::string setting_path() const { return section + "." + name; }
   // Search coordinate: log(value) or value.
   double to_search(double v) const;
   double from_search(double u) const;
@@ -28,6 +31,7 @@ struct CalibrationSpec {
   std::optional<double> target_strain;  // eps_f [-]
   uct::Curve target_curve;              // (strain, stress [Pa]); empty: none
   std::string target_curve_file;
+  const lab::LabTestInfo* test = nullptr;  // the test every trial runs; its section sets the parameters
   std::vector<FreeParameter> free;
   std::optional<double> fixed_yield_stress;  // tau_y set for every trial (the paper's method)
   double tolerance = 0.01, strain_tolerance = 0.05, curve_tolerance = 0.02, strain_weight = 1.0;
@@ -46,6 +50,15 @@ struct CalibrationSpec {
 };
 
 const params::Schema& calibrate_schema();
+
+// What a calibration reads of a trial: the strength q_u and the strain
+// eps_f at it, when the trial gave them (lab/uct/uct_test.hpp).
+inline std::optional<double> trial_qu(const trials::TrialResult& r) { return r.result(uct::kStrengthResult); }
+inline std::optional<double> trial_eps_f(const trials::TrialResult& r) {
+  return r.result(uct::kFailureStrainResult);
+}
+// A strength the search may use: the test ran, carried load and gave q_u.
+inline bool has_strength(const trials::TrialResult& r) { return r.has_result(uct::kStrengthResult); }
 
 // Reads and checks [calibrate] of `input` (InputError with file:line and
 // key), including the bounds and the target curve.

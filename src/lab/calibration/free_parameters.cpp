@@ -1,20 +1,33 @@
 #include "lab/calibration/free_parameters.hpp"
 
+#include "models/material_model.hpp"
+#include "scenario/schema.hpp"
+
 namespace mpsoil::calibration {
 
+namespace {
+void add_searchable(const params::Schema& schema, std::vector<Calibratable>& list) {
+  for (const params::ParamSpec& p : schema.params) {
+    if (!p.search) continue;
+    bool known = false;
+    for (const Calibratable& c : list) known = known || c.name == p.key;
+    if (known) continue;  // two models with one parameter name share its hint (the first model's)
+    const params::SearchHint& h = *p.search;
+    list.push_back({p.key, h.lower, h.upper, h.log_scale, h.unit, h.unit_scale, h.strength_exponent});
+  }
+}
+}  // namespace
+
 const std::vector<Calibratable>& calibratable_parameters() {
-  // Default bounds: wide enough for the soils of the paper and of JIS
-  // practice (q_u of a few kPa to a few hundred), narrow enough that a
-  // bracketing search needs few trials. Exponents: in the rigid state the
-  // soil's viscosity is eta_p (1 + 1/(2 C_y)), so q_u ~ eta_p and ~ 1/C_y
-  // (for small C_y); tau_y sets the stress of the fluid state, q_u ~ tau_y;
-  // density barely matters (paper Table 2), so it has no law.
-  static const std::vector<Calibratable> list{
-      {"plastic_viscosity", 1e3, 1e5, true, "Pa*s", 1.0, 1.0},
-      {"yield_parameter", 1e-6, 1e-2, true, "", 1.0, -1.0},
-      {"yield_stress", 1e4, 3e5, true, "kPa", 1e-3, 1.0},
-      {"density", 500.0, 2500.0, false, "kg/m^3", 1.0, 0.0},
-  };
+  // Whatever the material models declare with a search hint, model by
+  // model in the order of the registry, then the keys every material has:
+  // a new model's parameters are calibratable without a change here.
+  static const std::vector<Calibratable> list = [] {
+    std::vector<Calibratable> all;
+    for (const ModelInfo& model : material_models()) add_searchable(model.schema(), all);
+    add_searchable(scenario_schema::material_common(), all);
+    return all;
+  }();
   return list;
 }
 

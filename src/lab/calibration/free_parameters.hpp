@@ -1,14 +1,15 @@
 #pragma once
-// The soil parameters a calibration may fit: each a [uct] key, with the
-// default search interval and scale declared once here. The interval's
-// units come from the key's declaration in the [uct] schema.
+// The material parameters a calibration may fit: those that a material
+// model (models/) or the common material keys declare with a search hint
+// (params::SearchHint), each also a [uct] key that overrides the soil's
+// value. A new model's parameters are calibratable without a change here.
 #include <string>
 #include <vector>
 
 namespace mpsoil::calibration {
 
 struct Calibratable {
-  std::string name;     // the [uct] key, e.g. "plastic_viscosity"
+  std::string name;     // the parameter (and [uct] key), e.g. "plastic_viscosity"
   double lower, upper;  // default bounds [SI]
   bool log_scale;       // search in log(value): the parameter spans decades
   std::string unit;     // for tables and plots

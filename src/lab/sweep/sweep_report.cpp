@@ -23,20 +23,25 @@ std::string number(const std::optional<double>& v, double scale, const char* fmt
 }  // namespace
 
 void write_sweep_report(const std::filesystem::path& dir, const SweepSpec& spec,
-                        const std::vector<trials::TrialResult>& results, int dimension) {
+                        const std::vector<trials::TrialResult>& results, const lab::LabTestInfo& test,
+                        int dimension) {
   std::string csv = "point";
   for (const SweepAxis& a : spec.axes) csv += "," + csv_cell(a.key);
-  csv += ",status,qu [kPa],strain_at_qu [%],E50 [MPa],trial_dir\n";
+  csv += ",status";
   std::string md = fmt::format("# {}\n\n| point |", spec.title);
   for (const SweepAxis& a : spec.axes) md += fmt::format(" {} |", a.key);
-  md += " status | q_u [kPa] | eps_f [%] | E50 [MPa] | wall [s] |\n|---|";
-  for (std::size_t k = 0; k < spec.axes.size(); ++k) md += "---|";
-  md += "---|---|---|---|---|\n";
+  md += " status |";
+  for (const lab::ResultSpec& res : test.results) {
+    csv += fmt::format(",{} [{}]", res.label, res.unit);
+    md += fmt::format(" {} [{}] |", res.label, res.unit);
+  }
+  csv += ",trial_dir\n";
+  md += " wall [s] |\n|---|";
+  for (std::size_t k = 0; k < spec.axes.size() + test.results.size() + 2; ++k) md += "---|";
+  md += "\n";
   std::vector<std::string> labels;
   for (std::size_t i = 0; i < results.size(); ++i) {
     const trials::TrialResult& r = results[i];
-    const std::string qu = number(r.qu, 1e-3, "{:.2f}"), ef = number(r.strain_at_qu, 100.0, "{:.2f}"),
-                      e50 = number(r.e50, 1e-6, "{:.3g}");
     csv += std::to_string(i + 1);
     md += fmt::format("| {} |", i + 1);
     std::string label;
@@ -47,16 +52,22 @@ void write_sweep_report(const std::filesystem::path& dir, const SweepSpec& spec,
       label += fmt::format("{}{} = {}", k ? ", " : "", spec.axes[k].key, value);
     }
     labels.push_back(label);
-    csv += fmt::format(",{},{},{},{},{}\n", r.status, qu, ef, e50, r.out_dir);
-    md += fmt::format(" {} | {} | {} | {} | {:.1f} |\n", r.status, qu.empty() ? "-" : qu,
-                      ef.empty() ? "-" : ef, e50.empty() ? "-" : e50, r.wall_seconds);
+    csv += "," + r.status;
+    md += fmt::format(" {} |", r.status);
+    for (const lab::ResultSpec& res : test.results) {
+      const std::string v = number(r.result(res.key), res.unit_scale, res.format.c_str());
+      csv += "," + v;
+      md += fmt::format(" {} |", v.empty() ? "-" : v);
+    }
+    csv += fmt::format(",{}\n", r.out_dir);
+    md += fmt::format(" {:.1f} |\n", r.wall_seconds);
   }
   md += "\n![stress-strain curves of every point](curves.svg)\n";
   write_file_atomic(dir / "results.csv", csv);
   write_file_atomic(dir / "results.md", md);
 
   static const char* measured_colors[] = {"#2ca02c", "#17becf", "#bcbd22"};
-  trials::CurvePlot plot{.title = spec.title, .dimension = dimension, .labels = labels};
+  trials::CurvePlot plot{.curve = test.curve, .title = spec.title, .dimension = dimension, .labels = labels};
   for (std::size_t m = 0; m < spec.measured.size(); ++m)
     plot.references.push_back(PlotSeries{.label = spec.measured[m].label,
                                          .points = spec.measured[m].curve,

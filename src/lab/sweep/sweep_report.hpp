@@ -1,9 +1,9 @@
 #pragma once
 // The results of a sweep: results.csv (one row per point, in point order,
-// nothing that depends on timing, so a serial and an MPI sweep give the
-// same file), results.md (the same as a table, like the paper's Tables 2
-// and 3, plus wall times) and curves.svg (every point's curve and the
-// measured ones, like its Figs. 3-5).
+// the test's named results as its declaration shows them, nothing that
+// depends on timing, so a serial and an MPI sweep give the same file), results.md (the same as a table, like
+// the paper's Tables 2 and 3, plus wall times) and curves.svg (every point's curve and the measured ones,
+// like its Figs. 3-5).
 #include <filesystem>
 #include <vector>
 
@@ -13,6 +13,7 @@
 namespace mpsoil::sweep {
 
 void write_sweep_report(const std::filesystem::path& study_dir, const SweepSpec& spec,
-                        const std::vector<trials::TrialResult>& results, int dimension);
+                        const std::vector<trials::TrialResult>& results, const lab::LabTestInfo& test,
+                        int dimension);
 
 }  // namespace mpsoil::sweep

@@ -17,13 +17,15 @@ const Schema& sweep_schema() {
   static const Schema s{
       .name = "sweep",
       .doc =
-          "A parameter study (`mpsoil sweep`): the UCT of this file is run once per point. "
-          "`[sweep.vary]` gives the values per key: a [uct] key (`density`, `particle_spacing`, "
-          "`yield_parameter`, ...) or a scenario path (`\"solver.scheme\"`), each a list "
-          "(`[\"1600 kg/m^3\", \"793 kg/m^3\"]`) or a range (`{ from = \"3 mm\", to = \"1 mm\", count = 3, "
-          "scale = \"linear\" }`, [uct] keys only). `[[sweep.measured]]` (`label`, `file`) adds measured "
-          "curves (strain, stress CSV) to the overlay plot.",
+          "A parameter study (`mpsoil sweep`): the lab test of this file (`test`, the UCT by default) is "
+          "run once per point. `[sweep.vary]` gives the values per key: a key of the test's section (for "
+          "the UCT a [uct] key: `density`, `particle_spacing`, `yield_parameter`, ...) or a scenario path "
+          "(`\"solver.scheme\"`), each a list (`[\"1600 kg/m^3\", \"793 kg/m^3\"]`) or a range (`{ from = "
+          "\"3 mm\", to = \"1 mm\", count = 3, scale = \"linear\" }`, keys of the test's section only). "
+          "`[[sweep.measured]]` (`label`, `file`) adds measured curves (strain, stress CSV) to the overlay "
+          "plot.",
       .params = {
+          trials::lab_test_param(),
           choice("mode", "grid", {"grid", "zip"},
                  "grid: every combination of the values; zip: the i-th value of every key together (equal "
                  "lengths)"),
@@ -45,12 +47,12 @@ std::string value_text(const toml::node& n, const std::string& label) {
 }
 
 std::vector<std::string> range_values(const toml::table& range, const std::string& label,
-                                      const ParamSpec* spec) {
+                                      const ParamSpec* spec, const std::string& section) {
   const SourceLocation where = location_of(range.source());
   if (!spec || spec->kind != Kind::Real)
-    throw InputError(where, fmt::format("{}: a range (from, to, count) needs a real [uct] key; give a "
+    throw InputError(where, fmt::format("{}: a range (from, to, count) needs a real [{}] key; give a "
                                         "list of values instead",
-                                        label));
+                                        label, section));
   for (const auto& [k, v] : range)
     if (k.str() != "from" && k.str() != "to" && k.str() != "count" && k.str() != "scale")
       throw InputError(location_of(v.source()),
@@ -91,18 +93,20 @@ std::vector<std::string> range_values(const toml::table& range, const std::strin
 
 }  // namespace
 
-SweepAxis read_sweep_axis(const std::string& key, const toml::node& node, const std::string& table) {
+SweepAxis read_sweep_axis(const std::string& key, const toml::node& node, const std::string& table,
+                          const lab::LabTestInfo& test) {
   SweepAxis axis{.key = key};
   const std::string label = table + " " + key;
   const ParamSpec* spec = nullptr;
   if (key.find('.') == std::string::npos) {
-    spec = uct::uct_schema().find(key);
+    const Schema& section = test.schema();
+    spec = section.find(key);
     if (!spec)
       throw InputError(location_of(node.source()),
-                       fmt::format("{}: unknown [uct] key '{}'{}; vary a [uct] key, or another section's "
+                       fmt::format("{}: unknown [{}] key '{}'{}; vary a [{}] key, or another section's "
                                    "value by its path (e.g. \"solver.scheme\")",
-                                   table, key, did_you_mean(key, uct::uct_schema().keys())));
-    axis.path = "uct." + key;
+                                   table, test.name, key, did_you_mean(key, section.keys()), test.name));
+    axis.path = test.name + "." + key;
   } else {
     axis.path = key;
   }
@@ -111,7 +115,7 @@ SweepAxis read_sweep_axis(const std::string& key, const toml::node& node, const 
       throw InputError(location_of(node.source()), fmt::format("{}: the list of values is empty", label));
     for (const toml::node& v : *arr) axis.values.push_back(value_text(v, label));
   } else if (const toml::table* range = node.as_table()) {
-    axis.values = range_values(*range, label, spec);
+    axis.values = range_values(*range, label, spec, test.name);
   } else {
     throw InputError(location_of(node.source()),
                      fmt::format("{}: give a list of values or a range {{ from, to, count }}", label));
@@ -150,7 +154,8 @@ SweepSpec read_sweep_spec(const trials::StudyInput& input) {
   std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
     return a.first->source().begin.line < b.first->source().begin.line;
   });
-  for (const auto& [node, key] : entries) s.axes.push_back(read_sweep_axis(key, *node, "[sweep.vary]"));
+  for (const auto& [node, key] : entries)
+    s.axes.push_back(read_sweep_axis(key, *node, "[sweep.vary]", *input.test));
 
   for (const toml::node& m : measured) {
     const toml::table& t = *m.as_table();

@@ -1,7 +1,8 @@
 #pragma once
-// A parameter study (`mpsoil sweep`): the [sweep] table of a UCT file says
-// which values to vary over lists or ranges; every combination (grid) or
-// the lists side by side (zip) is one trial of the file's UCT.
+// A parameter study (`mpsoil sweep`): the [sweep] table of a lab test's file
+// (a UCT file by default) says which values to vary over lists or ranges;
+// every combination (grid) or the lists side by side (zip) is one trial of
+// the file's test.
 #include <toml++/toml.h>
 
 #include <string>
@@ -15,7 +16,7 @@ namespace mpsoil::sweep {
 
 struct SweepAxis {
   std::string key;                  // as written: "density", "solver.scheme"
-  std::string path;                 // for --set: "uct.density", "solver.scheme"
+  std::string path;                 // for --set: "uct.density" (a key of the test's section), "solver.scheme"
   std::vector<std::string> values;  // value texts, in order
 };
 
@@ -37,11 +38,13 @@ struct SweepSpec {
 const params::Schema& sweep_schema();
 
 // One `key = [values]` or `key = { from, to, count, scale }` entry of a
-// vary table (also used by [calibrate.for_each]); `table` names it in messages.
-SweepAxis read_sweep_axis(const std::string& key, const toml::node& node, const std::string& table);
+// vary table (also used by [calibrate.for_each]); `table` names it in
+// messages. A key without a dot is one of the test's section.
+SweepAxis read_sweep_axis(const std::string& key, const toml::node& node, const std::string& table,
+                          const lab::LabTestInfo& test);
 
 // Reads and checks [sweep] (file:line errors), and checks that every point
-// makes a valid UCT before anything runs.
+// makes a valid test before anything runs.
 SweepSpec read_sweep_spec(const trials::StudyInput& input);
 
 }  // namespace mpsoil::sweep

@@ -28,11 +28,31 @@ fs::path StudyInput::resolve(const fs::path& p) const {
   return file->parent_path() / p;
 }
 
-uct::UctCase StudyInput::load_test(const std::vector<Setting>& settings) const {
+lab::LabCase StudyInput::load_test(const std::vector<Setting>& settings) const {
   std::vector<std::string> all = test_overrides;
   for (const Setting& s : settings) all.push_back(s.path + "=" + s.value);
-  return uct::load_uct_text(text, source_name, all);
+  return test->load(text, source_name, all);
 }
+
+params::ParamSpec lab_test_param() {
+  std::string doc = "the lab test that every trial runs (its command and input section):";
+  for (const lab::LabTestInfo& t : lab::lab_tests()) doc += " " + t.name + ", " + t.doc + ";";
+  doc.back() = '.';
+  return params::choice("test", "uct", lab::lab_test_names(), doc);
+}
+
+namespace {
+// The lab table's `test`, checked as its schema would, before the rest of
+// the table is read (which test runs decides what the table may vary).
+const lab::LabTestInfo* chosen_test(const toml::table& lab_table, const std::string& lab_name) {
+  const params::ParamSpec spec = lab_test_param();
+  std::string name = std::get<std::string>(*spec.value);
+  if (const toml::node* n = lab_table.get("test"))
+    name = std::get<std::string>(
+        params::parse_value(*n, spec, params::ParseContext{.dimension = 3, .label = "[" + lab_name + "]"}));
+  return lab::find_lab_test(name);
+}
+}  // namespace
 
 nlohmann::json StudyInput::journal_header() const {
   return {{"study", lab_name}, {"input", text}, {"overrides", overrides}};
@@ -55,17 +75,18 @@ StudyInput read_study_input(const std::optional<fs::path>& file, const std::vect
   in.file = file;
   in.lab_name = lab_name;
   in.overrides = overrides;
-  if (file) {
-    in.text = read_input_file(*file, InputKind::Scenario, fmt::format("{} file", lab_name));
-    in.source_name = file->string();
-  } else {
-    in.text = uct::default_uct_toml();
-    in.source_name = "uct_paper_3mm";
-  }
   const std::string prefix = lab_name + ".";
   for (const std::string& o : overrides)
     (o.rfind(prefix, 0) == 0 ? in.lab_overrides : in.test_overrides).push_back(o);
-  (void)in.lab_table();
+  if (file) {
+    in.text = read_input_file(*file, InputKind::Scenario, fmt::format("{} file", lab_name));
+    in.source_name = file->string();
+    in.test = chosen_test(in.lab_table(), lab_name);
+  } else {
+    in.test = chosen_test(in.lab_table(), lab_name);  // --set only, on an empty document
+    in.text = in.test->default_input();
+    in.source_name = in.test->default_name;
+  }
   // The base test must be valid on its own, before anything is varied.
   (void)in.load_test({});
   return in;

@@ -1,6 +1,7 @@
 #include "lab/trials/trial.hpp"
 
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace mpsoil::trials {
@@ -15,32 +16,27 @@ std::string TrialRequest::key() const {
 }
 
 namespace {
-
-nlohmann::json optional_number(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
-
-std::optional<double> read_optional(const nlohmann::json& j, const char* key) {
-  if (!j.contains(key) || j.at(key).is_null()) return std::nullopt;
-  return j.at(key).get<double>();
-}
-
+// The keys of a trial's record that are not results.
+const std::set<std::string> kRecordKeys = {"trial",   "settings",  "status",  "wall_time_s",
+                                           "threads", "exit_code", "message", "out_dir"};
 }  // namespace
+
+std::optional<double> TrialResult::result(const std::string& key) const {
+  const auto it = results.find(key);
+  if (it == results.end()) return std::nullopt;
+  return it->second;
+}
 
 nlohmann::json to_json(const TrialResult& r) {
   nlohmann::json settings = nlohmann::json::array();
   for (const Setting& s : r.request.settings) settings.push_back({s.path, s.value});
-  return {{"trial", r.index},
-          {"settings", settings},
-          {"status", r.status},
-          {"qu_Pa", optional_number(r.qu)},
-          {"strain_at_qu", optional_number(r.strain_at_qu)},
-          {"E50_Pa", optional_number(r.e50)},
-          {"wall_time_s", r.wall_seconds},
-          {"threads", r.threads},
-          {"exit_code", r.exit_code},
-          {"message", r.message},
-          {"out_dir", r.out_dir}};
+  nlohmann::json j = {{"trial", r.index},     {"settings", settings},
+                      {"status", r.status},   {"wall_time_s", r.wall_seconds},
+                      {"threads", r.threads}, {"exit_code", r.exit_code},
+                      {"message", r.message}, {"out_dir", r.out_dir}};
+  // The results beside them, by their keys, as the test's summary.json has them.
+  for (const auto& [key, value] : r.results) j[key] = value;
+  return j;
 }
 
 TrialResult trial_from_json(const nlohmann::json& j) {
@@ -49,9 +45,10 @@ TrialResult trial_from_json(const nlohmann::json& j) {
   for (const auto& s : j.at("settings"))
     r.request.settings.push_back(Setting{s.at(0).get<std::string>(), s.at(1).get<std::string>()});
   r.status = j.at("status").get<std::string>();
-  r.qu = read_optional(j, "qu_Pa");
-  r.strain_at_qu = read_optional(j, "strain_at_qu");
-  r.e50 = read_optional(j, "E50_Pa");
+  // Every other number is a result (null: one the trial did not give, as
+  // journals of earlier versions wrote them).
+  for (const auto& [key, value] : j.items())
+    if (!kRecordKeys.count(key) && value.is_number()) r.results[key] = value.get<double>();
   r.wall_seconds = j.at("wall_time_s").get<double>();
   r.threads = j.value("threads", 0);
   r.exit_code = j.value("exit_code", 0);
@@ -60,8 +57,8 @@ TrialResult trial_from_json(const nlohmann::json& j) {
   return r;
 }
 
-uct::Curve read_trial_curve(const std::filesystem::path& trial_dir) {
-  std::ifstream in(trial_dir / "uct.csv");
+uct::Curve read_trial_curve(const std::filesystem::path& trial_dir, const lab::CurveSpec& spec) {
+  std::ifstream in(trial_dir / spec.file);
   uct::Curve curve;
   std::string line;
   if (!in || !std::getline(in, line)) return curve;
@@ -69,8 +66,8 @@ uct::Curve read_trial_curve(const std::filesystem::path& trial_dir) {
   int strain_col = -1, stress_col = -1, col = 0;
   std::stringstream header(line);
   for (std::string name; std::getline(header, name, ','); ++col) {
-    if (name.rfind("strain [", 0) == 0) strain_col = col;
-    if (name.rfind("stress [", 0) == 0) stress_col = col;
+    if (name.rfind(spec.x_column, 0) == 0) strain_col = col;
+    if (name.rfind(spec.y_column, 0) == 0) stress_col = col;
   }
   if (strain_col < 0 || stress_col < 0) return curve;
   while (std::getline(in, line)) {

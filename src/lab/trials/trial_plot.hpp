@@ -11,6 +11,7 @@
 namespace mpsoil::trials {
 
 struct CurvePlot {
+  lab::CurveSpec curve;  // the test's curve: which file and columns, and the axes
   std::string title;
   int dimension = 3;                   // the y label says "plane strain" in 2-D
   std::vector<std::string> labels;     // one per trial

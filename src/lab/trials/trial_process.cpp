@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 std::string trial_dir_name(int index) { return fmt::format("trials/{:04d}", index); }
 
 std::vector<std::string> trial_command(const TrialSetup& setup, const TrialJob& job) {
-  std::vector<std::string> args{setup.program.string(), "uct"};
+  std::vector<std::string> args{setup.program.string(), setup.test->name};
   if (setup.scenario) args.push_back(setup.scenario->string());
   for (const std::string& o : setup.overrides) args.insert(args.end(), {"--set", o});
   for (const Setting& s : job.request.settings) args.insert(args.end(), {"--set", s.path + "=" + s.value});
@@ -121,11 +121,9 @@ TrialResult collect(const TrialSetup& setup, const Running& run, int wait_status
     if (!in) throw std::runtime_error("no summary.json");
     in >> s;
     r.status = s.at("status").get<std::string>();
-    if (s.contains("qu_Pa") && !s.at("qu_Pa").is_null()) {
-      r.qu = s.at("qu_Pa").get<double>();
-      r.strain_at_qu = s.at("strain_at_qu").get<double>();
-      r.e50 = s.at("E50_Pa").get<double>();
-    }
+    for (const lab::ResultSpec& result : setup.test->results)
+      if (s.contains(result.key) && !s.at(result.key).is_null())
+        r.results[result.key] = s.at(result.key).get<double>();
     r.message = s.value("message", "");
   } catch (const std::exception& e) {
     r.status = "failed";

@@ -1,6 +1,7 @@
 #pragma once
-// Runs trials as child processes of this one: `mpsoil uct BASE --set ...
-// --out STUDY/trials/NNNN --quiet --threads T`, output captured in
+// Runs trials as child processes of this one: `mpsoil TEST BASE --set ...
+// --out STUDY/trials/NNNN --quiet --threads T` (TEST: the lab test's
+// command, e.g. uct), output captured in
 // STUDY/trials/NNNN.log. A child dies with its parent (PR_SET_PDEATHSIG), so
 // killing a study leaves no orphan runs behind to race a resumed one.
 #include <filesystem>
@@ -15,7 +16,8 @@ namespace mpsoil::trials {
 
 struct TrialSetup {
   std::filesystem::path program;                  // the mpsoil executable
-  std::optional<std::filesystem::path> scenario;  // the base UCT file; none: the built-in default
+  const lab::LabTestInfo* test = nullptr;         // the lab test every trial runs
+  std::optional<std::filesystem::path> scenario;  // the base test file; none: the test's built-in input
   std::vector<std::string> overrides;             // --set of the whole study, before each trial's own
   std::filesystem::path study_dir;
   double checkpoint_minutes = 10.0;  // of each trial (a trial of a killed study resumes from its last)

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "lab/uct/measured_curve.hpp"
+#include "lab/uct/uct_test.hpp"
 #include "output/atomic_file.hpp"
 #include "output/csv_writer.hpp"
 #include "output/svg_plot.hpp"
@@ -105,6 +106,74 @@ void restore(const std::string& bytes, std::vector<UctRow>& rows, double& wall_s
   }
 }
 
+// summary.json: the status, the strength and what the run was.
+void write_summary(const std::filesystem::path& dir, const UctCase& c, const UctOutcome& out) {
+  const Scenario& sc = c.scenario;
+  nlohmann::json j;
+  j["status"] = to_string(out.status);
+  if (!out.message.empty()) j["message"] = out.message;
+  if (out.status == UctStatus::Collapsed || out.status == UctStatus::Failed ||
+      out.status == UctStatus::StoppedAfterPeak) {
+    j["event_time_s"] = out.event_time;
+    j["event_strain"] = out.event_strain;
+  }
+  if (out.strength) {
+    j[kStrengthResult] = out.strength->qu;
+    j[kFailureStrainResult] = out.strength->strain_at_qu;
+    j[kE50Result] = out.strength->e50;
+    j["strain_50"] = out.strength->strain_50;
+    j["peak_found"] = out.strength->peak_found;
+  } else {
+    j[kStrengthResult] = nullptr;
+  }
+  j["peak_strain"] = out.strength ? out.strength->strain_at_qu : 0.0;
+  j["final_strain"] = out.rows.empty() ? 0.0 : out.rows.back().strain;
+  j["steps"] = out.steps;
+  j["wall_time_s"] = out.wall_seconds;
+  j["area_m2"] = out.area;
+  j["height_m"] = out.height;
+  j["scheme"] = sc.scheme;
+  j["particle_spacing_m"] = sc.spacing;
+  j["dimension"] = sc.dimension;
+  write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
+}
+
+// One row of uct.csv at the simulation's state: the plate forces, the
+// stress, how much of the specimen has yielded and how far it spreads
+// (`spread`: the farthest soil particle from the axis [m]).
+UctRow measure_row(const Simulation& sim, const UctCase& c, double area, double height, double& spread) {
+  const Scenario& sc = c.scenario;
+  const int axis = sc.dimension - 1;
+  const ParticleSet& ps = sim.state().particles;
+  const auto forces = sim.body_forces();
+  UctRow r;
+  r.time = sim.state().time;
+  r.strain = -sim.state().body_displacement[kTop][axis] / height;
+  r.top_pressure = forces[kTop].pressure[axis];
+  r.top_viscous = forces[kTop].viscous[axis];
+  r.bottom_pressure = -forces[kBottom].pressure[axis];
+  r.bottom_viscous = -forces[kBottom].viscous[axis];
+  r.stress_nominal = (r.top_pressure + r.top_viscous) / area;
+  r.stress = r.stress_nominal * (1.0 - r.strain);
+  std::size_t fluid = 0, yielded = 0;
+  spread = 0.0;
+  const double rad = 0.5 * c.spec.diameter;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.role[i] != ParticleRole::Fluid) continue;
+    ++fluid;
+    if (sim.flow_state(i) == FlowState::Fluid) ++yielded;
+    r.max_shear_rate = std::max(r.max_shear_rate, ps.shear_rate[i]);
+    const double lateral = sc.dimension == 3 ? std::hypot(ps.x[i], ps.y[i]) : std::abs(ps.x[i]);
+    spread = std::max(spread, lateral);
+  }
+  r.fluid_fraction = fluid ? double(yielded) / double(fluid) : 0.0;
+  r.spread = spread / rad;
+  r.dt = sim.last_report().dt;
+  r.velocity_iterations = sim.last_report().viscosity.iterations;
+  r.pressure_iterations = sim.last_report().pressure.iterations;
+  return r;
+}
+
 }  // namespace
 
 UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
@@ -113,7 +182,6 @@ UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
   const Scenario& sc = c.scenario;
-  const int axis = sc.dimension - 1;
   UctOutcome out;
   out.height = c.spec.height;
   // Read before the run: a bad file is bad input, not a failure after it.
@@ -157,32 +225,9 @@ UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
       // l0 = 3 mm, and converging with l0).
       out.area = double(ps.count(ParticleRole::Fluid)) * sim.constants().volume / out.height;
     }
-    const auto forces = sim.body_forces();
-    UctRow r;
-    r.time = sim.state().time;
-    r.strain = -sim.state().body_displacement[kTop][axis] / out.height;
-    r.top_pressure = forces[kTop].pressure[axis];
-    r.top_viscous = forces[kTop].viscous[axis];
-    r.bottom_pressure = -forces[kBottom].pressure[axis];
-    r.bottom_viscous = -forces[kBottom].viscous[axis];
-    r.stress_nominal = (r.top_pressure + r.top_viscous) / out.area;
-    r.stress = r.stress_nominal * (1.0 - r.strain);
-    std::size_t fluid = 0, yielded = 0;
     double spread = 0.0;
+    const UctRow r = measure_row(sim, c, out.area, out.height, spread);
     const double rad = 0.5 * c.spec.diameter;
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-      if (ps.role[i] != ParticleRole::Fluid) continue;
-      ++fluid;
-      if (sim.flow_state(i) == FlowState::Fluid) ++yielded;
-      r.max_shear_rate = std::max(r.max_shear_rate, ps.shear_rate[i]);
-      const double lateral = sc.dimension == 3 ? std::hypot(ps.x[i], ps.y[i]) : std::abs(ps.x[i]);
-      spread = std::max(spread, lateral);
-    }
-    r.fluid_fraction = fluid ? double(yielded) / double(fluid) : 0.0;
-    r.spread = spread / rad;
-    r.dt = sim.last_report().dt;
-    r.velocity_iterations = sim.last_report().viscosity.iterations;
-    r.pressure_iterations = sim.last_report().pressure.iterations;
     out.rows.push_back(r);
     out.steps = sim.state().step;
     if (csv)
@@ -242,33 +287,7 @@ UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
 
   // An interrupted run is not finished: its summary comes when it is.
   if (!options.out_dir.empty() && out.status != UctStatus::Interrupted) {
-    nlohmann::json j;
-    j["status"] = to_string(out.status);
-    if (!out.message.empty()) j["message"] = out.message;
-    if (out.status == UctStatus::Collapsed || out.status == UctStatus::Failed ||
-        out.status == UctStatus::StoppedAfterPeak) {
-      j["event_time_s"] = out.event_time;
-      j["event_strain"] = out.event_strain;
-    }
-    if (out.strength) {
-      j["qu_Pa"] = out.strength->qu;
-      j["strain_at_qu"] = out.strength->strain_at_qu;
-      j["E50_Pa"] = out.strength->e50;
-      j["strain_50"] = out.strength->strain_50;
-      j["peak_found"] = out.strength->peak_found;
-    } else {
-      j["qu_Pa"] = nullptr;
-    }
-    j["peak_strain"] = out.strength ? out.strength->strain_at_qu : 0.0;
-    j["final_strain"] = out.rows.empty() ? 0.0 : out.rows.back().strain;
-    j["steps"] = out.steps;
-    j["wall_time_s"] = out.wall_seconds;
-    j["area_m2"] = out.area;
-    j["height_m"] = out.height;
-    j["scheme"] = sc.scheme == Scheme::Consistent ? "consistent" : "classic";
-    j["particle_spacing_m"] = sc.spacing;
-    j["dimension"] = sc.dimension;
-    write_file_atomic(options.out_dir / "summary.json", j.dump(2) + "\n");
+    write_summary(options.out_dir, c, out);
     write_plot(options.out_dir / "stress_strain.svg", c, out, measured);
     // The results are complete: nothing is left to resume.
     CheckpointStore(options.out_dir / "checkpoints", 1).remove_all();

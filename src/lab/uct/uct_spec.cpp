@@ -15,6 +15,8 @@
 
 #include "core/input_file.hpp"
 #include "geometry/mesh_import.hpp"
+#include "lab/lab_test.hpp"
+#include "lab/material_overrides.hpp"
 #include "params/toml_parse.hpp"
 #include "scenario/loader.hpp"
 #include "scenario/overrides.hpp"
@@ -27,90 +29,88 @@ using namespace params;
 namespace u = units;
 
 const Schema& uct_schema() {
-  static const Schema s{
-      .name = "uct",
-      .doc =
-          "Unconfined compression test (SPEC §5, JIS A 1216): a soil cylinder between two rigid plates, the "
-          "bottom one fixed, the top one moving down at a constant axial strain rate. Every default is the "
-          "paper's test; the specimen and plates are generated, so a UCT file has no [simulation], "
-          "[[bodies]] "
-          "or [domain] of its own. In 3-D each of the three bodies may come from a CAD mesh instead of a "
-          "cylinder (specimen_mesh, bottom_plate_mesh, top_plate_mesh), placed as the generated body would "
-          "be: the axis is z through the origin, the specimen stands on z = 0, the bottom plate lies below "
-          "it and the top plate on it at z = height. The stress and strain still use diameter and height "
-          "(A0 from the particle count, H0 = height), so a mesh whose bounding box disagrees with them "
-          "by more than one particle spacing is refused.",
-      .params = {
-          integer("dimension", 3, between(2, 3), "3: the cylinder; 2: its plane-strain axial section"),
-          real("diameter", u::kLength, 0.05, greater_than(0.0), "specimen diameter D (JIS: 35 or 50 mm)"),
-          real("height", u::kLength, 0.10, greater_than(0.0), "specimen height H0 (JIS: H/D = 1.8 ... 2.5)"),
-          real("plate_thickness", u::kLength, 0.01, greater_than(0.0), "thickness of each loading plate"),
-          real("plate_diameter", u::kLength, 0.07, greater_than(0.0),
-               "diameter of the loading plates (wider than the specimen)"),
-          real("particle_spacing", u::kLength, 0.003, greater_than(0.0), "particle size l0"),
-          text("material", std::string("ground"),
-               "the soil: a built-in preset (ground = paper Table 1) or the name of a [materials.<name>] "
-               "table "
-               "in this file"),
-          with_default_note(real("density", u::kDensity, std::nullopt, greater_than(0.0),
-                                 "soil density (overrides the material's)"),
-                            "the material's"),
-          with_default_note(real("yield_stress", u::kPressure, std::nullopt, greater_than(0.0),
-                                 "Bingham soil: yield value tau_y (overrides the material's)"),
-                            "the material's"),
-          with_default_note(real("plastic_viscosity", u::kViscosity, std::nullopt, greater_than(0.0),
-                                 "Bingham soil: plastic viscosity eta_p (overrides the material's)"),
-                            "the material's"),
-          with_default_note(real("yield_parameter", u::kDimensionless, std::nullopt,
-                                 Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
-                                 "Bingham soil: yield parameter C_y (overrides the material's)"),
-                            "the material's"),
-          real("strain_rate", u::kRate, 1.0 / 6000.0, greater_than(0.0),
-               "axial strain rate of the top plate, of the initial height (JIS: 1 %/min)"),
-          real("duration", u::kTime, 1200.0, greater_than(0.0),
-               "test time (1200 s at 1 %/min = 20 % strain)"),
-          choice("plate_contact", "no_slip", {"no_slip", "free_slip"},
-                 "no_slip: the soil sticks to the plates (end restraint); free_slip: frictionless plates"),
-          real("gravity", u::kAcceleration, 9.81, at_least(0.0),
-               "gravity along the specimen axis, downwards"),
-          choice(
-              "stop", "none", {"none", "jis"},
-              "none: run the whole duration; jis: stop as JIS A 1216 allows (2 % strain past the peak, the "
-              "load down to 2/3 of the peak, or 15 % strain)"),
-          with_default_note(
-              text("measured", std::nullopt,
-                   "CSV of a measured curve (columns: strain [-], stress [Pa]; header line allowed) drawn "
-                   "over the simulated one in the plot; relative to the file"),
-              "none"),
-          with_default_note(
-              text("specimen_mesh", std::nullopt,
-                   "3-D only: STL file of the specimen, used instead of the generated cylinder; relative "
-                   "to the file. Its bounding box must be diameter x diameter x height within one "
-                   "particle spacing, centred on the z axis, standing on z = 0"),
-              "none (a cylinder of diameter and height)"),
-          with_default_note(
-              text("bottom_plate_mesh", std::nullopt,
-                   "3-D only: STL file of the bottom (fixed) plate, used instead of the generated "
-                   "cylinder; relative to the file. Its top face at z = 0 and its thickness "
-                   "plate_thickness, each within one particle spacing, wide enough to cover the "
-                   "specimen; plate_diameter is then not used for it. It is moved along z to put that face "
-                   "exactly at z = 0, where the generated plate's is; it keeps the generated slip, "
-                   "wall_layers and dummy_layers"),
-              "none (a cylinder of plate_diameter and plate_thickness)"),
-          with_default_note(
-              text("top_plate_mesh", std::nullopt,
-                   "3-D only: STL file of the top (moving) plate, as bottom_plate_mesh but with its "
-                   "bottom face at z = height, moved to the height rounded to the particle spacing as the "
-                   "generated plate is; it keeps the generated velocity"),
-              "none (a cylinder of plate_diameter and plate_thickness)"),
-          text("mesh_unit", std::string("mm"),
-               "length unit of the coordinates in the mesh files, as the key unit of a mesh body (STL files "
-               "carry no unit), e.g. \"mm\", \"m\", \"in\""),
-          real("collapse_spread", u::kDimensionless, 2.0, greater_than(1.0),
-               "the specimen has collapsed when soil spreads beyond this many radii from the axis, or sags "
-               "away "
-               "from the top plate"),
-      }};
+  static const Schema s = [] {
+    Schema schema{
+        .name = "uct",
+        .doc =
+            "Unconfined compression test (SPEC §5, JIS A 1216): a soil cylinder between two rigid plates, "
+            "the "
+            "bottom one fixed, the top one moving down at a constant axial strain rate. Every default is the "
+            "paper's test; the specimen and plates are generated, so a UCT file has no [simulation], "
+            "[[bodies]] "
+            "or [domain] of its own. In 3-D each of the three bodies may come from a CAD mesh instead of a "
+            "cylinder (specimen_mesh, bottom_plate_mesh, top_plate_mesh), placed as the generated body would "
+            "be: the axis is z through the origin, the specimen stands on z = 0, the bottom plate lies below "
+            "it and the top plate on it at z = height. The stress and strain still use diameter and height "
+            "(A0 from the particle count, H0 = height), so a mesh whose bounding box disagrees with them "
+            "by more than one particle spacing is refused.",
+        .params = {
+            integer("dimension", 3, between(2, 3), "3: the cylinder; 2: its plane-strain axial section"),
+            real("diameter", u::kLength, 0.05, greater_than(0.0), "specimen diameter D (JIS: 35 or 50 mm)"),
+            real("height", u::kLength, 0.10, greater_than(0.0),
+                 "specimen height H0 (JIS: H/D = 1.8 ... 2.5)"),
+            real("plate_thickness", u::kLength, 0.01, greater_than(0.0), "thickness of each loading plate"),
+            real("plate_diameter", u::kLength, 0.07, greater_than(0.0),
+                 "diameter of the loading plates (wider than the specimen)"),
+            real("particle_spacing", u::kLength, 0.003, greater_than(0.0), "particle size l0"),
+            text("material", std::string("ground"),
+                 "the soil: a built-in preset (ground = paper Table 1) or the name of a [materials.<name>] "
+                 "table "
+                 "in this file"),
+            real("strain_rate", u::kRate, 1.0 / 6000.0, greater_than(0.0),
+                 "axial strain rate of the top plate, of the initial height (JIS: 1 %/min)"),
+            real("duration", u::kTime, 1200.0, greater_than(0.0),
+                 "test time (1200 s at 1 %/min = 20 % strain)"),
+            choice("plate_contact", "no_slip", {"no_slip", "free_slip"},
+                   "no_slip: the soil sticks to the plates (end restraint); free_slip: frictionless plates"),
+            real("gravity", u::kAcceleration, 9.81, at_least(0.0),
+                 "gravity along the specimen axis, downwards"),
+            choice(
+                "stop", "none", {"none", "jis"},
+                "none: run the whole duration; jis: stop as JIS A 1216 allows (2 % strain past the peak, the "
+                "load down to 2/3 of the peak, or 15 % strain)"),
+            with_default_note(
+                text("measured", std::nullopt,
+                     "CSV of a measured curve (columns: strain [-], stress [Pa]; header line allowed) drawn "
+                     "over the simulated one in the plot; relative to the file"),
+                "none"),
+            with_default_note(
+                text("specimen_mesh", std::nullopt,
+                     "3-D only: STL file of the specimen, used instead of the generated cylinder; relative "
+                     "to the file. Its bounding box must be diameter x diameter x height within one "
+                     "particle spacing, centred on the z axis, standing on z = 0"),
+                "none (a cylinder of diameter and height)"),
+            with_default_note(
+                text("bottom_plate_mesh", std::nullopt,
+                     "3-D only: STL file of the bottom (fixed) plate, used instead of the generated "
+                     "cylinder; relative to the file. Its top face at z = 0 and its thickness "
+                     "plate_thickness, each within one particle spacing, wide enough to cover the "
+                     "specimen; plate_diameter is then not used for it. It is moved along z to put that face "
+                     "exactly at z = 0, where the generated plate's is; it keeps the generated slip, "
+                     "wall_layers and dummy_layers"),
+                "none (a cylinder of plate_diameter and plate_thickness)"),
+            with_default_note(
+                text("top_plate_mesh", std::nullopt,
+                     "3-D only: STL file of the top (moving) plate, as bottom_plate_mesh but with its "
+                     "bottom face at z = height, moved to the height rounded to the particle spacing as the "
+                     "generated plate is; it keeps the generated velocity"),
+                "none (a cylinder of plate_diameter and plate_thickness)"),
+            text(
+                "mesh_unit", std::string("mm"),
+                "length unit of the coordinates in the mesh files, as the key unit of a mesh body (STL files "
+                "carry no unit), e.g. \"mm\", \"m\", \"in\""),
+            real("collapse_spread", u::kDimensionless, 2.0, greater_than(1.0),
+                 "the specimen has collapsed when soil spreads beyond this many radii from the axis, or sags "
+                 "away "
+                 "from the top plate"),
+        }};
+    // The soil overrides come after `material`, declared by the models.
+    auto at = schema.params.begin();
+    while (at != schema.params.end() && at->key != "material") ++at;
+    const std::vector<ParamSpec> overrides = lab::material_override_params("soil");
+    schema.params.insert(at + 1, overrides.begin(), overrides.end());
+    return schema;
+  }();
   return s;
 }
 
@@ -345,7 +345,7 @@ void generate(toml::table& root, const UctSpec& s, const ParamValues& uct_values
     m.insert("preset", soil);
     mats->insert(soil, std::move(m));
   }
-  for (const char* key : {"density", "yield_stress", "plastic_viscosity", "yield_parameter"})
+  for (const std::string& key : lab::material_override_keys())
     if (uct_values.has(key)) mats->get(soil)->as_table()->insert_or_assign(key, uct_values.real(key));
   if (!mats->get("plate")) {
     toml::table steel;
@@ -450,7 +450,7 @@ UctCase load_uct_text(std::string_view text, const std::string& source_name,
   // A calibration or sweep file is a UCT file with one more table: its base
   // test. Those tables belong to `mpsoil calibrate` / `mpsoil sweep`, which
   // read them; the test itself ignores them.
-  for (const char* lab_table : kLabTables) root.erase(lab_table);
+  for (const char* lab_table : lab::kStudyTables) root.erase(lab_table);
   refuse_generated_sections(root);  // after --set, which could add them too
   UctCase c;
   const ParamValues values = parse_uct_table(root);
@@ -465,7 +465,7 @@ UctCase load_uct_text(std::string_view text, const std::string& source_name,
 UctCase load_uct(const std::optional<std::filesystem::path>& path,
                  const std::vector<std::string>& overrides) {
   if (!path) {
-    UctCase c = load_uct_text(default_uct_toml(), "uct_paper_3mm", overrides);
+    UctCase c = load_uct_text(default_uct_toml(), kDefaultUctName, overrides);
     return c;
   }
   UctCase c = load_uct_text(read_input_file(*path, InputKind::Scenario, "UCT file"), path->string(), overrides);

@@ -38,6 +38,8 @@ struct UctSpec {
   double mesh_unit = 1e-3;
 };
 
+// [uct]; its keys that override a parameter of the soil material come from
+// lab/material_overrides.hpp.
 const params::Schema& uct_schema();
 
 struct UctCase {
@@ -51,11 +53,9 @@ UctCase load_uct(const std::optional<std::filesystem::path>& path, const std::ve
 UctCase load_uct_text(std::string_view text, const std::string& source_name,
                       const std::vector<std::string>& overrides);
 
-// Tables of a UCT file that belong to the commands built on the test
-// (calibration, sweeps); the UCT itself ignores them.
-inline constexpr const char* kLabTables[] = {"calibrate", "sweep"};
-
-// The built-in default: the paper's 3 mm Table 1 test.
+// The built-in default, which `mpsoil` with no arguments runs: the paper's
+// 3 mm Table 1 test, and its name.
 const char* default_uct_toml();
+inline constexpr const char* kDefaultUctName = "uct_paper_3mm";
 
 }  // namespace mpsoil::uct

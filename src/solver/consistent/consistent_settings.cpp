@@ -1,0 +1,45 @@
+#include "solver/consistent/consistent_settings.hpp"
+
+namespace mpsoil {
+
+using namespace params;
+namespace u = units;
+
+const Schema& consistent_schema() {
+  static const Schema s{
+      .name = "consistent",
+      .doc =
+          "The consistent scheme (solver.scheme = \"consistent\"): one implicit, coupled velocity-pressure "
+          "solve per step (an augmented-Lagrangian Uzawa iteration around block-Jacobi CG velocity solves).",
+      .params = {
+          real("penalty", u::kDimensionless, 10.0, between(0.1, 1e4),
+               "augmented-Lagrangian penalty kappa in units of the particle's stiffness "
+               "eta + rho l0^2/dt; larger converges in fewer pressure updates, each velocity solve harder"),
+          real("stabilization", u::kDimensionless, 0.5, between(0.0, 10.0),
+               "weight c_s of the term that suppresses zero-energy (hourglass) velocity modes; "
+               "it vanishes for linear velocity fields"),
+          real("tolerance", u::kDimensionless, 1e-5, Range{.min = 0.0, .max = 0.1, .min_inclusive = false},
+               "relative residual of each velocity solve (block-Jacobi CG), relative to the whole load"),
+          integer("max_iterations", 5000, between(1, 10000000), "CG iterations per velocity solve"),
+          real("divergence_tolerance", u::kDimensionless, 1e-3,
+               Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
+               "the pressure iteration stops when rms(div u) falls below this times the rms shear rate"),
+          integer("max_pressure_iterations", 40, between(1, 10000),
+                  "pressure (Uzawa) updates per step; reaching it without meeting "
+                  "divergence_tolerance is a failed solve"),
+      }};
+  return s;
+}
+
+ConsistentSettings read_consistent_settings(const ParamValues& v) {
+  ConsistentSettings c;
+  c.penalty = v.real("penalty");
+  c.stabilization = v.real("stabilization");
+  c.tolerance = v.real("tolerance");
+  c.max_iterations = static_cast<int>(v.integer("max_iterations"));
+  c.divergence_tolerance = v.real("divergence_tolerance");
+  c.max_pressure_iterations = static_cast<int>(v.integer("max_pressure_iterations"));
+  return c;
+}
+
+}  // namespace mpsoil
