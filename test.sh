@@ -28,13 +28,14 @@ if [[ "$mode" != --sanitize ]]; then
   exit 0
 fi
 
-# The sanitizer job. Left out: what takes minutes under the sanitizers and
-# adds little code the rest does not run (the verification runs, the
-# Poiseuille convergence series, the UCT from meshes, frames read by ParaView
-# in a separate process), the CLI scripts (they test the binary's behaviour,
-# not memory) and the real libFuzzer run (clang; scripts/fuzz.sh). Here, on 2
-# shared cores: build 12 min from scratch, tests under 2 min.
-SANITIZE_EXCLUDE='^(cli\.|fuzz\.libfuzzer_short$|Verification|UctFromMesh\.|Poiseuille\.|OutputFrames\.)'
+# The sanitizer job: the tests labelled unit and fuzz (tests/CMakeLists.txt).
+# Left out: what takes minutes under the sanitizers and adds little code the
+# rest does not run (the verification program, tests/verification, is not
+# even built; the UCT from meshes, frames read by ParaView in a separate
+# process), the CLI scripts (label cli: they test the binary's behaviour,
+# not memory) and the real libFuzzer run (clang; scripts/fuzz.sh). Here, on
+# 2 shared cores: build 12 min from scratch, tests under 2 min.
+SANITIZE_EXCLUDE='^(fuzz\.libfuzzer_short$|UctFromMesh\.|OutputFrames\.)'
 start=$SECONDS
 cmake --build --preset asan -j "$jobs" --target mpsoil_tests fuzz_units_replay fuzz_scenario_replay \
   fuzz_uct_replay fuzz_stl_replay fuzz_curve_replay
@@ -45,5 +46,5 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 # The OpenMP runtime's own blocks, which it never frees (the file says why).
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan-suppressions.txt:print_suppressions=0}
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-2}
-ctest --preset asan -j "$jobs" -E "$SANITIZE_EXCLUDE"
+ctest --preset asan -j "$jobs" -L '^(unit|fuzz)$' -E "$SANITIZE_EXCLUDE"
 echo "test.sh --sanitize: tests $((SECONDS - start)) s"

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# Whether two mpsoil binaries give bit-for-bit the same results: runs five
+# Whether two mpsoil binaries give bit-for-bit the same results: runs seven
 # short cases with each (the 2-D dam break at 6.25 mm to 0.2 s, and at
 # 3.125 mm to 0.05 s, where the pressure solve takes AMG; the periodic
 # Poiseuille channel to 0.05 s; the 3-D dam break at 12 mm to 0.1 s; the 2-D
 # dam break on soil to 0.1 s: the classic scheme in 2-D and 3-D, periodic
-# axes, walls and a Bingham soil) and compares every frame with cmp and every
+# axes, walls and a Bingham soil; the 2-D jet to 0.3 s: an inlet and an
+# outlet; the 2-D droplet to 0.05 s: the consistent scheme with surface
+# tension) and compares every frame with cmp and every
 # log.csv column except the timings. For changes that claim to leave the
 # results alone (a speed-up that keeps the order of every sum), so that
 # docs/VERIFICATION.md still holds.
@@ -25,6 +27,8 @@ cases=(
   "poiseuille_2d examples/poiseuille_2d.toml --set simulation.end_time=0.05s"
   "dam_break_3d examples/dam_break_3d.toml --set simulation.particle_spacing=12mm --set simulation.end_time=0.1s"
   "dam_break_on_soil_2d examples/dam_break_on_soil_2d.toml --set simulation.end_time=0.1s"
+  "jet_2d examples/jet_2d.toml --set simulation.end_time=0.3s"
+  "droplet_2d examples/droplet_2d.toml --set simulation.end_time=0.05s"
 )
 run_case() {  # binary tag case-line
   local bin="$1" tag="$2" name args

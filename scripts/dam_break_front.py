@@ -2,7 +2,7 @@
 """Surge front and energy of a 2-D dam-break run from its frames, as CSV
 T,Z,ek,released on stdout: T = t sqrt(2 g / a), Z = z / a, z the right edge
 (x + l0/2) of the furthest fluid particle within 2 l0 of the floor (the
-definition of the verification test, tests/unit/test_verification_dam_break.cpp);
+definition of the verification test, tests/verification/test_verification_dam_break.cpp);
 ek = sum |u|^2 / 2 and released = sum g (y(0) - y) over the fluid particles,
 the kinetic and the released potential energy over one particle's mass
 [m^2/s^2] (the test's budget, dam_break_2d_energy). Reads the raw appended

@@ -242,7 +242,7 @@ void add_classic_solves(MemoryEstimate& e, std::vector<double>& arrays, double& 
   const int d = sc.dimension;
   const double fluid = counts.fluid, wall = counts.wall, n = counts.total();
   const double r_lap = c.r_lap / sc.spacing;
-  // The pressure Poisson equation (solver/pressure_step.cpp) over the
+  // The pressure Poisson equation (solver/classic/pressure_step.cpp) over the
   // fluid and wall particles off the free surface: a wall particle is off
   // it where the layers on both sides of it are there, so the inner wall
   // layer only where the fluid wets it. The wetted share: that of a
@@ -272,7 +272,7 @@ void add_classic_solves(MemoryEstimate& e, std::vector<double>& arrays, double& 
   transient = std::max(transient, kEntry * entries);
   arrays.insert(arrays.end(), {4 * entries, 8 * entries});
 
-  // The implicit viscosity (solver/viscosity_step.cpp): one row per fluid
+  // The implicit viscosity (solver/classic/viscosity_step.cpp): one row per fluid
   // particle, coupled to the fluid within r_lap (walls go to the
   // right-hand side), d right-hand sides, the solution and the rows by
   // particle; used where the explicit limit is shorter than dt_max (auto).

@@ -7,7 +7,7 @@
 //
 // which is exact for linear fields at every particle, also at a free surface
 // or a wall where the neighbourhood is one-sided — the property the
-// consistent viscous stress (solver/stokes_step) and the shear rate of the
+// consistent viscous stress (solver/consistent/stokes_step) and the shear rate of the
 // Bingham model rest on. Stored once per step as flat pair arrays, with the
 // reverse index that lets the adjoint (sum over the rows that use a
 // particle) run as a gather, in parallel and without atomics.

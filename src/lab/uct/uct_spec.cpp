@@ -212,7 +212,7 @@ UctSpec read_spec(const ParamValues& v, const std::string& source_name) {
                                  s.strain_rate * s.duration));
   // Plates and specimen ends on lattice cell faces (multiples of l0): the
   // wall surface the solver uses is then exactly where the particles put it,
-  // half a spacing beyond the last layer (see solver/wall_distance.hpp).
+  // half a spacing beyond the last layer (see solver/consistent/wall_distance.hpp).
   s.height = std::round(s.height / s.spacing) * s.spacing;
   s.plate_thickness = std::round(s.plate_thickness / s.spacing) * s.spacing;
   return s;

@@ -76,7 +76,8 @@ void run_hydrostatic(const HydrostaticCase& hc) {
     const double e = std::abs(p - p_exact) / (rho * g * h);
     profile_error = std::max(profile_error, e);
     if (k % 5 == 0 || k + 1 == rows)
-      table.push_back({{"z [m]", z}, {"p [Pa]", p}, {"rho g (h - z) [Pa]", p_exact}, {"error / (rho g h)", e}});
+      table.push_back(
+          {{"z [m]", z}, {"p [Pa]", p}, {"rho g (h - z) [Pa]", p_exact}, {"error / (rho g h)", e}});
   }
 
   // Nothing escapes: every fluid particle is still in the tank.

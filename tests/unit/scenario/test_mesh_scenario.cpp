@@ -63,7 +63,8 @@ TEST(MeshScenario, UctFromMeshesMatchesThePrimitiveUctWithinOnePercent) {
     const Scenario mesh = load_scenario_file(kSource / "examples/uct_from_stl/uct_from_stl.toml", set);
     const Scenario prim = load_scenario_file(kSource / "examples/uct_specimen_3d.toml", set);
     const ParticleSetup a = build_particles(mesh), b = build_particles(prim);
-    const double na = static_cast<double>(fluid_of(a, "specimen")), nb = static_cast<double>(fluid_of(b, "specimen"));
+    const double na = static_cast<double>(fluid_of(a, "specimen")),
+                 nb = static_cast<double>(fluid_of(b, "specimen"));
     EXPECT_GT(nb, 7000.0);
     EXPECT_LT(std::abs(na - nb), 0.01 * nb) << l0 << ": mesh " << na << ", primitive " << nb;
     for (std::size_t i = 1; i < 3; ++i) {
@@ -87,7 +88,8 @@ TEST(MeshScenario, UctFromMeshesMatchesThePrimitiveUctWithinOnePercent) {
 TEST(MeshScenario, PathIsRelativeToTheScenarioAndBodiesMix) {
   const fs::path dir = fs::path(MPSOIL_VERIFICATION_DIR).parent_path() / "test_mesh_scenario";
   fs::create_directories(dir / "parts");
-  fs::copy_file(kSource / "tests/data/stl/inside_out_cube.stl", dir / "parts/cube.stl", fs::copy_options::overwrite_existing);
+  fs::copy_file(kSource / "tests/data/stl/inside_out_cube.stl", dir / "parts/cube.stl",
+                fs::copy_options::overwrite_existing);
   const std::string text = std::string(kHeader) + R"(
 [[bodies]]
 name = "cube"
@@ -110,7 +112,8 @@ max = [0.2, 0.2, 0.015]
 )";
   const Scenario sc = load_scenario_text(text, (dir / "case.toml").string());
   const auto& m = *sc.bodies[0].mesh;
-  // The cube [0, 10]^3 cm halved is [0, 5] cm; turned 90° about z it spans x in [-5, 0] cm, then shifted 10 cm.
+  // The cube [0, 10]^3 cm halved is [0, 5] cm; turned 90° about z it spans x in [-5, 0] cm, then shifted 10
+  // cm.
   EXPECT_NEAR(m.lo[0], 0.05, 1e-12);
   EXPECT_NEAR(m.hi[0], 0.10, 1e-12);
   EXPECT_NEAR(m.lo[1], 0.0, 1e-12);
@@ -127,7 +130,8 @@ max = [0.2, 0.2, 0.015]
 TEST(MeshScenario, MistakesNameTheFileLineAndKey) {
   const std::string name = (kSource / "tests/data/stl/case.toml").string();
   auto body = [](const std::string& keys) {
-    return std::string(kHeader) + "\n[[bodies]]\nname = \"part\"\nrole = \"fluid\"\nmaterial = \"soil\"\nshape = \"mesh\"\n" + keys;
+    return std::string(kHeader) +
+           "\n[[bodies]]\nname = \"part\"\nrole = \"fluid\"\nmaterial = \"soil\"\nshape = \"mesh\"\n" + keys;
   };
   std::string e = error_of(body("file = \"open_cube.stl\"\nunit = \"mm\"\n"), name);
   EXPECT_NE(e.find("case.toml:15:8: body 'part': mesh file 'open_cube.stl'"), std::string::npos) << e;
@@ -136,7 +140,8 @@ TEST(MeshScenario, MistakesNameTheFileLineAndKey) {
   e = error_of(body("file = \"open_cube.stl\"\n"), name);
   EXPECT_NE(e.find("'unit'"), std::string::npos) << e;
   e = error_of(body("file = \"inside_out_cube.stl\"\nunit = \"kg\"\n"), name);
-  EXPECT_NE(e.find("case.toml:16:8: body 'part': unit = \"kg\" is not a length unit"), std::string::npos) << e;
+  EXPECT_NE(e.find("case.toml:16:8: body 'part': unit = \"kg\" is not a length unit"), std::string::npos)
+      << e;
   e = error_of(body("file = \"nowhere.stl\"\nunit = \"mm\"\n"), name);
   EXPECT_NE(e.find("does not exist"), std::string::npos) << e;
   e = error_of(body("file = \"inside_out_cube.stl\"\nunit = \"mm\"\nradius = 1.0\n"), name);

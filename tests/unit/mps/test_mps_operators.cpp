@@ -3,17 +3,16 @@
 // where the discrete operators reproduce ∇²(x²) = 2, ∇x = 1 and ∇·x = d to
 // round-off; a jittered lattice measures (and records) how far they drift
 // once the particles are disordered.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "mps/kernel.hpp"
 #include "mps/lattice.hpp"
@@ -47,7 +46,8 @@ Lattice make_lattice(int dim, int m, double l0, int margin, double jitter = 0.0,
     for (int j = 0; j < m; ++j) {
       for (int i = 0; i < m; ++i) {
         Vec3 p{(i - c) * l0, (j - c) * l0, dim == 3 ? (k - c) * l0 : 0.0};
-        for (int a = 0; a < dim; ++a) p[static_cast<std::size_t>(a)] += jitter * l0 * (2.0 * uniform(rng) - 1.0);
+        for (int a = 0; a < dim; ++a)
+          p[static_cast<std::size_t>(a)] += jitter * l0 * (2.0 * uniform(rng) - 1.0);
         lat.ps.add(p, ParticleRole::Fluid, 0, 0);
         const auto inside = [&](int q) { return q >= margin && q <= m - 1 - margin; };
         lat.interior.push_back(static_cast<char>(inside(i) && inside(j) && (dim == 2 || inside(k))));
@@ -240,15 +240,17 @@ TEST(MpsOperators, ExactOnLatticeInterior) {
   mpsoil::testing::record_verification(
       "operators_lattice",
       {{"title", "MPS operators on the square/cubic lattice (SPEC §3, §6)"},
-       {"quantity", "max error of n/n0, ∇²(x²), ∇x, ∇·x on interior particles, d = 2, 3, R = 2.1, 3.1, 4.0 l0"},
+       {"quantity",
+        "max error of n/n0, ∇²(x²), ∇x, ∇·x on interior particles, d = 2, 3, R = 2.1, 3.1, 4.0 l0"},
        {"measured", worst},
        {"exact", 0.0},
        {"error", worst},
        {"tolerance", tol},
        {"passed", worst <= tol},
-       {"notes", "n0 and lambda from lattice_constants (2.1/3.1 match the SPEC §3 table to 1e-4; 4.0 checked "
-                 "against an independent brute-force sum over a particle lattice). One neighbour list built for "
-                 "4.0 l0 serves all three kernel radii. l0 = 0.01 m, lattice centred on the origin."},
+       {"notes",
+        "n0 and lambda from lattice_constants (2.1/3.1 match the SPEC §3 table to 1e-4; 4.0 checked "
+        "against an independent brute-force sum over a particle lattice). One neighbour list built for "
+        "4.0 l0 serves all three kernel radii. l0 = 0.01 m, lattice centred on the origin."},
        {"table", rows}});
 }
 
@@ -269,7 +271,8 @@ TEST(MpsOperators, PeriodicLatticeHasUniformNumberDensity) {
     NeighborList nl;
     nl.build(lat.ps, grid, R);
     const LatticeConstants lc = lattice_constants(dim, l0, R);
-    std::vector<double> n(lat.ps.size()), one(lat.ps.size(), 1.0), out(lat.ps.size()), gx(out), gy(out), gz(out);
+    std::vector<double> n(lat.ps.size()), one(lat.ps.size(), 1.0), out(lat.ps.size()), gx(out), gy(out),
+        gz(out);
     number_density(lat.ps, nl, R, n);
     laplacian(lat.ps, nl, R, lc.n0, lc.lambda, one, out);
     gradient(lat.ps, nl, R, lc.n0, one, gx, gy, gz);
@@ -359,12 +362,13 @@ TEST(MpsOperators, PerturbedLatticeErrorsAreMeasured) {
        {"measured", fmt::format("max |∇x - 1| = {:.3g}, max |∇²(x²) - 2| = {:.3g}", worst_grad, worst_lap)},
        {"exact", "∇x = 1, ∇²(x²) = 2"},
        {"error", fmt::format("∇x: {:.3g}, ∇²(x²): {:.3g}", worst_grad, worst_lap)},
-       {"tolerance", fmt::format("sanity bounds: {} (n/n0, ∇x, ∇·x/d), {} (∇²(x²))", bound_first_order,
-                                 bound_laplacian)},
+       {"tolerance",
+        fmt::format("sanity bounds: {} (n/n0, ∇x, ∇·x/d), {} (∇²(x²))", bound_first_order, bound_laplacian)},
        {"passed", ok},
-       {"notes", "Sanity bounds only (see the test's comment): classic MPS operators are not consistent on "
-                 "disordered particles. Each coordinate jittered uniformly in ±jitter·l0 (mt19937_64, fixed "
-                 "seed); n0, lambda of the unperturbed lattice; lattice centred on the origin, interior = 5 "
-                 "lattice steps from every face (|x| <= 5 l0 in 3-D)."},
+       {"notes",
+        "Sanity bounds only (see the test's comment): classic MPS operators are not consistent on "
+        "disordered particles. Each coordinate jittered uniformly in ±jitter·l0 (mt19937_64, fixed "
+        "seed); n0, lambda of the unperturbed lattice; lattice centred on the origin, interior = 5 "
+        "lattice steps from every face (|x| <= 5 l0 in 3-D)."},
        {"table", rows}});
 }

@@ -27,7 +27,8 @@ namespace ml = mpsoil::linear;
 namespace {
 
 // Independent (sequential, long double) ||b - A x|| / ||b||.
-double true_relative_residual(const ml::CsrMatrix& a, const std::vector<double>& b, const std::vector<double>& x) {
+double true_relative_residual(const ml::CsrMatrix& a, const std::vector<double>& b,
+                              const std::vector<double>& x) {
   long double rr = 0, bb = 0;
   for (std::size_t i = 0; i < a.rows(); ++i) {
     long double s = b[i];
@@ -391,7 +392,8 @@ TEST(LinearTestProblems, MatricesAreSymmetricDiagonallyDominantMMatrices) {
     EXPECT_NO_THROW(tp.a.check_structure());
     EXPECT_TRUE(tp.a.is_symmetric(1e-14));
     EXPECT_EQ(tp.b.size(), tp.a.rows());
-    const std::size_t full_row = static_cast<std::size_t>(ml::lattice_sums(k.dim, k.dim == 3 ? 3.1 : 4.0).neighbours) + 1;
+    const std::size_t full_row =
+        static_cast<std::size_t>(ml::lattice_sums(k.dim, k.dim == 3 ? 3.1 : 4.0).neighbours) + 1;
     std::size_t max_row = 0;
     for (std::size_t i = 0; i < tp.a.rows(); ++i) {
       const auto c = tp.a.row_cols(i);
@@ -399,7 +401,8 @@ TEST(LinearTestProblems, MatricesAreSymmetricDiagonallyDominantMMatrices) {
       max_row = std::max(max_row, c.size());
       double diag = 0, off = 0;
       for (std::size_t q = 0; q < c.size(); ++q) {
-        if (c[q] == i) diag = v[q];
+        if (c[q] == i)
+          diag = v[q];
         else {
           EXPECT_LT(v[q], 0.0);
           off += -v[q];
@@ -485,7 +488,8 @@ TEST_P(LinearPcgEach, SolvesToToleranceAndMatchesDirectSolve) {
   solver.setup(tp.a);
   std::vector<double> x(tp.b.size(), 0.0);
   const ml::SolveResult r = solver.solve(tp.a, tp.b, x);
-  EXPECT_TRUE(r.converged) << tp.name << " iterations " << r.iterations << " residual " << r.relative_residual;
+  EXPECT_TRUE(r.converged) << tp.name << " iterations " << r.iterations << " residual "
+                           << r.relative_residual;
   EXPECT_LE(r.relative_residual, 1e-8);
   EXPECT_GT(r.iterations, 0);
   EXPECT_LE(true_relative_residual(tp.a, tp.b, x), 1.0001e-8);
@@ -504,11 +508,12 @@ std::string each_name(const ::testing::TestParamInfo<LinearPcgEach::ParamType>& 
          ml::to_string(std::get<1>(info.param));
 }
 
-INSTANTIATE_TEST_SUITE_P(Linear, LinearPcgEach,
-                         ::testing::Combine(::testing::Range(0, 6),
-                                            ::testing::Values(ml::Preconditioner::jacobi, ml::Preconditioner::ssor,
-                                                              ml::Preconditioner::ic0, ml::Preconditioner::amg)),
-                         each_name);
+INSTANTIATE_TEST_SUITE_P(
+    Linear, LinearPcgEach,
+    ::testing::Combine(::testing::Range(0, 6),
+                       ::testing::Values(ml::Preconditioner::jacobi, ml::Preconditioner::ssor,
+                                         ml::Preconditioner::ic0, ml::Preconditioner::amg)),
+    each_name);
 
 TEST(LinearPcg, NonConvergenceIsReportedWithoutThrowing) {
   const ml::TestProblem tp = small_problem(kinds()[1]);
@@ -754,8 +759,8 @@ TEST(LinearAmg, RepeatedSetupMatchesAFreshOne) {
   // after a setup on another, deeper problem the result must be bitwise
   // that of a fresh object.
   const ml::TestProblem small = ml::make_problem(ml::lattice_for(ml::ProblemKind::pressure, 3, 3000));
-  const ml::TestProblem big =
-      ml::make_problem(ml::lattice_for(ml::ProblemKind::viscosity, 2, 30000, ml::ViscosityField::random_half));
+  const ml::TestProblem big = ml::make_problem(
+      ml::lattice_for(ml::ProblemKind::viscosity, 2, 30000, ml::ViscosityField::random_half));
   ml::AmgPreconditioner reused, fresh;
   reused.setup(small.a);
   reused.setup(big.a);

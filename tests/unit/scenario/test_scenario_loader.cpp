@@ -88,7 +88,8 @@ TEST(ScenarioLoader, ResolvesUnitsDefaultsAndPresets) {
 
 TEST(ScenarioLoader, ThreeDimensionalDefaults) {
   std::string text = replace(kBase, "dimension = 2", "dimension = 3");
-  text = replace(text, "min = [0.0, 0.0]\nmax = [0.2, \"400 mm\"]", "min = [0.0, 0.0, 0.0]\nmax = [0.2, 0.2, 0.4]");
+  text = replace(text, "min = [0.0, 0.0]\nmax = [0.2, \"400 mm\"]",
+                 "min = [0.0, 0.0, 0.0]\nmax = [0.2, 0.2, 0.4]");
   text = replace(text, "open_faces = [\"+y\"]\nmin = [0.0, 0.0]\nmax = [0.8, 0.6]",
                  "open_faces = [\"+z\"]\nmin = [0.0, 0.0, 0.0]\nmax = [0.8, 0.2, 0.6]");
   const Scenario sc = load_scenario_text(text, "case.toml");
@@ -111,7 +112,8 @@ TEST(ScenarioLoader, UnknownSectionIsAnError) {
 }
 
 TEST(ScenarioLoader, KeyOfAnotherShapeIsExplained) {
-  const std::string msg = error_of(replace(kBase, "min = [0.0, 0.0]\nmax = [0.2, \"400 mm\"]", "radius = 0.1\nmin = [0.0, 0.0]\nmax = [0.2, 0.4]"));
+  const std::string msg = error_of(replace(kBase, "min = [0.0, 0.0]\nmax = [0.2, \"400 mm\"]",
+                                           "radius = 0.1\nmin = [0.0, 0.0]\nmax = [0.2, 0.4]"));
   expect_contains(msg, "'radius' is a key of shape 'cylinder'");
   expect_contains(msg, "body 'column'");
 }
@@ -164,9 +166,11 @@ TEST(ScenarioLoader, VectorNeedsOneComponentPerDimension) {
 
 TEST(ScenarioLoader, MissingRequiredKeyAndUnknownMaterial) {
   expect_contains(error_of(replace(kBase, "end_time = \"2 s\"\n", "")), "required key 'end_time' is missing");
-  expect_contains(error_of(replace(kBase, "material = \"water\"\nshape = \"box\"\nmin", "material = \"watr\"\nshape = \"box\"\nmin")),
+  expect_contains(error_of(replace(kBase, "material = \"water\"\nshape = \"box\"\nmin",
+                                   "material = \"watr\"\nshape = \"box\"\nmin")),
                   "material 'watr' is not defined (did you mean 'water'?)");
-  expect_contains(error_of(replace(kBase, "preset = \"water\"", "model = \"newtonian\"")), "'density' is missing");
+  expect_contains(error_of(replace(kBase, "preset = \"water\"", "model = \"newtonian\"")),
+                  "'density' is missing");
 }
 
 TEST(ScenarioLoader, BadChoiceSuggestsTheClosest) {
@@ -176,10 +180,13 @@ TEST(ScenarioLoader, BadChoiceSuggestsTheClosest) {
 }
 
 TEST(ScenarioLoader, GeometryAndRoleConsistency) {
-  expect_contains(error_of(replace(kBase, "max = [0.2, \"400 mm\"]", "max = [-0.2, 0.4]")), "max must exceed min");
-  expect_contains(error_of(replace(kBase, "role = \"fixed_wall\"", "role = \"fluid\"")), "applies to walls only");
+  expect_contains(error_of(replace(kBase, "max = [0.2, \"400 mm\"]", "max = [-0.2, 0.4]")),
+                  "max must exceed min");
+  expect_contains(error_of(replace(kBase, "role = \"fixed_wall\"", "role = \"fluid\"")),
+                  "applies to walls only");
   expect_contains(error_of(replace(kBase, "name = \"tank\"", "name = \"column\"")), "used twice");
-  expect_contains(error_of(replace(kBase, "open_faces = [\"+y\"]", "open_faces = [\"+z\"]")), "does not exist in a 2-D");
+  expect_contains(error_of(replace(kBase, "open_faces = [\"+y\"]", "open_faces = [\"+z\"]")),
+                  "does not exist in a 2-D");
 }
 
 TEST(ScenarioLoader, InvalidTomlReportsLine) {
@@ -199,7 +206,8 @@ TEST(ScenarioLoader, OverridesGoThroughTheSameChecks) {
 
   expect_contains(error_of(kBase, {"simulation.end_tim=5"}), "did you mean 'end_time'");
   expect_contains(error_of(kBase, {"simulation.end_time=-5"}), "--set simulation.end_time=-5");
-  expect_contains(error_of(kBase, {"bodies.colum.max=[1,1]"}), "no body named 'colum' (did you mean 'column'?)");
+  expect_contains(error_of(kBase, {"bodies.colum.max=[1,1]"}),
+                  "no body named 'colum' (did you mean 'column'?)");
   expect_contains(error_of(kBase, {"end_time"}), "expected path=value");
 }
 
@@ -219,7 +227,8 @@ TEST(ScenarioLoader, EverySectionIsDeclaredAndDocumented) {
 }
 
 TEST(ScenarioLoader, FluidUnderGravityNeedsAWall) {
-  const std::string no_tank = std::string(kBase).substr(0, std::string(kBase).find("[[bodies]]\nname = \"tank\""));
+  const std::string no_tank =
+      std::string(kBase).substr(0, std::string(kBase).find("[[bodies]]\nname = \"tank\""));
   expect_contains(error_of(no_tank), "no wall holds them");
   // Without gravity a free body of fluid is fine.
   EXPECT_EQ(error_of(no_tank, {"simulation.gravity=[0, 0]"}), "");

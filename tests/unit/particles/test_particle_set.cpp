@@ -8,7 +8,8 @@ using namespace mpsoil;
 
 TEST(ParticleSet, AddAndPermuteKeepFieldsTogether) {
   ParticleSet ps(3);
-  for (int i = 0; i < 5; ++i) ps.add({double(i), 2.0 * i, 3.0 * i}, i % 2 ? ParticleRole::Wall : ParticleRole::Fluid, 0, 0);
+  for (int i = 0; i < 5; ++i)
+    ps.add({double(i), 2.0 * i, 3.0 * i}, i % 2 ? ParticleRole::Wall : ParticleRole::Fluid, 0, 0);
   std::vector<std::uint32_t> order = {4, 3, 2, 1, 0};
   ps.permute(order);
   for (std::size_t k = 0; k < ps.size(); ++k) {

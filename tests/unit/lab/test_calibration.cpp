@@ -305,8 +305,7 @@ TEST_F(CalibrationInput, JournalResumesOnlyTheSameInput) {
                             true, false);
     FAIL() << "a changed input must not resume";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("input: was \"a\", now \"b\""), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("input: was \"a\", now \"b\""), std::string::npos) << e.what();
   }
 }
 

@@ -2,6 +2,7 @@
 // by a small independent parser here (exact byte layout, bit-exact values),
 // and by ParaView's own reader through tests/tools/check_pvd.py, which is
 // the real proof that users can open them.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -16,17 +17,14 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <fmt/format.h>
-
-#include <nlohmann/json.hpp>
-
 #include "core/error.hpp"
-#include "mpsoil/build_info.hpp"
 #include "mps/pair_geometry.hpp"
+#include "mpsoil/build_info.hpp"
 #include "neighbors/neighbor_list.hpp"
 #include "output/atomic_file.hpp"
 #include "output/csv_writer.hpp"
@@ -79,8 +77,8 @@ ParticleSet make_particles(int dim, std::size_t n, double shift = 0.0) {
   for (std::size_t i = 0; i < n; ++i) {
     const double d = static_cast<double>(i);
     const auto role = static_cast<ParticleRole>(i % 3);
-    ps.add({0.1 * d + shift, 1.0 / (d + 3.0), dim == 3 ? -0.7 * d : 0.0}, role, static_cast<std::uint16_t>(i % 4),
-           static_cast<std::uint16_t>(i % 2 ? 65535 : 7));
+    ps.add({0.1 * d + shift, 1.0 / (d + 3.0), dim == 3 ? -0.7 * d : 0.0}, role,
+           static_cast<std::uint16_t>(i % 4), static_cast<std::uint16_t>(i % 2 ? 65535 : 7));
     ps.vx[i] = i == 0 ? -0.0 : std::sin(d) + shift;
     ps.vy[i] = i == 1 ? std::numeric_limits<double>::denorm_min() : -1e300 / (d + 1.0);
     ps.vz[i] = dim == 3 ? 1e-300 * d : 0.0;
@@ -241,7 +239,8 @@ RawVtu parse_vtu(const std::string& text) {
   return vtu;
 }
 
-void expect_vtu_matches(const RawVtu& vtu, const ParticleSet& ps, double time, const std::vector<PointField>& extra) {
+void expect_vtu_matches(const RawVtu& vtu, const ParticleSet& ps, double time,
+                        const std::vector<PointField>& extra) {
   const std::size_t n = ps.size();
   EXPECT_EQ(vtu.file_attrs.at("type"), "UnstructuredGrid");
   EXPECT_EQ(vtu.file_attrs.at("byte_order"), "LittleEndian");
@@ -255,12 +254,13 @@ void expect_vtu_matches(const RawVtu& vtu, const ParticleSet& ps, double time, c
     const char* type;
     int comps;
   };
-  const Want want[] = {{"TimeValue", "FieldData", "Float64", 1}, {"velocity", "PointData", "Float64", 3},
-                       {"pressure", "PointData", "Float64", 1},  {"number_density", "PointData", "Float64", 1},
-                       {"material", "PointData", "UInt16", 1},   {"role", "PointData", "UInt8", 1},
-                       {"id", "PointData", "UInt32", 1},         {"body", "PointData", "UInt16", 1},
-                       {"Points", "Points", "Float64", 3},       {"connectivity", "Cells", "Int64", 1},
-                       {"offsets", "Cells", "Int64", 1},         {"types", "Cells", "UInt8", 1}};
+  const Want want[] = {
+      {"TimeValue", "FieldData", "Float64", 1}, {"velocity", "PointData", "Float64", 3},
+      {"pressure", "PointData", "Float64", 1},  {"number_density", "PointData", "Float64", 1},
+      {"material", "PointData", "UInt16", 1},   {"role", "PointData", "UInt8", 1},
+      {"id", "PointData", "UInt32", 1},         {"body", "PointData", "UInt16", 1},
+      {"Points", "Points", "Float64", 3},       {"connectivity", "Cells", "Int64", 1},
+      {"offsets", "Cells", "Int64", 1},         {"types", "Cells", "UInt8", 1}};
   for (const auto& w : want) {
     ASSERT_TRUE(vtu.arrays.count(w.name)) << w.name;
     const RawArray& a = vtu.arrays.at(w.name);
@@ -353,7 +353,8 @@ void three_frames_read_by_paraview(int dim) {
       std::vector<double> shear(n), stress(3 * n);
       for (std::size_t i = 0; i < n; ++i) {
         shear[i] = 1.0 / (1.0 + static_cast<double>(i) + f);
-        for (int c = 0; c < 3; ++c) stress[3 * i + static_cast<std::size_t>(c)] = -1e5 * c + static_cast<double>(i);
+        for (int c = 0; c < 3; ++c)
+          stress[3 * i + static_cast<std::size_t>(c)] = -1e5 * c + static_cast<double>(i);
       }
       const std::vector<PointField> extra = {{"shear_rate", 1, shear}, {"stress", 3, stress}};
       writer.write(sets.back(), times[f], extra);
@@ -380,24 +381,30 @@ void three_frames_read_by_paraview(int dim) {
   // ParaView's own reader is the proof. 77 (paraview not importable) is a
   // failure here: the project installs python3-paraview for its tests.
   std::string out;
-  const int rc = run_check_pvd(dir.path() / "particles.pvd",
-                               fmt::format("--points {} --arrays velocity,pressure,number_density,material,role,id,"
-                                           "body,shear_rate,stress --components velocity=3,stress=3,pressure=1,id=1 "
-                                           "--times 0,0.5,1.25 --min-frames 3 "
-                                           "--range id=0:{},role=0:2,material=0:3,body=7:65535,pressure=101325:{},"
-                                           "stress=-200000:{}",
-                                           n, n - 1, 101325.0 + static_cast<double>(n - 1) / 3.0, n - 1),
-                               dir.path() / "check.log", &out);
+  const int rc =
+      run_check_pvd(dir.path() / "particles.pvd",
+                    fmt::format("--points {} --arrays velocity,pressure,number_density,material,role,id,"
+                                "body,shear_rate,stress --components velocity=3,stress=3,pressure=1,id=1 "
+                                "--times 0,0.5,1.25 --min-frames 3 "
+                                "--range id=0:{},role=0:2,material=0:3,body=7:65535,pressure=101325:{},"
+                                "stress=-200000:{}",
+                                n, n - 1, 101325.0 + static_cast<double>(n - 1) / 3.0, n - 1),
+                    dir.path() / "check.log", &out);
   EXPECT_EQ(rc, 0) << out;
 
   // And the checker must be able to fail: wrong count, wrong time, missing array.
-  EXPECT_EQ(run_check_pvd(dir.path() / "particles.pvd", fmt::format("--points {}", n + 1), dir.path() / "bad1.log", &out),
+  EXPECT_EQ(run_check_pvd(dir.path() / "particles.pvd", fmt::format("--points {}", n + 1),
+                          dir.path() / "bad1.log", &out),
             1)
       << out;
-  EXPECT_EQ(run_check_pvd(dir.path() / "particles.pvd", "--times 0,0.5,1.3", dir.path() / "bad2.log", &out), 1) << out;
-  EXPECT_EQ(run_check_pvd(dir.path() / "particles.pvd", "--arrays nonexistent", dir.path() / "bad3.log", &out), 1)
+  EXPECT_EQ(run_check_pvd(dir.path() / "particles.pvd", "--times 0,0.5,1.3", dir.path() / "bad2.log", &out),
+            1)
       << out;
-  EXPECT_EQ(run_check_pvd(dir.path() / "particles.pvd", fmt::format("--range id=0:{}", n), dir.path() / "bad4.log", &out),
+  EXPECT_EQ(
+      run_check_pvd(dir.path() / "particles.pvd", "--arrays nonexistent", dir.path() / "bad3.log", &out), 1)
+      << out;
+  EXPECT_EQ(run_check_pvd(dir.path() / "particles.pvd", fmt::format("--range id=0:{}", n),
+                          dir.path() / "bad4.log", &out),
             1)
       << out;
 }
@@ -553,7 +560,8 @@ TEST(OutputPvd, RejectsBadInput) {
   spit(dir / "notpvd.pvd", "<VTKFile type=\"UnstructuredGrid\"></VTKFile>");
   EXPECT_THROW(PvdCollection::load(dir / "notpvd.pvd"), RuntimeFailure);
   spit(dir / "badtime.pvd",
-       "<VTKFile type=\"Collection\"><Collection><DataSet timestep=\"x\" file=\"a.vtu\"/></Collection></VTKFile>");
+       "<VTKFile type=\"Collection\"><Collection><DataSet timestep=\"x\" "
+       "file=\"a.vtu\"/></Collection></VTKFile>");
   EXPECT_THROW(PvdCollection::load(dir / "badtime.pvd"), RuntimeFailure);
   spit(dir / "order.pvd",
        "<VTKFile type='Collection'><Collection><DataSet timestep='1' file='a.vtu'/>"
@@ -601,7 +609,8 @@ TEST(OutputCsv, HeaderRowsAndFullPrecision) {
     csv.row({0.1 + 0.2, 1000, 1.0 / 3.0, -1e-300});
     // Every row is on disk as soon as row() returns (no buffering).
     EXPECT_EQ(slurp(dir / "series.csv"),
-              "time [s],step [-],dt [s],energy [-]\n0,0,0.0001,0.1\n0.30000000000000004,1000,0.3333333333333333,-1e-300\n");
+              "time [s],step [-],dt [s],energy "
+              "[-]\n0,0,0.0001,0.1\n0.30000000000000004,1000,0.3333333333333333,-1e-300\n");
     EXPECT_EQ(csv.rows_written(), 2u);
     const std::vector<double> three = {1, 2, 3};
     EXPECT_THROW(csv.row(three), std::invalid_argument);
@@ -648,7 +657,8 @@ TEST(OutputCsv, AppendContinuesAndChecksTheHeader) {
   EXPECT_EQ(slurp(dir / "s.csv"), "time [s],step [-]\n0,0\n0.5,1\n1,2\n");
 
   // A different header is refused and the file is left alone.
-  EXPECT_THROW(CsvWriter(dir / "s.csv", {{"time", "s"}, {"step", "s"}}, CsvWriter::Mode::Append), RuntimeFailure);
+  EXPECT_THROW(CsvWriter(dir / "s.csv", {{"time", "s"}, {"step", "s"}}, CsvWriter::Mode::Append),
+               RuntimeFailure);
   EXPECT_THROW(CsvWriter(dir / "s.csv", {{"time", "s"}}, CsvWriter::Mode::Append), RuntimeFailure);
   EXPECT_EQ(slurp(dir / "s.csv"), "time [s],step [-]\n0,0\n0.5,1\n1,2\n");
 
@@ -745,7 +755,8 @@ TEST(OutputRunInfo, RecordsProvenanceAndVerbatimInput) {
   const std::string shape = "dddd-dd-ddTdd:dd:ddZ";
   ASSERT_EQ(start.size(), shape.size()) << start;
   for (std::size_t i = 0; i < shape.size(); ++i) {
-    EXPECT_TRUE(shape[i] == 'd' ? std::isdigit(static_cast<unsigned char>(start[i])) != 0 : start[i] == shape[i])
+    EXPECT_TRUE(shape[i] == 'd' ? std::isdigit(static_cast<unsigned char>(start[i])) != 0
+                                : start[i] == shape[i])
         << start;
   }
   EXPECT_FALSE(info["host"].get<std::string>().empty());

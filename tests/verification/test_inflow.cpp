@@ -3,7 +3,7 @@
 // Checks the emitted mass flow against rho U (particles per layer) l0 and
 // rho U d, the outflow against the inflow once the channel runs steady, the
 // speed at which particles leave the nozzle, and a restart through a
-// checkpoint (bit for bit). Bad input: tests/unit/test_scenario_loader.cpp.
+// checkpoint (bit for bit). Bad input: tests/unit/scenario/test_scenario_loader.cpp.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -190,11 +190,12 @@ TEST(Inflow, EmittedMassFlowIsRhoUTimesTheLayerWidth) {
                                  100 * tolerance_nominal)},
        {"passed", passed},
        {"notes",
-        fmt::format("tests/unit/test_inflow.cpp: water jet, d = {} mm, U = {} m/s, l0 = {} mm, {} s along "
-                    "the floor of a 0.4 m channel into an outlet at x >= 0.3 m. A layer appears when its "
-                    "centre reaches the exit, so the count follows the emitted length without bias; the "
-                    "error of the run average is at most half a layer over the run.",
-                    1000 * kDiameter, kSpeed, 1000 * kSpacing, kEndTime)}});
+        fmt::format(
+            "tests/verification/test_inflow.cpp: water jet, d = {} mm, U = {} m/s, l0 = {} mm, {} s along "
+            "the floor of a 0.4 m channel into an outlet at x >= 0.3 m. A layer appears when its "
+            "centre reaches the exit, so the count follows the emitted length without bias; the "
+            "error of the run average is at most half a layer over the run.",
+            1000 * kDiameter, kSpeed, 1000 * kSpacing, kEndTime)}});
   EXPECT_LE(std::abs(error), 0.01) << measured << " vs " << expected;
   EXPECT_LE(std::abs(error_nominal), tolerance_nominal) << measured << " vs " << nominal;
   EXPECT_TRUE(r.ids_unique);
@@ -234,7 +235,7 @@ TEST(Inflow, OutflowMatchesInflowInSteadyState) {
         fmt::format("{:.0f} % on the flow, {:.0f} % on the count", 100 * tolerance, 100 * spread_tolerance)},
        {"passed", passed},
        {"notes",
-        "tests/unit/test_inflow.cpp, the run of inflow_mass_flow. The fluid in the channel still "
+        "tests/verification/test_inflow.cpp, the run of inflow_mass_flow. The fluid in the channel still "
         "changes a little (the film on the floor thins as it runs), which the difference holds."}});
   EXPECT_LE(std::abs(error), tolerance) << "outflow " << outflow << ", inflow " << inflow;
   EXPECT_LE(spread, spread_tolerance) << lo << " .. " << hi;
@@ -262,10 +263,11 @@ TEST(Inflow, ParticlesLeaveTheNozzleAtTheSetSpeed) {
        {"tolerance", fmt::format("held 1 %, released {:.0f} %", 100 * tolerance_released)},
        {"passed", passed},
        {"notes",
-        fmt::format("tests/unit/test_inflow.cpp, the run of inflow_mass_flow, every step from t = {} s; "
-                    "buffer length {:.3g} l0. The held particles move at U by construction; the released "
-                    "ones show whether the pressure in front slows the jet as it leaves the buffer.",
-                    kSteadyFrom, r.buffer_length / kSpacing)}});
+        fmt::format(
+            "tests/verification/test_inflow.cpp, the run of inflow_mass_flow, every step from t = {} s; "
+            "buffer length {:.3g} l0. The held particles move at U by construction; the released "
+            "ones show whether the pressure in front slows the jet as it leaves the buffer.",
+            kSteadyFrom, r.buffer_length / kSpacing)}});
   EXPECT_LE(std::abs(error), 0.01) << held;
   EXPECT_LE(std::abs(error_released), tolerance_released) << released;
 }

@@ -93,8 +93,8 @@ TEST(GeometryLattice, PointsAreCellCentres) {
 
 TEST(GeometryShapes, BoxConventions) {
   const Box b({0, 0, 0}, {1, 2, 3});
-  EXPECT_TRUE(b.contains({0, 0, 0}));     // lower faces are inside
-  EXPECT_FALSE(b.contains({1, 1, 1}));    // upper faces are outside
+  EXPECT_TRUE(b.contains({0, 0, 0}));   // lower faces are inside
+  EXPECT_FALSE(b.contains({1, 1, 1}));  // upper faces are outside
   EXPECT_TRUE(b.contains({0.999, 1.999, 2.999}));
   EXPECT_DOUBLE_EQ(b.depth({0.25, 1.0, 1.5}), 0.25);
   EXPECT_DOUBLE_EQ(b.outside_distance({0.5, 1.0, 1.5}), 0.0);
@@ -163,8 +163,9 @@ TEST(GeometryFill, AlignedBoxExactCounts) {
   EXPECT_DOUBLE_EQ(p3.z[200], 1.5 * h);
 
   ParticleSet p2(2);
-  EXPECT_EQ(fill_shape(p2, Box({-0.05, 0, 0}, {0.05, 0.1, 0}, 2), Lattice{2, 0.001}, ParticleRole::Fluid, 0, 0),
-            100u * 100u);
+  EXPECT_EQ(
+      fill_shape(p2, Box({-0.05, 0, 0}, {0.05, 0.1, 0}, 2), Lattice{2, 0.001}, ParticleRole::Fluid, 0, 0),
+      100u * 100u);
   for (std::size_t i = 0; i < p2.size(); ++i) ASSERT_EQ(p2.z[i], 0.0);
 }
 
@@ -189,7 +190,8 @@ TEST(GeometryFill, CylinderMatchesBruteForce) {
   const double h = 0.002, r = 0.0173, height = 0.031;
   const Vec3 base{0.0041, -0.0023, 0.0007};
   ParticleSet ps(3);
-  const std::size_t n = fill_shape(ps, Cylinder(base, 2, r, height), Lattice{3, h}, ParticleRole::Fluid, 0, 0);
+  const std::size_t n =
+      fill_shape(ps, Cylinder(base, 2, r, height), Lattice{3, h}, ParticleRole::Fluid, 0, 0);
   std::size_t brute = 0;
   for (long k = -100; k < 100; ++k)
     for (long j = -100; j < 100; ++j)
@@ -212,7 +214,8 @@ TEST(GeometryFill, UctSpecimenCount) {
   // 2.0 % below π r² h / l0³ = 7272.2.
   const double h = 0.003, r = 0.025, height = 0.1;
   ParticleSet ps(3);
-  const std::size_t n = fill_shape(ps, Cylinder({0, 0, 0}, 2, r, height), Lattice{3, h}, ParticleRole::Fluid, 0, 0);
+  const std::size_t n =
+      fill_shape(ps, Cylinder({0, 0, 0}, 2, r, height), Lattice{3, h}, ParticleRole::Fluid, 0, 0);
   std::size_t disk = 0, layers = 0;
   for (long j = -20; j < 20; ++j)
     for (long i = -20; i < 20; ++i) {
@@ -231,7 +234,8 @@ TEST(GeometryFill, UctSpecimenCount) {
   // The same specimen lying along x or y has the same count.
   for (const int axis : {0, 1}) {
     ParticleSet q(3);
-    EXPECT_EQ(fill_shape(q, Cylinder({0, 0, 0}, axis, r, height), Lattice{3, h}, ParticleRole::Fluid, 0, 0), n);
+    EXPECT_EQ(fill_shape(q, Cylinder({0, 0, 0}, axis, r, height), Lattice{3, h}, ParticleRole::Fluid, 0, 0),
+              n);
   }
 }
 
@@ -241,7 +245,8 @@ TEST(GeometryFill, TwoDimensionalCylinderIsItsSection) {
   const Lattice lat{2, 0.001};
   ParticleSet a(2), b(2);
   const std::size_t nc = fill_shape(a, Cylinder({0, 0, 0}, 1, 0.025, 0.1, 2), lat, ParticleRole::Fluid, 0, 0);
-  const std::size_t nb = fill_shape(b, Box({-0.025, 0, 0}, {0.025, 0.1, 0}, 2), lat, ParticleRole::Fluid, 0, 0);
+  const std::size_t nb =
+      fill_shape(b, Box({-0.025, 0, 0}, {0.025, 0.1, 0}, 2), lat, ParticleRole::Fluid, 0, 0);
   EXPECT_EQ(nc, 5000u);
   EXPECT_EQ(nb, 5000u);
   EXPECT_EQ(a.x, b.x);
@@ -304,8 +309,8 @@ TEST(GeometrySolidWall, TenMillimetrePlateRolesMatchDepth) {
   EXPECT_EQ(ps.count(ParticleRole::Wall), wc.wall);
   EXPECT_EQ(ps.count(ParticleRole::Dummy), wc.dummy);
   for (std::size_t i = 0; i < ps.size(); ++i) {
-    const double d = std::min({ps.x[i] + 0.03, 0.03 - ps.x[i], ps.y[i] + 0.03, 0.03 - ps.y[i], ps.z[i] + 0.010,
-                               -ps.z[i]});
+    const double d =
+        std::min({ps.x[i] + 0.03, 0.03 - ps.x[i], ps.y[i] + 0.03, 0.03 - ps.y[i], ps.z[i] + 0.010, -ps.z[i]});
     const int layer = static_cast<int>(std::floor(d / h));
     ASSERT_LT(layer, 3);
     ASSERT_EQ(ps.role[i], layer < 1 ? ParticleRole::Wall : ParticleRole::Dummy) << i;

@@ -50,7 +50,8 @@ ChannelRun run_case(double l0, bool implicit, double dt_over_limit, const std::s
        fmt::format("viscosity.no_slip_wall=\"{}\"", wall), fmt::format("time_step.dt_max={}", dt),
        fmt::format("time_step.dt_initial={}", dt), fmt::format("domain.max=[{}, 0.15]", period),
        fmt::format("bodies.channel.max=[{}, 0.1]", period),
-       fmt::format("bodies.bottom.max=[{}, 0.0]", period), fmt::format("bodies.top.max=[{}, 0.13]", period), extra.empty() ? "shifting.enabled=false" : extra});
+       fmt::format("bodies.bottom.max=[{}, 0.0]", period), fmt::format("bodies.top.max=[{}, 0.13]", period),
+       extra.empty() ? "shifting.enabled=false" : extra});
   Simulation sim(sc, {});
   EXPECT_NEAR(explicit_viscosity_limit(sim.constants(), 1000.0, 10.0), limit, 1e-15);
   ChannelRun run{.l0 = l0, .dt = dt, .dt_explicit = limit};
@@ -165,7 +166,8 @@ TEST(Poiseuille, ExplicitViscosityMatchesTheSeriesAndConverges) {
         "towards a floor of ~0.5 %: once the rows have slid past each other, the MPS Laplacian of a function "
         "of y "
         "on the sheared lattice is ~0.5 % weaker than on the aligned lattice that fixes lambda. The example "
-        "switches particle shifting off (a periodic channel keeps a uniform lattice, nothing to undo); the last "
+        "switches particle shifting off (a periodic channel keeps a uniform lattice, nothing to undo); the "
+        "last "
         "row is the fine run with shifting on: shifting every step on the sheared rows moves them across the "
         "flow, and the cross-flow (max |u_y|) and the error show what that does to a parallel flow."},
        {"table", table},

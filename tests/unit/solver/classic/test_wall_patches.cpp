@@ -39,7 +39,8 @@ TEST(WallPatches, FacesOfContainersAndPlatesHaveTheirExactArea) {
   const Scenario sc = load_scenario_text(kTank, "tank.toml");
   const ParticleSetup setup = build_particles(sc);
   const auto patches = wall_patches(sc.bodies, sc.dimension, sc.spacing, setup.particles);
-  Vec3 bottom{0, 0, 0}, left{0, 0, 0}, right{0, 0, 0}, plate_up{0, 0, 0}, plate_down{0, 0, 0}, plate_side{0, 0, 0};
+  Vec3 bottom{0, 0, 0}, left{0, 0, 0}, right{0, 0, 0}, plate_up{0, 0, 0}, plate_down{0, 0, 0},
+      plate_side{0, 0, 0};
   const ParticleSet& ps = setup.particles;
   for (std::size_t i = 0; i < ps.size(); ++i) {
     const Vec3& an = patches[ps.id[i]];

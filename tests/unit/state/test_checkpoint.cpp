@@ -241,16 +241,15 @@ TEST_P(ResumedSimulation, ContinuesBitForBit) {
 
 INSTANTIATE_TEST_SUITE_P(Schemes, ResumedSimulation, ::testing::Values("classic", "consistent"));
 
-
 // The classic pressure solve carries its AMG hierarchy over steps, which a
 // checkpoint does not hold. A checkpoint taken where the next solve sets up
 // afresh (at_resumable_step) resumes bit for bit; one taken in between does
 // not (the reason run() waits for such a step before it writes one).
 TEST(ResumedSimulation, CarriedAmgHierarchyResumesFromAFreshSetUp) {
-  const Scenario sc =
-      load_scenario_file(MPSOIL_SOURCE_DIR "/examples/dam_break_2d.toml",
-                         {"simulation.end_time=0.1", "simulation.particle_spacing=3.65mm", "solver.scheme=classic",
-                          "pressure.preconditioner=amg", "pressure.preconditioner_reuse=3"});
+  const Scenario sc = load_scenario_file(
+      MPSOIL_SOURCE_DIR "/examples/dam_break_2d.toml",
+      {"simulation.end_time=0.1", "simulation.particle_spacing=3.65mm", "solver.scheme=classic",
+       "pressure.preconditioner=amg", "pressure.preconditioner_reuse=3"});
   Simulation whole(sc, {});
   // A fresh set-up, up to three carried over, a fresh one again.
   std::vector<bool> resumable;
@@ -276,7 +275,8 @@ TEST(ResumedSimulation, CarriedAmgHierarchyResumesFromAFreshSetUp) {
     resumed_between.step();
   }
   EXPECT_EQ(whole.state().time, resumed.state().time);
-  EXPECT_EQ(differing_particles(whole, resumed), 0u) << "of " << whole.state().particles.size() << " particles";
+  EXPECT_EQ(differing_particles(whole, resumed), 0u)
+      << "of " << whole.state().particles.size() << " particles";
   EXPECT_GT(differing_particles(whole, resumed_between), 0u)
       << "a checkpoint between two fresh set-ups resumed bit for bit: then run() need not wait";
 }

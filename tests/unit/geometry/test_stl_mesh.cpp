@@ -148,8 +148,9 @@ TEST(StlReader, FormatIsToldByContentNotName) {
   // Several solids in one file; upper-case keywords.
   const std::string two = ascii_stl(tris) + ascii_stl(box_triangles({2, 0, 0}, {3, 1, 1}));
   EXPECT_EQ(parse_stl(two, "two.bin").triangles.size(), 24u);
-  std::string shout = "SOLID X\nFACET NORMAL 0 0 1\nOUTER LOOP\nVERTEX 0 0 0\nVERTEX 1 0 0\nVERTEX +0 1e0 0\n"
-                      "ENDLOOP\nENDFACET\nENDSOLID X\n";
+  std::string shout =
+      "SOLID X\nFACET NORMAL 0 0 1\nOUTER LOOP\nVERTEX 0 0 0\nVERTEX 1 0 0\nVERTEX +0 1e0 0\n"
+      "ENDLOOP\nENDFACET\nENDSOLID X\n";
   const TriangleSoup s = parse_stl(shout, "s.stl");
   ASSERT_EQ(s.triangles.size(), 1u);
   EXPECT_EQ(s.triangles[0][2], (Vec3{0, 1, 0}));
@@ -159,28 +160,37 @@ TEST(StlReader, BrokenFilesGiveClearErrors) {
   const std::string good = binary_stl(box_triangles({0, 0, 0}, {1, 1, 1}));
   EXPECT_NE(error_of([] { parse_stl("", "e.stl"); }).find("e.stl: the file is empty"), std::string::npos);
   const std::string truncated = error_of([&] { parse_stl(good.substr(0, 300), "t.stl"); });
-  EXPECT_NE(truncated.find("declares 12 triangles, which take 84 + 50 x 12 = 684 bytes, but the file has 300 bytes"),
+  EXPECT_NE(truncated.find(
+                "declares 12 triangles, which take 84 + 50 x 12 = 684 bytes, but the file has 300 bytes"),
             std::string::npos)
       << truncated;
   // A declared count of 2^32 − 1 is refused from the size alone (no allocation from the count).
   std::string huge = good;
   const std::uint32_t big = 0xFFFFFFFFu;
   std::memcpy(huge.data() + 80, &big, 4);
-  EXPECT_NE(error_of([&] { parse_stl(huge, "h.stl"); }).find("declares 4294967295 triangles"), std::string::npos);
-  EXPECT_NE(error_of([] { parse_stl("hello\nworld\n", "x.stl"); }).find("not an ASCII STL"), std::string::npos);
-  EXPECT_NE(error_of([] { parse_stl(std::string("\x01\x02\x03", 3), "x.stl"); }).find("too short for a binary STL"),
+  EXPECT_NE(error_of([&] { parse_stl(huge, "h.stl"); }).find("declares 4294967295 triangles"),
             std::string::npos);
-  EXPECT_NE(error_of([] { parse_stl("solid x\nendsolid x\n", "x.stl"); }).find("no facets"), std::string::npos);
-  const std::string cut = error_of([] { parse_stl("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0", "c.stl"); });
-  EXPECT_NE(cut.find("c.stl:4: ASCII STL: the file ends where a vertex coordinate was expected"), std::string::npos)
+  EXPECT_NE(error_of([] { parse_stl("hello\nworld\n", "x.stl"); }).find("not an ASCII STL"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of([] { parse_stl(std::string("\x01\x02\x03", 3), "x.stl"); }).find("too short for a binary STL"),
+      std::string::npos);
+  EXPECT_NE(error_of([] { parse_stl("solid x\nendsolid x\n", "x.stl"); }).find("no facets"),
+            std::string::npos);
+  const std::string cut =
+      error_of([] { parse_stl("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0", "c.stl"); });
+  EXPECT_NE(cut.find("c.stl:4: ASCII STL: the file ends where a vertex coordinate was expected"),
+            std::string::npos)
       << cut;
   // NaN and overflowing numbers are read; the mesh check refuses them with their place.
-  const TriangleSoup nan = parse_stl("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\n"
-                                     "vertex 0 1e999 0\nendloop\nendfacet\nendsolid\n",
-                                     "n.stl");
+  const TriangleSoup nan = parse_stl(
+      "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\n"
+      "vertex 0 1e999 0\nendloop\nendfacet\nendsolid\n",
+      "n.stl");
   const MeshCheck c = check_mesh(nan);
   EXPECT_EQ(c.nonfinite, 1u);
-  EXPECT_NE(unusable_reason(c, true).find("first: triangle 1 (line 2)"), std::string::npos) << unusable_reason(c, true);
+  EXPECT_NE(unusable_reason(c, true).find("first: triangle 1 (line 2)"), std::string::npos)
+      << unusable_reason(c, true);
   EXPECT_NE(error_of([] { read_stl("/nonexistent/part.stl"); }).find("does not exist"), std::string::npos);
 }
 
@@ -262,7 +272,8 @@ TEST(MeshInside, BoxMeshGivesExactlyTheBoxPointsAlsoOnFacesEdgesAndCorners) {
       for (auto j = block.range[1].first; j <= block.range[1].last; ++j)
         for (auto i = block.range[0].first; i <= block.range[0].last; ++i, ++n) {
           const Vec3 p = lattice.point(i, j, k);
-          ASSERT_EQ(mask[n] != 0, box.contains(p)) << box.describe() << " at " << p[0] << " " << p[1] << " " << p[2];
+          ASSERT_EQ(mask[n] != 0, box.contains(p))
+              << box.describe() << " at " << p[0] << " " << p[1] << " " << p[2];
           ASSERT_EQ(inside.contains(p), box.contains(p));
           count += mask[n];
         }
@@ -283,7 +294,8 @@ TEST(MeshInside, RotatedMeshesAgreeWithPointByPointTestAndGeometry) {
     axis = (1.0 / norm(axis)) * axis;
     const double angle = 3.0 * u(rng);
     const Vec3 shift{0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)};
-    auto tris = trial % 2 ? cylinder_triangles({0, 0, -0.1}, 0.08, 0.2, 40, 3) : box_triangles({-0.1, -0.07, -0.05}, {0.1, 0.07, 0.05});
+    auto tris = trial % 2 ? cylinder_triangles({0, 0, -0.1}, 0.08, 0.2, 40, 3)
+                          : box_triangles({-0.1, -0.07, -0.05}, {0.1, 0.07, 0.05});
     for (auto& t : tris)
       for (auto& v : t) v = rotate(v, axis, angle) + shift;
     const TriangleMesh mesh = mesh_of(tris);
@@ -299,13 +311,15 @@ TEST(MeshInside, RotatedMeshesAgreeWithPointByPointTestAndGeometry) {
           count += mask[n];
           if (trial % 2 == 0) {
             const Vec3 q = rotate(p - shift, axis, -angle);  // back in the box's frame
-            const double margin = std::min({0.1 - std::abs(q[0]), 0.07 - std::abs(q[1]), 0.05 - std::abs(q[2])});
+            const double margin =
+                std::min({0.1 - std::abs(q[0]), 0.07 - std::abs(q[1]), 0.05 - std::abs(q[2])});
             if (std::abs(margin) > 1e-9) {
               ASSERT_EQ(mask[n] != 0, margin > 0) << trial;
             }
           }
         }
-    const double volume = trial % 2 ? 0.08 * 0.08 * 0.2 * 20 * std::sin(2 * std::numbers::pi / 40) : 0.2 * 0.14 * 0.1;
+    const double volume =
+        trial % 2 ? 0.08 * 0.08 * 0.2 * 20 * std::sin(2 * std::numbers::pi / 40) : 0.2 * 0.14 * 0.1;
     EXPECT_NEAR(static_cast<double>(count) * h * h * h, volume, 0.08 * volume) << trial;
   }
 }
@@ -319,14 +333,18 @@ TEST(MeshInside, OpenMeshWithAHoleStillFillsByTheSixRayRule) {
   MeshCheck holed = check_mesh(soup_of(tris));
   ASSERT_FALSE(holed.closed());
   const LatticeBlock block = mesh_block(closed, lattice);
-  EXPECT_EQ(MeshInside(holed.mesh, lattice, true).block_mask(block), MeshInside(closed, lattice, false).block_mask(block));
+  EXPECT_EQ(MeshInside(holed.mesh, lattice, true).block_mask(block),
+            MeshInside(closed, lattice, false).block_mask(block));
   // The six-ray rule on a closed mesh is the closed rule.
-  EXPECT_EQ(MeshInside(closed, lattice, true).block_mask(block), MeshInside(closed, lattice, false).block_mask(block));
+  EXPECT_EQ(MeshInside(closed, lattice, true).block_mask(block),
+            MeshInside(closed, lattice, false).block_mask(block));
 }
 
 TEST(MeshInside, MeshFarFromTheOriginIsRefused) {
   const TriangleMesh mesh = mesh_of(box_triangles({1e4, 0, 0}, {1e4 + 1, 1, 1}));
-  EXPECT_NE(error_of([&] { MeshInside(mesh, Lattice{3, 0.001, {0, 0, 0}}, false); }).find("check the mesh unit"),
+  EXPECT_NE(error_of([&] {
+              MeshInside(mesh, Lattice{3, 0.001, {0, 0, 0}}, false);
+            }).find("check the mesh unit"),
             std::string::npos);
 }
 
@@ -360,7 +378,8 @@ TEST(MeshBodies, CylinderMeshFillMatchesThePrimitiveAndOverlapsAreRemoved) {
   const TriangleMesh mesh = mesh_of(cylinder_triangles({0, 0, 0}, 0.025, 0.05, 256, 1));
   ParticleSet fm(3), fb(3);
   const std::size_t nm = fill_mesh(fm, mesh, false, lattice, ParticleRole::Fluid, 0, 0);
-  const std::size_t nb = fill_shape(fb, Cylinder({0, 0, 0}, 2, 0.025, 0.05, 3), lattice, ParticleRole::Fluid, 0, 0);
+  const std::size_t nb =
+      fill_shape(fb, Cylinder({0, 0, 0}, 2, 0.025, 0.05, 3), lattice, ParticleRole::Fluid, 0, 0);
   // The 256-gon is inscribed: it may only lose rim points, about 1e-4 of the area.
   EXPECT_LE(nm, nb);
   EXPECT_GT(static_cast<double>(nm), 0.999 * static_cast<double>(nb));
@@ -387,8 +406,9 @@ TEST(MeshBodies, DistanceIsExactForABoxInterior) {
   const MeshDistance d(mesh, 0.4);
   EXPECT_DOUBLE_EQ(d.distance({0.1, 1.0, 1.5}), 0.1);
   EXPECT_NEAR(d.distance({0.5, 1.7, 2.8}), 0.2, 1e-15);  // nearest face: z = 3
-  EXPECT_DOUBLE_EQ(d.distance({0.5, 1.0, 1.5}), 0.4);  // farther than the reach
-  EXPECT_NEAR(point_triangle_distance({2, 2, 2}, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}), std::sqrt(1.5 * 1.5 * 2 + 4.0), 1e-15);  // nearest: (0.5, 0.5, 0) on the long edge
+  EXPECT_DOUBLE_EQ(d.distance({0.5, 1.0, 1.5}), 0.4);    // farther than the reach
+  EXPECT_NEAR(point_triangle_distance({2, 2, 2}, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}),
+              std::sqrt(1.5 * 1.5 * 2 + 4.0), 1e-15);  // nearest: (0.5, 0.5, 0) on the long edge
 }
 
 TEST(MeshImport, TransformPlacesTheMesh) {
