@@ -4,9 +4,10 @@
 //
 // The pressure solve runs in one region and passes some 180 barriers a step
 // of the 2-D dam break (one after each of its short loops). On the 2-core VM
-// of docs/PERFORMANCE.md a libgomp barrier of two threads costs 1.5 us when
-// both arrive together, this one 0.3 us: the arrival is one atomic add and
-// the release one store that the waiting thread sees. It spins with a pause
+// of docs/PERFORMANCE.md a libgomp barrier of two threads costs several
+// times what this one does when both arrive together (the round trip of a
+// cache line that bounds both: bench/core_latency.cpp): the arrival is one
+// atomic add and the release one store that the waiting thread sees. It spins with a pause
 // and, past a few thousand turns, yields the core between looks, so a team
 // with more threads than cores (a test runner sharing the machine) still
 // gets through, only slower.

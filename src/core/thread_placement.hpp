@@ -2,10 +2,11 @@
 // Where the OpenMP threads of a run execute. A step passes some 200
 // parallel regions and barriers; when the kernel moves a thread to the
 // other core mid-step (it does on the 2-core VM this project is measured
-// on), the core it left idles and the caches it filled are lost. While the
-// VM was slow, the 2-D dam break took 3.50 s in steps unpinned against
-// 3.10 s with OMP_PROC_BIND=true; while it was fast, 2.87 against 2.84 s
-// (docs/PERFORMANCE.md). A run that has the machine to itself therefore
+// on), the core it left idles and the caches it filled are lost: the 2-D
+// dam break ran faster pinned, by most when the VM was slow
+// (scripts/bench-run.sh --dam-break-2d with and without OMP_PROC_BIND=true;
+// figures in docs/PERFORMANCE.md).
+// A run that has the machine to itself therefore
 // pins thread t to the t-th core it may use.
 #include <string>
 

@@ -9,9 +9,9 @@ namespace {
 // per cent from call to call (interrupts, the other vCPU's load), and the
 // imbalance it corrects changes over many steps, not within one.
 constexpr double kLearnRate = 0.3;
-// Below this much work per call the times are mostly noise (a 5 us loop of
-// the 2-D dam break measured 2.7-9.8 us from call to call, and its shares
-// wandered between 0.38 and 0.56), and the balance matters little.
+// Below this much work per call the times are mostly noise (a loop of a few
+// microseconds in the 2-D dam break varied threefold from call to call, and
+// its shares wandered between 0.38 and 0.56), and the balance matters little.
 constexpr double kMinSeconds = 20e-6;
 // No thread's share falls (much: the shares are normalised after the
 // floor) below this fraction of an even one: a thread that happened to stall

@@ -296,9 +296,9 @@ void multiply(const CsrMatrix& a, const CsrMatrix& b, CsrMatrix& c, ProductScrat
     double* __restrict acc = acc_store.data();
     // The parts only grow (resizing within them would write every entry
     // first): a row has at most nc entries, so there is room for one
-    // before it starts, and it is stored through raw pointers. With
-    // push_back's capacity check on every entry the Galerkin products of a
-    // 2-D AMG set-up took 4.5 ms instead of 3.5.
+    // before it starts, and it is stored through raw pointers: push_back's
+    // capacity check on every entry made the Galerkin products of an AMG
+    // set-up measurably slower (bench/bench_linear.cpp, AMG set-up).
     std::vector<Index>& cols = part.cols;
     std::vector<double>& vals = part.vals;
     std::size_t used = 0;

@@ -223,9 +223,9 @@ void multiply(const CsrMatrix& a, const CsrMatrix& b, CsrMatrix& c, ProductScrat
 // Where SSE2 is at hand (every x86-64), sums 0-1 and 2-3 are the two lanes of
 // two registers: one multiply and one add per pair of entries instead of
 // two each, and the same operations lane by lane, so the same bits as the
-// scalar form (the pass went 0.137 -> 0.120 ms on the 2-D pressure matrix,
-// one core; gathering x with AVX2's vgatherdpd was 2.3x slower than loading
-// it entry by entry on the reference machine).
+// scalar form, and a faster pass on the 2-D pressure matrix; gathering x
+// with AVX2's vgatherdpd was slower than loading it entry by entry on the
+// reference machine (bench/bench_linear.cpp, spmv; docs/PERFORMANCE.md).
 inline double row_dot(const Index* __restrict ci, const double* __restrict va, Offset b, Offset e,
                       const double* __restrict x) {
   Offset k = b;

@@ -42,8 +42,8 @@ inline constexpr std::int64_t kParallelMinNonzeros = 16384;
 
 // Two forms of every loop. A CG iteration with the AMG V-cycle is some 16
 // short loops; each opening its own parallel region paid the fork/join
-// every time (4.5 us on the 2-core VM, 150 regions a step of the 2-D dam
-// break, about 5 % of the step). So PcgSolver::solve opens one region per
+// every time (150 regions a step of the 2-D dam break, about 5 % of the
+// step by the profile). So PcgSolver::solve opens one region per
 // solve and runs the kernels in it, where a loop costs only the barrier at
 // its end. Kernels are templates on `Team`:
 //   Team = false  the loop opens its own region (`parallel for`), as any

@@ -52,10 +52,10 @@ void check_positive(std::string_view op, std::string_view what, double v) {
 // The solver's passes use for_each_pair (pair_loop.hpp), whose blocks go four
 // pairs at a time with AVX2. The number density keeps this inline loop, whose
 // body is one add: on the short near rows of 2-D (~13 entries) the blocks'
-// call and stores cost what the wider divide saves (2-D dam break: neighbour
-// phase 0.45 s, 0.49 s through the blocks), and in 3-D (r_nd over rows built
-// to r_lap) the packed blocks cost more still (3-D dam break: 1.52 against
-// 1.72 s; docs/PERFORMANCE.md).
+// call and stores cost more than the wider divide saves, and in 3-D (r_nd
+// over rows built to r_lap) the packed blocks cost more still (the
+// neighbour phase of the dam breaks, scripts/bench-phases.sh; bench
+// BM_NumberDensity in bench/bench_kernels.cpp).
 template <bool Periodic, class F>
 inline void for_weighted(const ParticleSet& ps, const NeighborList& nl, std::size_t i, double R, F&& f) {
   const double* px = ps.x.data();

@@ -148,8 +148,8 @@ struct ChunkOut {
 
 // The row scan, compiled three times (row_scan.inc): portable, two
 // candidates a step with SSE2; for AVX2, four a step with one compressed
-// store of the accepted indices (2-D dam break, 2 threads: neighbour phase
-// 0.59 -> 0.48 s, docs/PERFORMANCE.md); for AVX-512, eight a step with mask
+// store of the accepted indices (a faster neighbour phase: bench
+// BM_NeighborListScan in bench/bench_kernels.cpp); for AVX-512, eight a step with mask
 // registers and the compress instruction. build() takes the widest the CPU
 // has (capped by limit_scan_kernel); the lists are the same bit for bit.
 namespace portable {

@@ -31,17 +31,18 @@ struct LinearSolveSettings {
 
 // The pressure Poisson matrix is worse conditioned than the viscosity
 // matrix (Jacobi-CG needs ~250 iterations at 17k unknowns against ~10 for
-// AMG), so AMG pays from fewer unknowns on: measured crossover between 5k
-// (Jacobi 15 % faster) and 17k (AMG 1.8x faster), docs/PERFORMANCE.md.
+// AMG), so AMG pays from fewer unknowns on: the crossover lies between 5k
+// and 17k unknowns (bench/bench_linear.cpp, pressure matrices; figures in
+// docs/PERFORMANCE.md).
 inline constexpr std::size_t kPressureAmgMinRows = 10000;
 
 // Strength threshold of the AMG for the 2-D pressure matrix. The default
 // (0.25, chosen on the viscosity matrices with soil-state contrasts) makes
-// aggregates of ~13 particles there; 0.35 makes smaller ones and cuts the CG
-// iterations of the 2-D dam break from 10.5 to 9.2 (16,850 particles) and
-// from 10.9 to 9.1 (34k), the solve time by 7 % and 20 %. 0.45 and 0.55
-// gave 9.4 and 10.0. In 3-D it changes little (9.8 -> 9.6 iterations, the
-// same time), so 3-D keeps the default. docs/PERFORMANCE.md.
+// aggregates of ~13 particles there; 0.35 makes smaller ones and fewer CG
+// iterations of the 2-D dam break (0.45 and 0.55 fewer than the default
+// too, but more than 0.35). In 3-D it changes little, so 3-D keeps the
+// default. Measured with scripts/bench-phases.sh (t_pressure_solve and the
+// iterations of log.csv); figures in docs/PERFORMANCE.md.
 inline constexpr double kPressureAmgStrength2d = 0.35;
 
 class SpdSolver {
