@@ -18,19 +18,8 @@
 // The model, term by term, was checked against the peak RSS (VmHWM) of
 // whole runs and against the sizes and resident pages of the structures
 // below, sampled during the runs (a probe linked to the library; release
-// builds, 2 threads, 2026-12-24; MiB; two figures: two runs, whose heaps
-// behave differently):
-//
-//   case                                   particles  peak RSS     estimate
-//   default UCT (consistent), 3 mm              9720  64.9, 70.1   70.5  +9 %, +1 %
-//   default UCT, 2 mm                          33720  203.4       217.3  +7 %
-//   default UCT, 1.5 mm                        82168  445.9       467.4  +5 %
-//   UCT, solver.scheme = classic, 3 mm          9720  61.9         87.9  +42 %
-//   UCT, solver.scheme = classic, 2 mm         33720  321.3       334.5  +4 %
-//   dam_break_2d, 25 mm (to 0.2 s)               722  11.6         11.9  +3 %
-//   dam_break_2d, 2.5 mm (AMG; to 0.4 s)       25058  67.1         68.3  +2 %
-//     the same to 0.98 s (a particle left)     25058  74.1         68.3  -8 %
-//   dam_break_3d, 10 mm (AMG)                  37808  95.7, 90.4   94.9  -1 %, +5 %
+// builds, 2 threads). The cases, their commands and the figures of today
+// are in docs/PERFORMANCE.md, "Memory of a run".
 //
 // The classic UCT at 3 mm is the exception: its matrices are sized in the
 // first step and never grow, so neither the freed heap nor the
