@@ -9,6 +9,7 @@
 #include "app/commands.hpp"
 #include "app/study_setup.hpp"
 #include "lab/calibration/calibrate.hpp"
+#include "lab/calibration/calibrated_material.hpp"
 #include "lab/calibration/calibration_report.hpp"
 #include "lab/calibration/calibration_spec.hpp"
 #include "output/atomic_file.hpp"
@@ -150,6 +151,7 @@ int calibrate_command(const StudyOptions& opt) {
               .trials_reused = study.executor->trials_reused() - reused_before,
               .wall_seconds =
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t_spec).count()});
+      cal::write_calibrated_material(report_dir, input, spec, out);
       all_converged = all_converged && out.converged;
       const std::string where =
           spec.extra_settings.empty()
@@ -163,8 +165,9 @@ int calibrate_command(const StudyOptions& opt) {
       const std::string qu = cal::trial_qu(b) ? fmt::format("q_u = {:.2f} kPa", *cal::trial_qu(b) / 1e3)
                                               : std::string("no strength");
       if (out.converged)
-        fmt::print("calibrated{}: {} ({}, trial {}; {} trials) -> {}\n", where, fitted_text(spec, out), qu,
-                   b.index, out.trials.size(), (report_dir / "calibration.md").string());
+        fmt::print("calibrated{}: {} ({}, trial {}; {} trials) -> {}, material {}\n", where,
+                   fitted_text(spec, out), qu, b.index, out.trials.size(),
+                   (report_dir / "calibration.md").string(), (report_dir / "material.toml").string());
       else
         fmt::print(stderr, "not calibrated{}: {}\nclosest trial {}: {} ({}); report: {}\n", where,
                    out.message, b.index, fitted_text(spec, out), qu,

@@ -24,14 +24,19 @@ namespace mpsoil::app {
 
 namespace {
 
-void print_values(const std::string& title, const params::ParamValues& v, int indent) {
+// with_origin: where each given value came from (the line of the scenario
+// or of a material file); values without a line come from a preset or were
+// generated (a UCT's soil).
+void print_values(const std::string& title, const params::ParamValues& v, int indent,
+                  bool with_origin = false) {
   if (!title.empty()) fmt::print("{:{}}{}\n", "", indent, title);
   std::size_t width = 0;
   for (const auto& k : v.keys()) width = std::max(width, k.size());
   for (const auto& k : v.keys()) {
     const auto* spec = v.schema()->find(k);
-    fmt::print("{:{}}  {:<{}} = {}{}\n", "", indent, k, width, params::format_value(*spec, v.get(k)),
-               v.is_default(k) ? "   (default)" : "");
+    std::string origin = v.is_default(k) ? "   (default)" : "";
+    if (with_origin && !v.is_default(k) && v.where(k).line > 0) origin = "   (" + v.where(k).str() + ")";
+    fmt::print("{:{}}  {:<{}} = {}{}\n", "", indent, k, width, params::format_value(*spec, v.get(k)), origin);
   }
 }
 
@@ -61,6 +66,7 @@ void check_lab_tables(const ScenarioInput& input) {
 
 int check_command(const ScenarioInput& input, const SafetyOptions& safety) {
   const Scenario sc = load_input(input);
+  print_warnings(sc);
   // Before any particle is made: a box of 1e9 particles is refused here at
   // once instead of being built for minutes.
   check_resources(sc, {.allow_large = safety.allow_large, .spacing_key = spacing_key(sc), .out_dir = {}});
@@ -72,7 +78,13 @@ int check_command(const ScenarioInput& input, const SafetyOptions& safety) {
   fmt::print("  resolved: gravity = [{:g}] m/s^2, frame_interval = {:g} s\n\n",
              fmt::join(std::vector<double>(sc.gravity.begin(), sc.gravity.begin() + sc.dimension), ", "),
              sc.frame_interval);
-  for (const auto& m : sc.materials) print_values(fmt::format("[materials.{}]", m.name), m.model_params, 0);
+  for (const auto& m : sc.materials)
+    print_values(
+        fmt::format("[materials.{}]{}", m.name,
+                    m.calibrated_scheme.empty() ? ""
+                                                : fmt::format(" (calibrated under the {} scheme, {})",
+                                                              m.calibrated_scheme, m.from_file)),
+        m.model_params, 0, true);
 
   for (const auto& b : sc.bodies)
     if (b.mesh) {

@@ -28,6 +28,7 @@ int run_command(const RunOptions& opt) {
                           ? load_scenario_text(*rp->stored_text, input.path ? input.path->string() : "scenario",
                                                input.overrides)
                           : load_input(input);
+  print_warnings(sc);
   const fs::path out = rp ? rp->dir : opt.out_dir ? *opt.out_dir : fs::path("out") / sc.name;
   if (!rp)
     check_resources(sc,

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "app/load_input.hpp"
 #include "app/resource_check.hpp"
 #include "app/resume.hpp"
 #include "app/run_setup.hpp"
@@ -72,6 +73,7 @@ int uct_command(const RunOptions& opt) {
           ? uct::load_uct_text(*rp->stored_text, input.path ? input.path->string() : uct::kDefaultUctName,
                                input.overrides)
           : uct::load_uct(input.path, input.overrides);
+  print_warnings(c.scenario);
   const std::string name = input.path ? input.path->stem().string() : uct::kDefaultUctName;
   const fs::path out = rp ? rp->dir : opt.out_dir ? *opt.out_dir : fs::path("out") / name;
   if (!rp && opt.resume_or_start) rp = matching_resume_point(out, "uct", c.scenario, input);

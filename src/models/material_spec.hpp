@@ -18,6 +18,11 @@ struct MaterialSpec {
   params::ParamValues model_params;  // the model's own parameters
   std::shared_ptr<const MaterialModel> instance;
   SourceLocation where;
+  // A material taken from a material file (`from`): the file, and the
+  // scheme it was calibrated under (empty: not a calibrated material).
+  std::string from_file;
+  std::string calibrated_scheme;
+  bool calibration_converged = true;  // [calibrated] converged of the file
 };
 
 }  // namespace mpsoil

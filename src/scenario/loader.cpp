@@ -18,6 +18,7 @@
 #include "params/closest.hpp"
 #include "params/toml_parse.hpp"
 #include "scenario/inflow_loader.hpp"
+#include "scenario/material_file.hpp"
 #include "scenario/overrides.hpp"
 #include "scenario/schema.hpp"
 #include "solver/scheme.hpp"
@@ -48,23 +49,48 @@ int read_dimension(const toml::table& sim) {
   return static_cast<int>(std::get<long long>(params::parse_value(*n, *spec, ctx)));
 }
 
-MaterialSpec load_material(const std::string& name, const toml::table& user, int dimension) {
-  // A preset supplies defaults; the user's keys override them.
-  toml::table merged;
-  if (const toml::node* p = user.get("preset")) {
-    const auto* spec = scenario_schema::material_common().find("preset");
-    ParseContext ctx{.dimension = dimension, .label = fmt::format("[materials.{}]", name)};
-    const std::string preset = std::get<std::string>(params::parse_value(*p, *spec, ctx));
-    for (const auto& pr : scenario_schema::material_presets()) {
-      if (pr.name == preset) merged = toml::parse(pr.toml, fmt::format("preset '{}'", preset));
-    }
+// What a material table starts from: a preset or a material file (`from`),
+// whose keys the table's own override. Fills `file` when it is a file.
+toml::table material_base(const std::string& name, const toml::table& user, int dimension,
+                          const std::filesystem::path& base_dir, std::optional<MaterialFile>& file) {
+  const auto& common = scenario_schema::material_common();
+  const ParseContext ctx{.dimension = dimension, .label = fmt::format("[materials.{}]", name)};
+  const toml::node* p = user.get("preset");
+  const toml::node* f = user.get("from");
+  if (p && f)
+    throw InputError(
+        params::location_of(f->source()),
+        fmt::format("[materials.{}]: give either preset or from (a material file), not both", name));
+  if (p) {
+    const std::string preset = std::get<std::string>(params::parse_value(*p, *common.find("preset"), ctx));
+    for (const auto& pr : scenario_schema::material_presets())
+      if (pr.name == preset) return toml::parse(pr.toml, fmt::format("preset '{}'", preset));
   }
+  if (f) {
+    const std::filesystem::path given(
+        std::get<std::string>(params::parse_value(*f, *common.find("from"), ctx)));
+    file =
+        read_material_file(given.is_absolute() ? given : base_dir / given, params::location_of(f->source()));
+    return file->material;
+  }
+  return {};
+}
+
+MaterialSpec load_material(const std::string& name, const toml::table& user, int dimension,
+                           const std::filesystem::path& base_dir) {
+  // A preset or a material file supplies the values; the user's keys override them.
+  std::optional<MaterialFile> file;
+  toml::table merged = material_base(name, user, dimension, base_dir, file);
   for (auto&& [k, v] : user) merged.insert_or_assign(k, v);
 
   const auto& common = scenario_schema::material_common();
   ParseContext ctx{.dimension = dimension, .label = fmt::format("[materials.{}]", name)};
   std::string model = "newtonian";
-  if (const toml::node* m = merged.get("model")) model = std::get<std::string>(params::parse_value(*m, *common.find("model"), ctx));
+  // The node with its place in a file: the table's own, or the material file's.
+  const toml::node* model_node = user.get("model");
+  if (!model_node && file) model_node = file->material.get("model");
+  if (!model_node) model_node = merged.get("model");
+  if (model_node) model = std::get<std::string>(params::parse_value(*model_node, *common.find("model"), ctx));
   const ModelInfo* info = find_material_model(model);
 
   const params::Schema& schema = scenario_schema::material(model);
@@ -77,16 +103,31 @@ MaterialSpec load_material(const std::string& name, const toml::table& user, int
   };
 
   // The merged table's nodes are copies, which toml++ makes without their
-  // place in the file: the user's own keys are checked first, where a fault
-  // can still name its line, and keep their lines in the values.
-  for (auto&& [key, node] : user)
-    if (const params::ParamSpec* spec = schema.find(key.str())) (void)params::parse_value(node, *spec, ctx);
+  // place in the file: the material file's keys and the user's own are
+  // checked first, where a fault can still name its line, and keep their
+  // lines in the values (`mpsoil check` shows where each came from).
+  const auto check_keys = [&](const toml::table& t, const ParseContext& c) {
+    for (auto&& [key, node] : t)
+      if (const params::ParamSpec* spec = schema.find(key.str())) (void)params::parse_value(node, *spec, c);
+  };
+  ParseContext file_ctx = ctx;
+  if (file) {
+    // The file on its own: every key known, in range, the required ones
+    // there, each fault at its line in the file.
+    file_ctx.label = fmt::format("[material] of {} (from [materials.{}])", file->path.string(), name);
+    (void)params::parse_table(file->material, schema, file_ctx);
+  }
+  check_keys(user, ctx);
   ParamValues values = params::parse_table(merged, schema, ctx);
   values.set_table_location(params::location_of(user.source()));
-  for (auto&& [key, node] : user)
-    if (values.has(std::string(key.str())))
-      values.set(std::string(key.str()), values.get(std::string(key.str())),
-                 params::location_of(node.source()), false);
+  const auto keep_lines = [&](const toml::table& t) {
+    for (auto&& [key, node] : t)
+      if (values.has(std::string(key.str())))
+        values.set(std::string(key.str()), values.get(std::string(key.str())),
+                   params::location_of(node.source()), false);
+  };
+  if (file) keep_lines(file->material);
+  keep_lines(user);
   MaterialSpec m;
   m.name = name;
   m.model = model;
@@ -99,6 +140,11 @@ MaterialSpec load_material(const std::string& name, const toml::table& user, int
   m.surface_tension = values.real("surface_tension");
   m.instance = info->create(values);
   m.model_params = std::move(values);
+  if (file) {
+    m.from_file = file->path.string();
+    m.calibrated_scheme = file->calibrated_scheme;
+    m.calibration_converged = file->calibration_converged;
+  }
   return m;
 }
 
@@ -346,6 +392,26 @@ std::string key_of_other_section(std::string_view key, const std::string& sectio
   return fmt::format(" ('{}' is a key of {})", key, fmt::join(owners, ", "));
 }
 
+// A material calibrated under one scheme and run under another is another
+// soil; one whose calibration did not converge is not the fitted one.
+void warn_about_calibrated_materials(Scenario& sc) {
+  for (const MaterialSpec& m : sc.materials) {
+    if (!m.calibrated_scheme.empty() && m.calibrated_scheme != sc.scheme)
+      sc.warnings.push_back(fmt::format(
+          "material '{}' (from {}) was calibrated under the {} scheme, and this scenario runs the {} scheme: "
+          "the same parameters make another soil (for q_u = 60 kPa the paper's soil needs eta_p = 18851 Pa*s "
+          "under the consistent scheme and 30950 Pa*s under the classic one at l0 = 3 mm; "
+          "docs/VERIFICATION.md, "
+          "calibration_refit_*); run it with [solver] scheme = \"{}\", or calibrate it under the {} scheme",
+          m.name, m.from_file, m.calibrated_scheme, sc.scheme, m.calibrated_scheme, sc.scheme));
+    if (!m.from_file.empty() && !m.calibration_converged)
+      sc.warnings.push_back(
+          fmt::format("material '{}' (from {}): its calibration did not converge (see [calibrated] "
+                      "in the file); these are the closest trial's values",
+                      m.name, m.from_file));
+  }
+}
+
 // A fluid under gravity with no wall at all falls out of the domain: refuse
 // it before the run instead of stopping it at the first escaped particle.
 void check_fluid_is_held(const Scenario& sc, const SourceLocation& where) {
@@ -468,7 +534,8 @@ Scenario load_scenario_table(const toml::table& root, std::string_view text, con
       if (!v.is_table())
         throw InputError(params::location_of(k.source()),
                          fmt::format("materials.{} must be a table: [materials.{}] with model, density, ...", name, name));
-      sc.materials.push_back(load_material(name, *v.as_table(), dim));
+      sc.materials.push_back(
+          load_material(name, *v.as_table(), dim, std::filesystem::path(source_name).parent_path()));
     }
   }
 
@@ -487,6 +554,7 @@ Scenario load_scenario_table(const toml::table& root, std::string_view text, con
   resolve_domain(sc, dv);
   check_fluid_is_held(sc, SourceLocation{source_name});
   load_inlets_and_outlets(root, sc, source_name);
+  warn_about_calibrated_materials(sc);
   return sc;
 }
 

@@ -89,6 +89,10 @@ struct Scenario {
   std::vector<InletSpec> inlets;
   std::vector<OutletSpec> outlets;
 
+  // What the loader found questionable but not wrong (a calibrated material
+  // under another scheme): the commands say each on stderr.
+  std::vector<std::string> warnings;
+
   // Every section's resolved values (SI), by section name: the schemes read
   // their settings from here, `check` and run.json list them.
   params::Sections sections;

@@ -156,6 +156,11 @@ const Schema& material_common() {
             p.default_note = "none";
             return p;
           }(),
+          with_default_note(
+              text("from", std::nullopt,
+                   "a material file to start from ([material], as `mpsoil calibrate` writes it: "
+                   "material.toml), relative to the scenario file; keys given in the table override it"),
+              "none"),
           choice("model", "newtonian", model_names(), "constitutive model, see the model sections below"),
           [] {
             // Calibrations search it over the soils of practice; it barely

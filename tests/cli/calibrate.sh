@@ -31,6 +31,22 @@ print('converged in %d trials: eta_p = %.1f Pa*s, q_u = %.2f kPa' % (j['trials_r
 test -s a/calibration.md && test -s a/trials.svg || fail "report missing"
 grep -q "Converged" a/calibration.md || fail "calibration.md does not say converged"
 
+# 1b. The fitted soil as a material file: a UCT that takes it by `from`
+#     gives the best trial's q_u (the same soil, bit for bit), and under the
+#     other scheme the run warns that it is another soil.
+test -s a/material.toml || fail "calibration a wrote no material.toml"
+printf '[uct]\ndimension = 2\n\n[materials.ground]\nfrom = "a/material.toml"\n' >fitted.toml
+"$bin" uct fitted.toml --out fitted --quiet 2>fitted.err || fail "the UCT of the fitted material: exit $?"
+py "
+a = json.load(open('a/calibration.json')); f = json.load(open('fitted/summary.json'))
+assert abs(f['qu_Pa'] / a['best']['qu_Pa'] - 1) < 1e-12, (f['qu_Pa'], a['best']['qu_Pa'])
+print('material.toml: q_u = %.2f kPa, the best trial\'s' % (f['qu_Pa'] / 1e3))
+"
+[[ ! -s fitted.err ]] || fail "a warning under the scheme it was fitted with: $(cat fitted.err)"
+"$bin" check fitted.toml --set solver.scheme=classic 2>classic.err >/dev/null || fail "check: exit $?"
+grep -q "calibrated under the consistent scheme, and this scenario runs the classic scheme" classic.err ||
+  fail "no warning for the other scheme: $(cat classic.err)"
+
 # 2. Killed with SIGKILL after the first trial (the second is running), then resumed.
 "$bin" calibrate "${common[@]}" --target-strength "60 kPa" --out b --runs-at-once 1 &
 kill_after_trials b/journal.jsonl 1 $!

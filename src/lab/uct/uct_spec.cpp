@@ -325,14 +325,14 @@ void generate(toml::table& root, const UctSpec& s, const ParamValues& uct_values
     root.insert("materials", toml::table{});
     mats = root.get("materials")->as_table();
   }
-  // A table named after a preset that says neither preset nor model (e.g.
-  // made by --set materials.ground.yield_parameter=1e-3) starts from that
-  // preset.
+  // A table named after a preset that says neither preset, model nor from
+  // (e.g. made by --set materials.ground.yield_parameter=1e-3) starts from
+  // that preset.
   const auto presets = scenario_schema::material_preset_names();
   const bool is_preset = std::find(presets.begin(), presets.end(), soil) != presets.end();
-  if (toml::node* existing = mats->get(soil); existing && existing->is_table() && is_preset &&
-                                              !existing->as_table()->get("preset") &&
-                                              !existing->as_table()->get("model"))
+  if (toml::node* existing = mats->get(soil);
+      existing && existing->is_table() && is_preset && !existing->as_table()->get("preset") &&
+      !existing->as_table()->get("model") && !existing->as_table()->get("from"))
     existing->as_table()->insert("preset", soil);
   if (!mats->get(soil)) {
     if (!is_preset)
