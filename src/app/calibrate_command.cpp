@@ -8,6 +8,7 @@
 
 #include "app/commands.hpp"
 #include "app/study_setup.hpp"
+#include "core/stopwatch.hpp"
 #include "lab/calibration/calibrate.hpp"
 #include "lab/calibration/calibrated_material.hpp"
 #include "lab/calibration/calibration_report.hpp"
@@ -76,7 +77,7 @@ std::string value_folder(const sweep::SweepAxis& axis, const std::string& value)
 
 int calibrate_command(const StudyOptions& opt) {
   return run_study([&] {
-    const auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = Clock::now();
     const trials::MpiWorld& world = trials::MpiWorld::get();
     const trials::StudyInput input =
         trials::read_study_input(opt.input.path, opt.input.overrides, "calibrate");
@@ -134,23 +135,22 @@ int calibrate_command(const StudyOptions& opt) {
       const std::vector<double> start = base_values(spec, input.load_test(spec.extra_settings));
       const lab::LabCase base = input.load_test(cal::trial_settings(spec, start));
       const int run_before = study.executor->trials_run(), reused_before = study.executor->trials_reused();
-      const auto t_spec = std::chrono::steady_clock::now();
+      const auto t_spec = Clock::now();
       const cal::CalibrationOutcome out = cal::calibrate(spec, start, *study.executor, study.dir);
       const fs::path report_dir =
           spec.for_each ? study.dir / value_folder(*spec.for_each, spec.extra_settings[0].value) : study.dir;
       fs::create_directories(report_dir);
       cal::write_calibration_report(
           report_dir, study.dir, spec, out,
-          cal::ReportContext{
-              .input_name = input.file ? input.file->string()
-                                       : fmt::format("the built-in {}", input.test->default_name),
-              .dimension = base.scenario.dimension,
-              .particle_spacing = base.scenario.spacing,
-              .scheme = base.scenario.scheme,
-              .trials_run = study.executor->trials_run() - run_before,
-              .trials_reused = study.executor->trials_reused() - reused_before,
-              .wall_seconds =
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t_spec).count()});
+          cal::ReportContext{.input_name = input.file
+                                               ? input.file->string()
+                                               : fmt::format("the built-in {}", input.test->default_name),
+                             .dimension = base.scenario.dimension,
+                             .particle_spacing = base.scenario.spacing,
+                             .scheme = base.scenario.scheme,
+                             .trials_run = study.executor->trials_run() - run_before,
+                             .trials_reused = study.executor->trials_reused() - reused_before,
+                             .wall_seconds = seconds_since(t_spec)});
       cal::write_calibrated_material(report_dir, input, spec, out);
       all_converged = all_converged && out.converged;
       const std::string where =
@@ -191,7 +191,7 @@ int calibrate_command(const StudyOptions& opt) {
       }
     }
     study.executor->stop_workers();
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall = seconds_since(t0);
     if (common.for_each) {
       const nlohmann::json j{{"for_each", common.for_each->key},
                              {"calibrations", summary},

@@ -225,9 +225,8 @@ void add_heap_and_output(MemoryEstimate& e, const std::vector<double>& arrays, d
 // step and the implicit viscosity where it is used, with their
 // preconditioners and Krylov vectors; rho_min, eta_max of the fluids.
 void add_classic_solves(MemoryEstimate& e, std::vector<double>& arrays, double& transient, const Scenario& sc,
-                        const ParticleCounts& counts, const MpsConstants& c, double rho_min, double eta_max,
-                        int wall_layers) {
-  const ClassicSettings settings = read_classic_settings(sc.sections, sc.spacing);
+                        const ClassicSettings& settings, const ParticleCounts& counts, const MpsConstants& c,
+                        double rho_min, double eta_max, int wall_layers) {
   const int d = sc.dimension;
   const double fluid = counts.fluid, wall = counts.wall, n = counts.total();
   const double r_lap = c.r_lap / sc.spacing;
@@ -391,7 +390,7 @@ MemoryEstimate estimate_memory(const Scenario& sc, const ParticleCounts& counts)
     // resized): 24 B a pair, measured 22-46 above the steady resident set.
     transient = std::max(transient, 24 * pairs);
   } else {
-    add_classic_solves(e, arrays, transient, sc, counts, c, rho_min, eta_max, wall_layers);
+    add_classic_solves(e, arrays, transient, sc, settings, counts, c, rho_min, eta_max, wall_layers);
   }
   add_heap_and_output(e, arrays, transient, n, threads, surface_tension);
   return e;

@@ -106,18 +106,15 @@ MaterialSpec load_material(const std::string& name, const toml::table& user, int
   // place in the file: the material file's keys and the user's own are
   // checked first, where a fault can still name its line, and keep their
   // lines in the values (`mpsoil check` shows where each came from).
-  const auto check_keys = [&](const toml::table& t, const ParseContext& c) {
-    for (auto&& [key, node] : t)
-      if (const params::ParamSpec* spec = schema.find(key.str())) (void)params::parse_value(node, *spec, c);
-  };
-  ParseContext file_ctx = ctx;
   if (file) {
     // The file on its own: every key known, in range, the required ones
     // there, each fault at its line in the file.
+    ParseContext file_ctx = ctx;
     file_ctx.label = fmt::format("[material] of {} (from [materials.{}])", file->path.string(), name);
     (void)params::parse_table(file->material, schema, file_ctx);
   }
-  check_keys(user, ctx);
+  for (auto&& [key, node] : user)
+    if (const params::ParamSpec* spec = schema.find(key.str())) (void)params::parse_value(node, *spec, ctx);
   ParamValues values = params::parse_table(merged, schema, ctx);
   values.set_table_location(params::location_of(user.source()));
   const auto keep_lines = [&](const toml::table& t) {

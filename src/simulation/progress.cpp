@@ -5,6 +5,8 @@
 
 #include <algorithm>
 
+#include "core/stopwatch.hpp"
+
 namespace mpsoil {
 
 namespace {
@@ -50,7 +52,7 @@ void Progress::update(double time, std::uint64_t step, const StepReport& report)
 
 void Progress::finish(double time, std::uint64_t step, const std::string& status) {
   if (quiet_) return;
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double elapsed = seconds_since(start_);
   if (tty_) fmt::print(out_, "\r\x1b[K");
   fmt::print(out_, "{}: t = {:.6g} s after {} steps, wall time {}\n", status, time, step, clock_text(elapsed));
   std::fflush(out_);

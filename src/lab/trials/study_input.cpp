@@ -81,9 +81,11 @@ StudyInput read_study_input(const std::optional<fs::path>& file, const std::vect
   if (file) {
     in.text = read_input_file(*file, InputKind::Scenario, fmt::format("{} file", lab_name));
     in.source_name = file->string();
-    in.test = chosen_test(in.lab_table(), lab_name);
-  } else {
-    in.test = chosen_test(in.lab_table(), lab_name);  // --set only, on an empty document
+  }
+  // Without a file the lab table is what --set gives, on an empty document,
+  // and the test's built-in input is the base.
+  in.test = chosen_test(in.lab_table(), lab_name);
+  if (!file) {
     in.text = in.test->default_input();
     in.source_name = in.test->default_name;
   }

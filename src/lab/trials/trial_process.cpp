@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "core/stopwatch.hpp"
 #include "output/run_folder.hpp"
 
 namespace mpsoil::trials {
@@ -99,7 +100,7 @@ TrialResult collect(const TrialSetup& setup, const Running& run, int wait_status
   r.request = run.job.request;
   r.threads = run.job.threads;
   r.out_dir = trial_dir_name(run.job.index);
-  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - run.start).count();
+  r.wall_seconds = seconds_since(run.start);
   const fs::path dir = setup.study_dir / r.out_dir;
   const fs::path log = setup.study_dir / (r.out_dir + ".log");
   if (WIFSIGNALED(wait_status)) {

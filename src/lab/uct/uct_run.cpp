@@ -9,6 +9,7 @@
 #include <optional>
 #include <sstream>
 
+#include "core/stopwatch.hpp"
 #include "lab/uct/measured_curve.hpp"
 #include "lab/uct/uct_test.hpp"
 #include "output/atomic_file.hpp"
@@ -177,10 +178,7 @@ UctRow measure_row(const Simulation& sim, const UctCase& c, double area, double 
 }  // namespace
 
 UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  const auto seconds_since = [](auto t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
+  const auto start = Clock::now();
   const Scenario& sc = c.scenario;
   UctOutcome out;
   out.height = c.spec.height;
