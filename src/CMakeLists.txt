@@ -1,6 +1,7 @@
 # The mpsoil library: everything but main(). Each module is a folder; the
-# flow runs scenario -> geometry/particles -> neighbors -> mps -> physics ->
-# solvers -> measure -> output, with the laboratory tests on top.
+# flow runs scenario -> geometry/particles -> neighbors -> mps -> solver
+# schemes -> linear solvers -> simulation and output, with the laboratory
+# tests on top (docs/ARCHITECTURE.md).
 file(GLOB_RECURSE MPSOIL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(mpsoil_lib STATIC ${MPSOIL_SOURCES})
 target_include_directories(mpsoil_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
