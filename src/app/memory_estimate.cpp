@@ -12,6 +12,7 @@
 #include "mps/lattice.hpp"
 #include "solver/classic/classic_settings.hpp"
 #include "solver/classic/viscosity_step.hpp"
+#include "solver/consistent/consistent_settings.hpp"
 #include "solver/linear_solve.hpp"
 #include "solver/mps_constants.hpp"
 
@@ -299,11 +300,19 @@ MemoryEstimate estimate_memory(const Scenario& sc, const ParticleCounts& counts)
 
   bool shear_dependent = false;
   double rho_min = std::numeric_limits<double>::infinity(), eta_max = 0;
+  // Whether the consistent scheme will build its inertial Schur complement
+  // (solver/consistent/inertial_schur.hpp): the test of StokesStep at the
+  // largest step, on each material's highest viscosity. A soil that only
+  // yields into the inertial range during the run is not foreseen.
+  bool inertial = false;
   auto fluid_material = [&](std::size_t m) {
     const MaterialSpec& mat = sc.materials[m];
     shear_dependent = shear_dependent || (mat.instance && mat.instance->shear_dependent());
     rho_min = std::min(rho_min, mat.density);
-    if (mat.instance) eta_max = std::max(eta_max, mat.instance->max_viscosity());
+    if (!mat.instance) return;
+    eta_max = std::max(eta_max, mat.instance->max_viscosity());
+    const double inertia = mat.density * l0 * l0 / sc.time_step.dt_max;
+    inertial = inertial || inertia > 1e-5 * (mat.instance->max_viscosity() + inertia);
   };
   for (const BodySpec& b : sc.bodies)
     if (b.role == BodyRole::Fluid && b.material < sc.materials.size()) fluid_material(b.material);
@@ -385,6 +394,15 @@ MemoryEstimate estimate_memory(const Scenario& sc, const ParticleCounts& counts)
     // doubles); per row V eta, V kappa, c_s, V rho/dt, p, dE/dL and L
     // (4 + 1 + 9 + 9 doubles).
     e.coupled_solve = 48 * pairs + 184 * fluid;
+    if (inertial && read_consistent_settings(params::section(sc.sections, "consistent")).inertial_pressure) {
+      // The inertial Schur complement: D M^-1/2 and its transpose (12 B an
+      // entry, d (neighbours + 1) + 1 a row), S = D M^-1 D^T over the
+      // second ring (2 r_nd, 12 B an entry), and what the product's scratch
+      // and the AMG hierarchy add: 0.8 S, from the peak of a 3-D column of
+      // 16,000 fluid particles with and without it (+143 MiB).
+      const double ring2 = 1 + fluid_neighbours(d, 2 * r_nd);
+      e.coupled_solve += fluid * (2 * 12 * (d * (1 + fluid_neighbours(d, r_nd)) + 1) + 1.8 * 12 * ring2);
+    }
     // A step whose pairs outgrow the arrays holds an old and a new copy of
     // one at once (pair_scale_ is reassigned at its exact size, a_ and x_
     // resized): 24 B a pair, measured 22-46 above the steady resident set.

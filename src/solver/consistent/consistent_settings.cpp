@@ -10,7 +10,11 @@ const Schema& consistent_schema() {
       .name = "consistent",
       .doc =
           "The consistent scheme (solver.scheme = \"consistent\"): one implicit, coupled velocity-pressure "
-          "solve per step (an augmented-Lagrangian Uzawa iteration around block-Jacobi CG velocity solves).",
+          "solve per step (an augmented-Lagrangian Uzawa iteration around block-Jacobi CG velocity solves). "
+          "Where the fluid's inertia rho l0^2/dt is not negligible against its viscosity (water, a "
+          "flowing soil), each pressure update adds a pressure-Poisson correction (the inertial Schur "
+          "complement, solved by AMG-CG), so a deep fluid builds its hydrostatic pressure in a few "
+          "updates; a quasi-static soil test needs none and builds none.",
       .params = {
           real("penalty", u::kDimensionless, 10.0, between(0.1, 1e4),
                "augmented-Lagrangian penalty kappa in units of the particle's stiffness "
@@ -27,6 +31,10 @@ const Schema& consistent_schema() {
           integer("max_pressure_iterations", 40, between(1, 10000),
                   "pressure (Uzawa) updates per step; reaching it without meeting "
                   "divergence_tolerance is a failed solve"),
+          boolean("inertial_pressure", true,
+                  "add the pressure-Poisson correction (inertial Schur complement) to each pressure "
+                  "update where inertia is not negligible; false: the penalty alone, as before "
+                  "(a deep fluid from rest then needs hundreds of updates)"),
       }};
   return s;
 }
@@ -39,6 +47,7 @@ ConsistentSettings read_consistent_settings(const ParamValues& v) {
   c.max_iterations = static_cast<int>(v.integer("max_iterations"));
   c.divergence_tolerance = v.real("divergence_tolerance");
   c.max_pressure_iterations = static_cast<int>(v.integer("max_pressure_iterations"));
+  c.inertial_pressure = v.boolean("inertial_pressure");
   return c;
 }
 

@@ -13,6 +13,7 @@ struct ConsistentSettings {
   int max_iterations{};           // CG iterations per velocity solve
   double divergence_tolerance{};  // rms(div u) / rms(shear rate)
   int max_pressure_iterations{};  // Uzawa updates per step
+  bool inertial_pressure{};       // the inertial Schur complement in each update (inertial_schur.hpp)
 };
 
 const params::Schema& consistent_schema();

@@ -81,6 +81,19 @@ void StokesStep::set_coefficients(const ParticleProperties& props, const MpsCons
   }
 }
 
+bool StokesStep::needs_inertial_schur(const MpsConstants& c) const {
+  // rho l0^2 / dt against eta (inertial_schur.hpp). The inertial inverse
+  // Schur complement of a smooth mode of depth H is about
+  // share (H/l0)^2 eta, the penalty's 10 eta: at a share of 1e-5 it is a
+  // tenth of the penalty even 300 l0 deep. The default UCT (share 7e-8)
+  // builds none.
+  constexpr double kInertiaShare = 1e-5;
+  const double l2 = c.spacing * c.spacing;
+  for (std::size_t r = 0; r < v_rho_dt_.size(); ++r)
+    if (v_rho_dt_[r] * l2 > kInertiaShare * (v_eta_[r] + v_rho_dt_[r] * l2)) return true;
+  return false;
+}
+
 void StokesStep::apply(std::span<const double> u, std::span<double> y, bool inertia) {
   const std::size_t rows = st_.rows();
   parallel_for(rows, [&](std::size_t r) {
@@ -355,6 +368,10 @@ StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
   for (std::size_t r = 0; r < rows; ++r) p_[r] = c.volume * ps.pressure[st_.row_particle(r)];
 
   compute_block_jacobi();
+  const bool poisson = s.inertial_pressure && needs_inertial_schur(c);
+  if (poisson) schur_.build(st_, pair_scale_, fixed_, v_rho_dt_);
+  divergence_.resize(rows);
+  correction_.resize(rows);
   StokesResult result;
   int cg_total = 0;
   double div_measure = 0.0;
@@ -375,7 +392,12 @@ StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
       div2 += div * div;
       const double gamma = shear_rate_of(L);
       gam2 += gamma * gamma;
+      divergence_[r] = div;
       p_[r] -= v_kappa_[r] * div;
+    }
+    if (poisson) {
+      schur_.solve(divergence_, correction_);
+      for (std::size_t r = 0; r < rows; ++r) p_[r] -= correction_[r];
     }
     const double rms_div = rows ? std::sqrt(div2 / double(rows)) : 0.0;
     const double rms_gamma = rows ? std::sqrt(gam2 / double(rows)) : 0.0;

@@ -35,6 +35,7 @@
 #include "mps/gradient_stencil.hpp"
 #include "neighbors/neighbor_list.hpp"
 #include "solver/consistent/consistent_settings.hpp"
+#include "solver/consistent/inertial_schur.hpp"
 #include "solver/consistent/wall_distance.hpp"
 #include "solver/mps_constants.hpp"
 #include "solver/particle_properties.hpp"
@@ -81,6 +82,8 @@ class StokesStep {
   // `inertia`); also leaves L-derived per-row data (Q, div) for u.
   void apply(std::span<const double> u, std::span<double> y, bool inertia);
   void pressure_rhs(std::span<double> b) const;
+  // Whether the pressure update needs the inertial Schur complement.
+  bool needs_inertial_schur(const MpsConstants& c) const;
   void compute_block_jacobi();
   int pcg(std::span<double> u, std::span<const double> b, double tol, int max_it, double& rel_res);
   // Wall reactions of the final velocity, from the q_, s_ and lgrad_ that the
@@ -105,6 +108,8 @@ class StokesStep {
   std::vector<std::array<double, 9>> jacobi_;  // per particle, inverse diagonal block
   std::vector<double> u_, b_, base_, r_, z_, d_, ad_;
   std::vector<Vec3> reaction_p_, reaction_v_;
+  InertialSchur schur_;
+  std::vector<double> divergence_, correction_;  // per row
 };
 
 }  // namespace mpsoil
