@@ -402,6 +402,9 @@ MemoryEstimate estimate_memory(const Scenario& sc, const ParticleCounts& counts)
       // 16,000 fluid particles with and without it (+143 MiB).
       const double ring2 = 1 + fluid_neighbours(d, 2 * r_nd);
       e.coupled_solve += fluid * (2 * 12 * (d * (1 + fluid_neighbours(d, r_nd)) + 1) + 1.8 * 12 * ring2);
+      // Particle shifting's shifts (3 doubles) and the surface and held
+      // flags (2), per particle; the density source (a double a row).
+      e.particle_work += 26 * n + 8 * fluid;
     }
     // A step whose pairs outgrow the arrays holds an old and a new copy of
     // one at once (pair_scale_ is reassigned at its exact size, a_ and x_

@@ -5,6 +5,7 @@
 // distance of the leading edge from the back wall. The run goes to T = 4
 // (the front reaches the far wall at Z = 4 shortly after).
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -131,8 +132,15 @@ double worst_energy_balance(const DamBreakSeries& s) {
 
 }  // namespace
 
-TEST(VerificationDamBreak, SurgeFrontAgainstMartinMoyce) {
-  const Scenario sc = load_scenario_file(MPSOIL_SOURCE_DIR "/examples/dam_break_martin_moyce_2d.toml", {});
+namespace {
+
+// The whole 2-D dam break of examples/dam_break_martin_moyce_2d.toml under
+// one scheme: the records are named base + suffix, and their titles end in
+// `variant`.
+void surge_front(const std::vector<std::string>& overrides, const std::string& suffix,
+                 const std::string& variant) {
+  const Scenario sc =
+      load_scenario_file(MPSOIL_SOURCE_DIR "/examples/dam_break_martin_moyce_2d.toml", overrides);
   const double l0 = sc.spacing;
   const auto kMartinMoyce = front_reference("martin_moyce");
   const auto kKoshizukaOka = front_reference("koshizuka_oka");
@@ -221,7 +229,7 @@ TEST(VerificationDamBreak, SurgeFrontAgainstMartinMoyce) {
   const std::filesystem::path dir = MPSOIL_VERIFICATION_DIR;
   std::filesystem::create_directories(dir);
   {
-    std::ofstream csv(dir / "dam_break_2d_front.csv");
+    std::ofstream csv(dir / ("dam_break_2d" + suffix + "_front.csv"));
     csv << "T,Z\n";
     for (std::size_t k = 0; k < Ts.size(); ++k) csv << fmt::format("{:.6g},{:.6g}\n", Ts[k], Zs[k]);
   }
@@ -253,8 +261,8 @@ TEST(VerificationDamBreak, SurgeFrontAgainstMartinMoyce) {
   const nlohmann::json small_series = points_series("Martin & Moyce 1952 (a = 1.125 in)", kMartinMoyceSmall);
   const nlohmann::json ko_series = points_series("Koshizuka & Oka 1996 (experiment)", kKoshizukaOka);
   mpsoil::testing::record_verification(
-      "dam_break_2d",
-      {{"title", "2-D dam break: surge front against Martin & Moyce (1952) (SPEC §6)"},
+      "dam_break_2d" + suffix,
+      {{"title", std::string("2-D dam break: surge front against Martin & Moyce (1952) (SPEC §6)") + variant},
        {"quantity", "max |Z/Z_exp - 1| over the experiment's points with T <= 3; volume"},
        {"measured", fmt::format("front {:.3g}; volume {:.3g}", worst_front, worst_volume)},
        {"reference", "Martin & Moyce (1952), Fig. 3, n^2 = 2"},
@@ -262,13 +270,13 @@ TEST(VerificationDamBreak, SurgeFrontAgainstMartinMoyce) {
        {"tolerance", "front 10 % (T <= 3), volume 1 %"},
        {"passed", passed},
        {"notes",
-        fmt::format("examples/dam_break_martin_moyce_2d.toml: column a = {} m x 2a, tank 4a wide (walls 4a "
+        fmt::format("examples/dam_break_martin_moyce_2d.toml{}: column a = {} m x 2a, tank 4a wide (walls 4a "
                     "high, open top), l0 = a/20, step at most 0.5 ms, default pressure settings, run to "
                     "T = 4. Front: right edge (x + l0/2) "
                     "of the furthest fluid particle within 2 l0 of the floor. Volume: particle count x "
                     "l0^2 n0 / mean n of the interior (non-surface) fluid particles, largest deviation "
                     "from the initial value over every step. The series is in "
-                    "build/release/verification/dam_break_2d_front.csv. Particles lost: {}. "
+                    "build/release/verification/dam_break_2d{}_front.csv. Particles lost: {}. "
                     "Against Koshizuka & Oka's own experiment (T <= 3): largest front error {:.1f} %; "
                     "against Martin & Moyce's smaller column (a = 1.125 in): {:.1f} %. Koshizuka & "
                     "Oka's own MPS computation of this set-up, which this run reproduces "
@@ -288,10 +296,12 @@ TEST(VerificationDamBreak, SurgeFrontAgainstMartinMoyce) {
                     "at release: dam_break_2d_onset below; the energy budget: dam_break_2d_energy below. "
                     "How the front depends on l0, on each solver option and on a gate release: "
                     "dam_break_2d_front_study below.",
-                    kA, fluid0 - sim.state().particles.count(ParticleRole::Fluid), 100 * worst_front_ko,
-                    100 * worst_front_small, best_shift, 1e3 * best_shift * std::sqrt(0.05715 / (2 * 9.81)),
-                    100 * best_shift_error, kLeadPoint[0], kLeadPoint[1], lead_thickness / l0,
-                    1e3 * lead_thickness, 1e3 * std::sqrt(nu * kLeadPoint[0] / t_scale))},
+                    overrides.empty() ? std::string() : fmt::format(" with {}", fmt::join(overrides, ", ")),
+                    kA, suffix, fluid0 - sim.state().particles.count(ParticleRole::Fluid),
+                    100 * worst_front_ko, 100 * worst_front_small, best_shift,
+                    1e3 * best_shift * std::sqrt(0.05715 / (2 * 9.81)), 100 * best_shift_error, kLeadPoint[0],
+                    kLeadPoint[1], lead_thickness / l0, 1e3 * lead_thickness,
+                    1e3 * std::sqrt(nu * kLeadPoint[0] / t_scale))},
        {"table", table},
        {"plot",
         {{"x_label", "T = t sqrt(2g/a)"},
@@ -321,8 +331,9 @@ TEST(VerificationDamBreak, SurgeFrontAgainstMartinMoyce) {
   const double mps_lead = worst_front_error(mps_T, mps_Z, kMartinMoyce);
   const double mps_tol = 0.05;
   mpsoil::testing::record_verification(
-      "dam_break_2d_koshizuka_oka_mps",
-      {{"title", "2-D dam break: surge front against Koshizuka & Oka's (1996) MPS computation"},
+      "dam_break_2d_koshizuka_oka_mps" + suffix,
+      {{"title",
+        std::string("2-D dam break: surge front against Koshizuka & Oka's (1996) MPS computation") + variant},
        {"quantity", "max |Z/Z_MPS - 1| over their computed points with T <= 3"},
        {"measured", fmt::format("{:.4f} (at T = {:.3f})", worst_mps, worst_mps_at)},
        {"reference",
@@ -363,8 +374,9 @@ TEST(VerificationDamBreak, SurgeFrontAgainstMartinMoyce) {
   const bool built_up = reached != onset_ratio.end();
   const double onset_tol = 0.10;
   mpsoil::testing::record_verification(
-      "dam_break_2d_onset",
-      {{"title", "2-D dam break: the onset against the potential-flow pressure at release"},
+      "dam_break_2d_onset" + suffix,
+      {{"title",
+        std::string("2-D dam break: the onset against the potential-flow pressure at release") + variant},
        {"quantity",
         "horizontal fluid momentum P_x at T = 0.3 over the impulse F0 t of the back wall's force at t = 0+"},
        {"measured", fmt::format("P_x / (F0 t) = {:.4f} at T = {:.3f}", onset_ratio_end, onset_T.back())},
@@ -422,8 +434,9 @@ TEST(VerificationDamBreak, SurgeFrontAgainstMartinMoyce) {
                             {"balance error", front_at(energy_T, balance, T)}});
   const double energy_tol = 0.05;
   mpsoil::testing::record_verification(
-      "dam_break_2d_energy",
-      {{"title", "2-D dam break: the energy budget until the front nears the far wall"},
+      "dam_break_2d_energy" + suffix,
+      {{"title",
+        std::string("2-D dam break: the energy budget until the front nears the far wall") + variant},
        {"quantity",
         "max over T <= 2.5 of |E_k - (E_p(0) - E_p)| over the potential energy released by T = 2.5"},
        {"measured", fmt::format("{:.4f} (released by T = 2.5: {:.2f} J/m)", worst_energy, released_end)},
@@ -475,6 +488,17 @@ TEST(VerificationDamBreak, SurgeFrontAgainstMartinMoyce) {
   EXPECT_LE(worst_volume, volume_tol);
   EXPECT_EQ(sim.state().particles.count(ParticleRole::Fluid), fluid0);
   EXPECT_GE(Ts.back(), 4.0 - 1e-9);
+}
+
+}  // namespace
+
+TEST(VerificationDamBreak, SurgeFrontAgainstMartinMoyce) { surge_front({}, "", ""); }
+
+// The same flow under the consistent scheme, held to the same tolerances:
+// the inertial pressure update, its density source and particle shifting
+// (solver/consistent/) make it a free-surface water solver too.
+TEST(VerificationDamBreak, SurgeFrontAgainstMartinMoyceConsistentScheme) {
+  surge_front({"solver.scheme=consistent"}, "_consistent", ", consistent scheme");
 }
 
 // The 3-D solver on the 2-D flow: the dam break of dam_break_2d in a slab

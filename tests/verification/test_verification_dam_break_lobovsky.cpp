@@ -6,6 +6,7 @@
 // release close to the simulated one, where Martin & Moyce's (dam_break_2d)
 // cannot. Dimensionless time T = t sqrt(g / H), as they plot it.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -67,9 +68,9 @@ double crossing(const std::vector<double>& ts, const std::vector<double>& fronts
 // the leading particle before it touches (a reach of the particle size, not
 // of the flow), so the front's own crossing of the face comes later by an
 // amount that depends on l0.
-SurgeRun run_surge(const std::string& spacing) {
-  const Scenario sc = load_scenario_file(MPSOIL_SOURCE_DIR "/examples/dam_break_lobovsky_2d.toml",
-                                         {"simulation.particle_spacing=" + spacing});
+SurgeRun run_surge(const std::string& spacing, std::vector<std::string> overrides) {
+  overrides.push_back("simulation.particle_spacing=" + spacing);
+  const Scenario sc = load_scenario_file(MPSOIL_SOURCE_DIR "/examples/dam_break_lobovsky_2d.toml", overrides);
   SurgeRun run;
   run.l0 = sc.spacing;
   run.H = sc.bodies.at(0).max[1];
@@ -95,19 +96,24 @@ SurgeRun run_surge(const std::string& spacing) {
 
 }  // namespace
 
-TEST(VerificationDamBreak, SurgeReachesTheFarWallWhenLobovskyMeasuredIt) {
+namespace {
+
+// The arrival at l0 = H/20 and H/30 under one scheme; records named
+// base + suffix, titles ending in `variant`.
+void surge_arrival(const std::vector<std::string>& overrides, const std::string& suffix,
+                   const std::string& variant) {
   const std::array<double, 2> rise = sensor_rise();
   ASSERT_TRUE(std::isfinite(rise[0]) && std::isfinite(rise[1]));
   const double expected = 0.5 * (rise[0] + rise[1]), half_width = 0.5 * (rise[1] - rise[0]);
   // H/20 and the example's H/30.
-  const SurgeRun coarse = run_surge("15mm"), fine = run_surge("10mm");
+  const SurgeRun coarse = run_surge("15mm", overrides), fine = run_surge("10mm", overrides);
   ASSERT_TRUE(std::isfinite(coarse.arrival) && std::isfinite(fine.arrival));
   const double error = fine.arrival / expected - 1.0, tol = 0.05;
 
   const std::filesystem::path dir = MPSOIL_VERIFICATION_DIR;
   std::filesystem::create_directories(dir);
   {
-    std::ofstream csv(dir / "dam_break_lobovsky_2d_front.csv");
+    std::ofstream csv(dir / ("dam_break_lobovsky_2d" + suffix + "_front.csv"));
     csv << "T,x_front_over_H\n";
     for (std::size_t k = 0; k < fine.T.size(); ++k)
       csv << fmt::format("{:.6g},{:.6g}\n", fine.T[k], fine.front[k]);
@@ -123,8 +129,10 @@ TEST(VerificationDamBreak, SurgeReachesTheFarWallWhenLobovskyMeasuredIt) {
           run->arrival < rise[0] ? "before it" : (run->arrival > rise[1] ? "after it" : "inside")}});
   const double wall = fine.tank_length / fine.H;
   mpsoil::testing::record_verification(
-      "dam_break_lobovsky_2d",
-      {{"title", "2-D dam break: the surge's arrival at the far wall against Lobovsky et al. (2014)"},
+      "dam_break_lobovsky_2d" + suffix,
+      {{"title",
+        std::string("2-D dam break: the surge's arrival at the far wall against Lobovsky et al. (2014)") +
+            variant},
        {"quantity", "T = t sqrt(g/H) when the front reaches the far wall, at l0 = H/30"},
        {"measured", fmt::format("T = {:.4f} (H/20: {:.4f})", fine.arrival, coarse.arrival)},
        {"reference",
@@ -137,7 +145,7 @@ TEST(VerificationDamBreak, SurgeReachesTheFarWallWhenLobovskyMeasuredIt) {
        {"passed", std::abs(error) <= tol},
        {"notes",
         fmt::format(
-            "examples/dam_break_lobovsky_2d.toml: column 2H x H (H = {} m), tank {} m long and {:g}H high "
+            "examples/dam_break_lobovsky_2d.toml{}: column 2H x H (H = {} m), tank {} m long and {:g}H high "
             "(open top), default pressure settings, step at most 0.5 ms, run to T = {:.2f}. Front: as in "
             "dam_break_2d (right edge x + l0/2 of the furthest fluid particle within 2 l0 of the floor); "
             "arrival: the front's approach over the two spacings before the wall, extrapolated to the "
@@ -152,10 +160,11 @@ TEST(VerificationDamBreak, SurgeReachesTheFarWallWhenLobovskyMeasuredIt) {
             "does not describe well enough to model. How the arrival depends on l0, on the step and on the "
             "pressure settings: dam_break_lobovsky_2d_study below. From H/20 to H/30 the arrival moves by "
             "{:+.4f} ({} as l0 falls). Fluid particles lost: {} (H/20), {} (H/30). The series is in "
-            "build/release/verification/dam_break_lobovsky_2d_front.csv.",
-            fine.H, fine.tank_length, fine.tank_height / fine.H, fine.T.back(), half_width,
+            "build/release/verification/dam_break_lobovsky_2d{}_front.csv.",
+            overrides.empty() ? std::string() : fmt::format(" with {}", fmt::join(overrides, ", ")), fine.H,
+            fine.tank_length, fine.tank_height / fine.H, fine.T.back(), half_width,
             fine.arrival - coarse.arrival, fine.arrival < coarse.arrival ? "earlier" : "later", coarse.lost,
-            fine.lost)},
+            fine.lost, suffix)},
        {"table", table},
        {"columns",
         {"l0", "arrival T", "relative error", "against the sensor's bracket", "front at the face T"}},
@@ -172,6 +181,14 @@ TEST(VerificationDamBreak, SurgeReachesTheFarWallWhenLobovskyMeasuredIt) {
   EXPECT_LE(std::abs(error), tol);
   EXPECT_EQ(fine.lost, 0u);
   EXPECT_EQ(coarse.lost, 0u);
+}
+
+}  // namespace
+
+TEST(VerificationDamBreak, SurgeReachesTheFarWallWhenLobovskyMeasuredIt) { surge_arrival({}, "", ""); }
+
+TEST(VerificationDamBreak, SurgeReachesTheFarWallWhenLobovskyMeasuredItConsistentScheme) {
+  surge_arrival({"solver.scheme=consistent"}, "_consistent", ", consistent scheme");
 }
 
 namespace {

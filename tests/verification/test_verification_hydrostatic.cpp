@@ -113,8 +113,9 @@ void run_hydrostatic(const HydrostaticCase& hc) {
        {"notes",
         fmt::format(
             "examples/{} with end_time = {} s, l0 = {} m (test overrides: {}); averages over every step with "
-            "t >= {} s ({} steps). Force: the tank's pressure force (wall pressure x face area, "
-            "solver/classic/wall_forces), vertical component. Profile: mean pressure of the fluid "
+            "t >= {} s ({} steps). Force: the tank's pressure force, vertical component (classic "
+            "scheme: wall pressure x face area, solver/classic/wall_forces; consistent: the pressure part "
+            "of the coupled solve's reaction at the wall particles). Profile: mean pressure of the fluid "
             "particles in each lattice row against rho g (h - z) at the row centre, error "
             "relative to rho g h, maximum over the rows. Largest particle speed after settling "
             "{:.3g} m/s; particles outside the tank at the end: {}.",
@@ -149,6 +150,18 @@ TEST(VerificationHydrostatic, Column2DWithTheAmgPressureSolve) {
                    " through the AMG pressure solve"});
 }
 
+TEST(VerificationHydrostatic, Column2DConsistentScheme) {
+  run_hydrostatic({"hydrostatic_2d_consistent",
+                   "hydrostatic_2d.toml",
+                   0.2,
+                   1.0,
+                   0.4,
+                   1.0,
+                   2.0,
+                   {"solver.scheme=consistent"},
+                   ", consistent scheme"});
+}
+
 TEST(VerificationHydrostatic, Column3D) {
   // At the example's l0 = 10 mm (h/20). With the corrective matrix used
   // down to half the lattice determinant (the 2-D default) this column's
@@ -157,4 +170,18 @@ TEST(VerificationHydrostatic, Column3D) {
   // default correction_threshold = 0.8 leaves the particles at and next to
   // the surface the p_hat form.
   run_hydrostatic({"hydrostatic_3d", "hydrostatic_3d.toml", 0.1, 0.1, 0.2, 0.6, 1.6, {}});
+}
+
+TEST(VerificationHydrostatic, Column3DConsistentScheme) {
+  // Averaged over 0.5-1.1 s instead of 0.6-1.6 s: the consistent step
+  // costs about 8 times the classic one here (docs/PERFORMANCE.md).
+  run_hydrostatic({"hydrostatic_3d_consistent",
+                   "hydrostatic_3d.toml",
+                   0.1,
+                   0.1,
+                   0.2,
+                   0.5,
+                   1.1,
+                   {"solver.scheme=consistent"},
+                   ", consistent scheme"});
 }

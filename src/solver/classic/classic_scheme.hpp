@@ -12,10 +12,10 @@
 #include "mps/gradient_stencil.hpp"
 #include "solver/classic/classic_settings.hpp"
 #include "solver/classic/collision.hpp"
-#include "solver/classic/particle_shifting.hpp"
 #include "solver/classic/pressure_step.hpp"
 #include "solver/classic/viscosity_step.hpp"
 #include "solver/linear_solve.hpp"
+#include "solver/particle_shifting.hpp"
 #include "solver/scheme.hpp"
 
 namespace mpsoil {

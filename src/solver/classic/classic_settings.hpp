@@ -9,6 +9,7 @@
 #include "params/param_spec.hpp"
 #include "params/param_values.hpp"
 #include "solver/free_surface.hpp"
+#include "solver/particle_shifting_settings.hpp"
 
 namespace mpsoil {
 
@@ -53,13 +54,6 @@ struct CollisionSettings {
   bool enabled{};
   double distance{};  // absolute [m]
   double restitution{};
-};
-
-// Particle shifting (solver/classic/particle_shifting.hpp).
-struct ShiftingSettings {
-  bool enabled{};
-  double coefficient{};  // D / l0^2 per step
-  double max_shift{};    // absolute [m] (the schema's value is in l0)
 };
 
 struct ClassicSettings {

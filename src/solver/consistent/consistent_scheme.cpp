@@ -7,10 +7,14 @@
 
 #include "core/error.hpp"
 #include "core/stopwatch.hpp"
+#include "mps/operators.hpp"
 
 namespace mpsoil {
 
 namespace {
+
+// The largest shift a step, in l0 (the classic scheme's default).
+constexpr double kMaxShift = 0.05;
 
 // The consistent scheme frees the tangential velocity of a free-slip
 // wall's particles, which needs one normal per body: a flat plate. Per
@@ -50,7 +54,8 @@ ConsistentScheme::ConsistentScheme(const SchemeSetup& setup)
       wall_distance_(setup.bodies, setup.dimension, setup.constants.spacing, setup.constants.r_max,
                      setup.domain),
       free_slip_axis_(free_slip_axes(setup.bodies, setup.dimension)),
-      forces_(setup.bodies.size(), BodyForce{}) {
+      forces_(setup.bodies.size(), BodyForce{}),
+      surface_settings_(read_free_surface_settings(params::section(*setup.sections, "pressure"))) {
   for (const auto& m : setup.materials) shear_dependent_ = shear_dependent_ || m.instance->shear_dependent();
 }
 
@@ -81,7 +86,8 @@ std::vector<std::uint8_t> ConsistentScheme::fixed_components(const ParticleSet& 
 StokesResult ConsistentScheme::solve(StepContext& ctx, double dt) {
   SimulationState& state = ctx.step_state();
   return stokes_.solve(state.particles, ctx.neighbor_list(), ctx.particle_properties(), consts_, gravity_, dt,
-                       settings_, fixed_components(state.particles), wall_distance_, state.body_displacement);
+                       settings_, fixed_components(state.particles), wall_distance_, state.body_displacement,
+                       surface_);
 }
 
 void ConsistentScheme::step(StepContext& ctx, double dt, double) {
@@ -89,6 +95,7 @@ void ConsistentScheme::step(StepContext& ctx, double dt, double) {
   StepReport& report = ctx.report();
   // No density term to stiffen: the divergence is solved for.
   report.density_dt = 0.0;
+  prepare_inertial_step(ctx, dt);
   ctx.apply_surface_tension(dt);
   const auto t0 = Clock::now();
   StokesResult res = solve(ctx, dt);
@@ -113,6 +120,33 @@ void ConsistentScheme::step(StepContext& ctx, double dt, double) {
   check_converged(res, ctx.step_state());
   store_reactions(ps);  // now, while the particle order matches the solve
   ctx.move_particles(dt);
+}
+
+void ConsistentScheme::prepare_inertial_step(StepContext& ctx, double dt) {
+  surface_.clear();
+  ParticleSet& ps = ctx.step_state().particles;
+  const ParticleProperties& props = ctx.particle_properties();
+  if (!settings_.inertial_pressure) return;
+  bool any = false;
+  for (std::size_t i = 0; i < ps.size() && !any; ++i)
+    any = ps.role[i] == ParticleRole::Fluid &&
+          inertia_matters(props.density[i], props.viscosity[i], consts_.spacing, dt);
+  if (!any || (settings_.density_relaxation == 0.0 && settings_.shifting == 0.0)) return;
+  const NeighborList& nl = ctx.neighbor_list();
+  number_density(ps, nl, consts_.r_nd, ps.number_density);
+  detect_free_surface(ps, nl, consts_, surface_settings_, surface_);
+  if (settings_.shifting == 0.0) return;
+  // A particle whose inertia is negligible (a soil at rest under water)
+  // holds its place, and its neighbours shift only along it, as along a
+  // free surface.
+  held_ = surface_;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.role[i] == ParticleRole::Fluid &&
+        !inertia_matters(props.density[i], props.viscosity[i], consts_.spacing, dt))
+      held_[i] = 1;
+  const ShiftingSettings shift{
+      .enabled = true, .coefficient = settings_.shifting, .max_shift = kMaxShift * consts_.spacing};
+  shifting_.apply(ps, nl, consts_, shift, held_);
 }
 
 void ConsistentScheme::check_converged(const StokesResult& res, const SimulationState& state) const {

@@ -10,6 +10,8 @@
 #include "solver/consistent/consistent_settings.hpp"
 #include "solver/consistent/stokes_step.hpp"
 #include "solver/consistent/wall_distance.hpp"
+#include "solver/free_surface.hpp"
+#include "solver/particle_shifting.hpp"
 #include "solver/scheme.hpp"
 
 namespace mpsoil {
@@ -38,6 +40,10 @@ class ConsistentScheme final : public SolverScheme {
   StokesResult solve(StepContext& ctx, double dt);
   void check_converged(const StokesResult& res, const SimulationState& state) const;
   void store_reactions(const ParticleSet& ps);
+  // Where inertia matters: the free-surface flags of the density source,
+  // and particle shifting at x^n (before the solve, on the step's own
+  // neighbour list). Leaves surface_ empty where it does not.
+  void prepare_inertial_step(StepContext& ctx, double dt);
 
   ConsistentSettings settings_;
   bool continue_on_failure_ = false;
@@ -49,6 +55,10 @@ class ConsistentScheme final : public SolverScheme {
   std::vector<int> free_slip_axis_;  // per body: the normal axis of a free-slip plate, or -1
   std::vector<BodyForce> forces_;
   StokesStep stokes_;
+  FreeSurfaceSettings surface_settings_;
+  std::vector<std::uint8_t> surface_;  // free-surface flags of this step, or empty
+  std::vector<std::uint8_t> held_;     // surface flags, and set where a particle does not shift
+  ParticleShifting shifting_;
 };
 
 }  // namespace mpsoil

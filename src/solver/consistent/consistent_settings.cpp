@@ -35,6 +35,14 @@ const Schema& consistent_schema() {
                   "add the pressure-Poisson correction (inertial Schur complement) to each pressure "
                   "update where inertia is not negligible; false: the penalty alone, as before "
                   "(a deep fluid from rest then needs hundreds of updates)"),
+          real("shifting", u::kDimensionless, 0.05, between(0.0, 1.0),
+               "where inertia is not negligible: particle shifting at the start of each step, D / l0^2 "
+               "(as the classic scheme's [shifting] coefficient; at most 0.05 l0 a step); 0: off. A "
+               "particle whose inertia is negligible (a soil at rest) does not shift"),
+          real("density_relaxation", u::kDimensionless, 0.05, between(0.0, 1.0),
+               "where inertia is not negligible: the divergence constraint becomes "
+               "div u = gamma (n - n0) / (n0 dt) at interior particles, which returns a packing that "
+               "drifted from n0 in about 1/gamma steps; 0: div u = 0"),
       }};
   return s;
 }
@@ -48,6 +56,8 @@ ConsistentSettings read_consistent_settings(const ParamValues& v) {
   c.divergence_tolerance = v.real("divergence_tolerance");
   c.max_pressure_iterations = static_cast<int>(v.integer("max_pressure_iterations"));
   c.inertial_pressure = v.boolean("inertial_pressure");
+  c.shifting = v.real("shifting");
+  c.density_relaxation = v.real("density_relaxation");
   return c;
 }
 

@@ -14,6 +14,10 @@ struct ConsistentSettings {
   double divergence_tolerance{};  // rms(div u) / rms(shear rate)
   int max_pressure_iterations{};  // Uzawa updates per step
   bool inertial_pressure{};       // the inertial Schur complement in each update (inertial_schur.hpp)
+  // Where inertia matters (the same test): D / l0^2 of particle shifting
+  // per step, and the relaxation gamma of the density-invariance source.
+  double shifting{};
+  double density_relaxation{};
 };
 
 const params::Schema& consistent_schema();

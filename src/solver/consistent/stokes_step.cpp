@@ -81,16 +81,43 @@ void StokesStep::set_coefficients(const ParticleProperties& props, const MpsCons
   }
 }
 
-bool StokesStep::needs_inertial_schur(const MpsConstants& c) const {
-  // rho l0^2 / dt against eta (inertial_schur.hpp). The inertial inverse
-  // Schur complement of a smooth mode of depth H is about
-  // share (H/l0)^2 eta, the penalty's 10 eta: at a share of 1e-5 it is a
-  // tenth of the penalty even 300 l0 deep. The default UCT (share 7e-8)
-  // builds none.
-  constexpr double kInertiaShare = 1e-5;
+void StokesStep::set_density_source(const MpsConstants& c, double dt, double relaxation,
+                                    std::span<const std::uint8_t> surface) {
+  const std::size_t rows = st_.rows();
+  source_.assign(rows, 0.0);
+  if (relaxation == 0.0 || surface.empty()) return;
+  // div u = 0 keeps the volume of the continuum, not the packing of the
+  // particles, which drifts (a 2-D dam break expanded by 36 %). The source
+  // gamma (n - n0) / (n0 dt) returns it (the density term of the classic
+  // scheme's source, in velocity form), weighted by the row's inertial
+  // share so that a viscous soil keeps div u = 0.
   const double l2 = c.spacing * c.spacing;
-  for (std::size_t r = 0; r < v_rho_dt_.size(); ++r)
-    if (v_rho_dt_[r] * l2 > kInertiaShare * (v_eta_[r] + v_rho_dt_[r] * l2)) return true;
+  const auto full = static_cast<std::size_t>(0.75 * c.neighbours_nd);
+  for (std::size_t r = 0; r < rows; ++r) {
+    // Interior rows with a full neighbourhood only: at a free surface
+    // n < n0 is the missing fluid, not expansion; and a fragment of spray
+    // (a few particles pressed together) cannot move apart under a
+    // constraint on its few rows, whose divergences sum to nothing (the
+    // pressures of such a pair rose to 1e10 Pa).
+    if (surface[st_.row_particle(r)] || st_.end(r) - st_.begin(r) < full) continue;
+    double n = 0.0;
+    for (std::size_t k = st_.begin(r); k < st_.end(r); ++k) n += st_.weight(k);
+    const double inertia = v_rho_dt_[r] * l2;
+    const double share = inertia / (v_eta_[r] + inertia);
+    source_[r] = relaxation * share * (n - c.n0_nd) / (c.n0_nd * dt);
+  }
+}
+
+bool StokesStep::needs_inertial_schur(const MpsConstants& c, const ParticleProperties& props,
+                                      double dt) const {
+  // The inertial inverse Schur complement of a smooth mode of depth H is
+  // about share (H/l0)^2 eta, the penalty's 10 eta: at a share of 1e-5 it
+  // is a tenth of the penalty even 300 l0 deep. The default UCT (share
+  // 7e-8) builds none.
+  for (std::size_t r = 0; r < st_.rows(); ++r) {
+    const std::size_t i = st_.row_particle(r);
+    if (inertia_matters(props.density[i], props.viscosity[i], c.spacing, dt)) return true;
+  }
   return false;
 }
 
@@ -165,13 +192,16 @@ void StokesStep::pressure_rhs(std::span<double> b) const {
     double acc[3] = {0, 0, 0};
     for (std::size_t t = st_.rev_begin(p); t < st_.rev_end(p); ++t) {
       const std::size_t k = st_.rev_pair(t);
-      const double vp = p_[st_.pair_row(k)];
+      const std::size_t row = st_.pair_row(k);
+      const double vp = p_[row] + v_kappa_[row] * source_[row];
       for (int c = 0; c < 3; ++c) acc[c] += vp * pair_scale_[k][c] * st_.a(k)[c];
     }
     const std::uint32_t r = st_.row_of(p);
-    if (r != GradientStencil::kNoRow)
+    if (r != GradientStencil::kNoRow) {
+      const double vp = p_[r] + v_kappa_[r] * source_[r];
       for (std::size_t k = st_.begin(r); k < st_.end(r); ++k)
-        for (int c = 0; c < 3; ++c) acc[c] -= p_[r] * pair_scale_[k][c] * st_.a(k)[c];
+        for (int c = 0; c < 3; ++c) acc[c] -= vp * pair_scale_[k][c] * st_.a(k)[c];
+    }
     for (int c = 0; c < 3; ++c) b[3 * p + c] = base_[3 * p + c] + acc[c];
   });
 }
@@ -340,7 +370,7 @@ void StokesStep::compute_reactions(const ParticleSet& ps) {
 StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props,
                                const MpsConstants& c, const Vec3& g, double dt, const ConsistentSettings& s,
                                std::span<const std::uint8_t> fixed_components, const WallDistance& walls,
-                               std::span<const Vec3> body_offsets) {
+                               std::span<const Vec3> body_offsets, std::span<const std::uint8_t> surface) {
   n_ = ps.size();
   st_.build(ps, nl, c.r_nd);
   set_coefficients(props, c, dt, s);
@@ -368,10 +398,12 @@ StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
   for (std::size_t r = 0; r < rows; ++r) p_[r] = c.volume * ps.pressure[st_.row_particle(r)];
 
   compute_block_jacobi();
-  const bool poisson = s.inertial_pressure && needs_inertial_schur(c);
+  const bool poisson = s.inertial_pressure && needs_inertial_schur(c, props, dt);
+  used_inertial_ = poisson;
   if (poisson) schur_.build(st_, pair_scale_, fixed_, v_rho_dt_);
   divergence_.resize(rows);
   correction_.resize(rows);
+  set_density_source(c, dt, poisson ? s.density_relaxation : 0.0, surface);
   StokesResult result;
   int cg_total = 0;
   double div_measure = 0.0;
@@ -388,7 +420,7 @@ StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
     double div2 = 0.0, gam2 = 0.0;
     for (std::size_t r = 0; r < rows; ++r) {
       const Mat3& L = lgrad_[r];
-      const double div = L[0] + L[4] + L[8];
+      const double div = L[0] + L[4] + L[8] - source_[r];
       div2 += div * div;
       const double gamma = shear_rate_of(L);
       gam2 += gamma * gamma;

@@ -48,6 +48,14 @@ struct StokesResult {
   SolveStats pressure;  // iterations = Uzawa updates; relative_residual = rms(div u) / rate scale
 };
 
+// Whether a particle's inertia rho l0^2 / dt is not negligible against its
+// viscosity eta (a share above 1e-5; inertial_schur.hpp): what decides the
+// inertial pressure update, the density source and shifting.
+inline bool inertia_matters(double rho, double eta, double spacing, double dt) {
+  const double inertia = rho * spacing * spacing / dt;
+  return inertia > 1e-5 * (eta + inertia);
+}
+
 class StokesStep {
  public:
   // Velocity components that are prescribed, per particle: bit c set =
@@ -61,16 +69,21 @@ class StokesStep {
   // the free tangential velocity of free-slip walls), ps.pressure p^{n+1}
   // for fluid particles; positions are not moved. `ps.pressure` on entry is
   // the start value of the pressure iteration (the last step's pressure).
+  // `surface`: free-surface flags, where the density source applies
+  // (settings.density_relaxation); empty: no source.
   StokesResult solve(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props,
                      const MpsConstants& c, const Vec3& gravity, double dt,
                      const ConsistentSettings& settings, std::span<const std::uint8_t> fixed_components,
-                     const WallDistance& walls, std::span<const Vec3> body_offsets);
+                     const WallDistance& walls, std::span<const Vec3> body_offsets,
+                     std::span<const std::uint8_t> surface);
 
   // The force of the fluid on every particle of the last solve (zero on
   // fluid particles), split into pressure and viscous parts [N, N/m in 2-D].
   const std::vector<Vec3>& reaction_pressure() const { return reaction_p_; }
   const std::vector<Vec3>& reaction_viscous() const { return reaction_v_; }
   const GradientStencil& stencil() const { return st_; }
+  // Whether the last solve used the inertial Schur complement.
+  bool used_inertial_pressure() const { return used_inertial_; }
 
  private:
   // The Morris factors 1 + d_j/d_i of fluid-wall pairs (see pair_scale_).
@@ -83,7 +96,10 @@ class StokesStep {
   void apply(std::span<const double> u, std::span<double> y, bool inertia);
   void pressure_rhs(std::span<double> b) const;
   // Whether the pressure update needs the inertial Schur complement.
-  bool needs_inertial_schur(const MpsConstants& c) const;
+  bool needs_inertial_schur(const MpsConstants& c, const ParticleProperties& props, double dt) const;
+  // The right-hand side of the divergence constraint, per row.
+  void set_density_source(const MpsConstants& c, double dt, double relaxation,
+                          std::span<const std::uint8_t> surface);
   void compute_block_jacobi();
   int pcg(std::span<double> u, std::span<const double> b, double tol, int max_it, double& rel_res);
   // Wall reactions of the final velocity, from the q_, s_ and lgrad_ that the
@@ -109,7 +125,8 @@ class StokesStep {
   std::vector<double> u_, b_, base_, r_, z_, d_, ad_;
   std::vector<Vec3> reaction_p_, reaction_v_;
   InertialSchur schur_;
-  std::vector<double> divergence_, correction_;  // per row
+  bool used_inertial_ = false;
+  std::vector<double> divergence_, correction_, source_;  // per row
 };
 
 }  // namespace mpsoil

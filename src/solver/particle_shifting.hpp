@@ -17,8 +17,8 @@
 
 #include "neighbors/neighbor_list.hpp"
 #include "particles/particle_set.hpp"
-#include "solver/classic/classic_settings.hpp"
 #include "solver/mps_constants.hpp"
+#include "solver/particle_shifting_settings.hpp"
 
 namespace mpsoil {
 

@@ -1,4 +1,4 @@
-#include "solver/classic/particle_shifting.hpp"
+#include "solver/particle_shifting.hpp"
 
 #include <algorithm>
 #include <cmath>
