@@ -13,7 +13,7 @@ const Schema& consistent_schema() {
           "solve per step (an augmented-Lagrangian Uzawa iteration around block-Jacobi CG velocity solves). "
           "Where the fluid's inertia rho l0^2/dt is not negligible against its viscosity (water, a "
           "flowing soil), each pressure update adds a pressure-Poisson correction (the inertial Schur "
-          "complement, solved by AMG-CG), so a deep fluid builds its hydrostatic pressure in a few "
+          "complement, solved by IC(0)-CG), so a deep fluid builds its hydrostatic pressure in a few "
           "updates; a quasi-static soil test needs none and builds none.",
       .params = {
           real("penalty", u::kDimensionless, 10.0, between(0.1, 1e4),

@@ -42,20 +42,26 @@ class InertialSchur {
   // in StokesStep; `mass` the inertia V rho / dt per row.
   void build(const GradientStencil& st, std::span<const std::array<double, 3>> pair_scale,
              std::span<const std::uint8_t> fixed, std::span<const double> mass);
-  // y = S_in^-1 div (approximately: a few AMG-CG iterations to `tolerance`).
+  // y = S_in^-1 div (approximately: block-Jacobi IC(0) CG to `tolerance`).
   linear::SolveResult solve(std::span<const double> div, std::span<double> y);
 
-  static constexpr double kTolerance = 1e-2;
+  static constexpr double kTolerance = 1e-3;
 
  private:
   linear::CsrMatrix scaled_divergence_, transposed_, schur_;
   linear::ProductScratch scratch_;
-  // The coarsest level is factorised anew every step: kept small, since
-  // the Poisson solve is only a preconditioner.
+  // Block-Jacobi IC(0) in a fixed number of blocks (so that the result
+  // does not depend on the thread count). On the 2-D dam break at 12,800
+  // fluid particles it needed 49 CG iterations a solve where the project's
+  // smoothed-aggregation AMG needed 147 (coarse size 100 or 800; 153 at a
+  // strength threshold of 0.08, 62 with a degree-3 smoother, each slower
+  // than IC(0) in time): S spans the second ring and has off-diagonal
+  // entries of both signs, which the aggregation's strength measure does
+  // not suit.
   linear::PcgSolver solver_{linear::SolverSettings{.tolerance = kTolerance,
                                                    .max_iterations = 200,
-                                                   .preconditioner = linear::Preconditioner::amg,
-                                                   .options = {.amg = {.coarse_size = 100}}}};
+                                                   .preconditioner = linear::Preconditioner::ic0,
+                                                   .options = {.blocks = 8}}};
 };
 
 }  // namespace mpsoil
