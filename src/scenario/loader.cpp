@@ -389,18 +389,38 @@ std::string key_of_other_section(std::string_view key, const std::string& sectio
   return fmt::format(" ('{}' is a key of {})", key, fmt::join(owners, ", "));
 }
 
+// What a scheme does to the same soil, measured (docs/VERIFICATION.md,
+// calibration_refit_*), for the warnings below.
+constexpr const char* kSchemeConsequence =
+    "for q_u = 60 kPa the paper's soil needs eta_p = 18851 Pa*s under the consistent scheme and "
+    "30950 Pa*s under the classic one at l0 = 3 mm; docs/VERIFICATION.md, calibration_refit_*";
+
 // A material calibrated under one scheme and run under another is another
-// soil; one whose calibration did not converge is not the fitted one.
-void warn_about_calibrated_materials(Scenario& sc) {
-  for (const MaterialSpec& m : sc.materials) {
+// soil; one whose calibration did not converge is not the fitted one; a
+// Bingham soil under the classic scheme is not the soil the lab tests
+// (which run the consistent scheme) describe.
+void warn_about_scheme_and_materials(Scenario& sc) {
+  std::vector<bool> flowing(sc.materials.size(), false);
+  for (const BodySpec& b : sc.bodies)
+    if (b.role == BodyRole::Fluid && b.material < flowing.size()) flowing[b.material] = true;
+  for (const InletSpec& in : sc.inlets)
+    if (in.material < flowing.size()) flowing[in.material] = true;
+  for (std::size_t k = 0; k < sc.materials.size(); ++k) {
+    const MaterialSpec& m = sc.materials[k];
     if (!m.calibrated_scheme.empty() && m.calibrated_scheme != sc.scheme)
       sc.warnings.push_back(fmt::format(
           "material '{}' (from {}) was calibrated under the {} scheme, and this scenario runs the {} scheme: "
-          "the same parameters make another soil (for q_u = 60 kPa the paper's soil needs eta_p = 18851 Pa*s "
-          "under the consistent scheme and 30950 Pa*s under the classic one at l0 = 3 mm; "
-          "docs/VERIFICATION.md, "
-          "calibration_refit_*); run it with [solver] scheme = \"{}\", or calibrate it under the {} scheme",
-          m.name, m.from_file, m.calibrated_scheme, sc.scheme, m.calibrated_scheme, sc.scheme));
+          "the same parameters make another soil ({}); run it with [solver] scheme = \"{}\", or calibrate "
+          "it under the {} scheme",
+          m.name, m.from_file, m.calibrated_scheme, sc.scheme, kSchemeConsequence, m.calibrated_scheme,
+          sc.scheme));
+    else if (sc.scheme == "classic" && flowing[k] && m.instance && m.instance->shear_dependent())
+      sc.warnings.push_back(fmt::format(
+          "material '{}' ({}) runs under the classic scheme, which is not a soil solver: the same parameters "
+          "make another soil than the one `mpsoil uct` and `mpsoil calibrate` describe ({}), and a Bingham "
+          "soil under it does not come to rest; use [solver] scheme = \"consistent\"{}",
+          m.name, m.model, kSchemeConsequence,
+          sc.inlets.empty() ? "" : " (its inlets need the classic scheme today)"));
     if (!m.from_file.empty() && !m.calibration_converged)
       sc.warnings.push_back(
           fmt::format("material '{}' (from {}): its calibration did not converge (see [calibrated] "
@@ -551,7 +571,7 @@ Scenario load_scenario_table(const toml::table& root, std::string_view text, con
   resolve_domain(sc, dv);
   check_fluid_is_held(sc, SourceLocation{source_name});
   load_inlets_and_outlets(root, sc, source_name);
-  warn_about_calibrated_materials(sc);
+  warn_about_scheme_and_materials(sc);
   return sc;
 }
 

@@ -17,7 +17,20 @@ rc=0
 "$src/scripts/reliability-evidence.sh" --steps kill --kills 10 --kill-seed "$seed" --kill-threads 1 \
   --bin "$bin" --records "$tmp/records" --work "$tmp/work" --no-doc 2>"$tmp/log" || rc=$?
 ((rc == 0)) || { cat "$tmp/log" >&2; fail "the kill loop stopped (exit $rc)"; }
-python3 - "$tmp/records/kill_resume.json" <<'PY' || { tail -20 "$tmp/log" >&2; fail "see above"; }
+# A run that differs is kept as work/kill/differing_run_N: show how, before
+# the folder goes (a failure seen once under a loaded ctest -j2, not again in
+# 16 loops alone: its summary.json differed, its uct.csv and frames did not).
+show_differences() {
+  local d
+  for d in "$tmp"/work/kill/differing_run_*; do
+    [[ -d $d ]] || continue
+    echo "--- $d against the uninterrupted run:" >&2
+    diff <(grep -v '"wall_time_s"' "$tmp/work/kill/ref/summary.json") \
+      <(grep -v '"wall_time_s"' "$d/summary.json" 2>&1) >&2 || true
+    ls -la "$d" >&2 || true
+  done
+}
+python3 - "$tmp/records/kill_resume.json" <<'PY' || { tail -20 "$tmp/log" >&2; show_differences; fail "see above"; }
 import json, sys
 r = json.load(open(sys.argv[1]))
 print(f"{r['kills_done']} kills ({r['kills_before_first_checkpoint']} before the first checkpoint), "

@@ -173,15 +173,17 @@ TEST(VerificationHydrostatic, Column3D) {
 }
 
 TEST(VerificationHydrostatic, Column3DConsistentScheme) {
-  // Averaged over 0.5-1.1 s instead of 0.6-1.6 s: the consistent step
-  // costs about 8 times the classic one here (docs/PERFORMANCE.md).
+  // Averaged over 0.4-0.8 s instead of 0.6-1.6 s: the consistent step
+  // costs several times the classic one here (docs/PERFORMANCE.md), and its
+  // column starts at its hydrostatic pressure in the first step instead of
+  // a release transient (tests/unit/solver/consistent/test_inertial_schur.cpp).
   run_hydrostatic({"hydrostatic_3d_consistent",
                    "hydrostatic_3d.toml",
                    0.1,
                    0.1,
                    0.2,
-                   0.5,
-                   1.1,
+                   0.4,
+                   0.8,
                    {"solver.scheme=consistent"},
                    ", consistent scheme"});
 }

@@ -106,6 +106,24 @@ TEST(MaterialFile, WrittenAndTakenByFromIsTheSameMaterial) {
       << d.warnings[0];
 }
 
+TEST(MaterialFile, ABinghamSoilUnderTheClassicSchemeIsWarnedAbout) {
+  const std::string soil =
+      "model = \"bingham\"\ndensity = 1800\nyield_stress = \"60 kPa\"\n"
+      "plastic_viscosity = 18851\nyield_parameter = 1e-4";
+  const Scenario classic = load_scenario_text(tank(soil, "classic"), "classic.toml");
+  ASSERT_EQ(classic.warnings.size(), 1u);
+  EXPECT_NE(classic.warnings[0].find("material 'soil' (bingham) runs under the classic scheme"),
+            std::string::npos)
+      << classic.warnings[0];
+  EXPECT_NE(
+      classic.warnings[0].find("18851 Pa*s under the consistent scheme and 30950 Pa*s under the classic"),
+      std::string::npos)
+      << classic.warnings[0];
+  // The consistent scheme, or a Newtonian fluid under the classic one: none.
+  EXPECT_TRUE(load_scenario_text(tank(soil, "consistent"), "consistent.toml").warnings.empty());
+  EXPECT_TRUE(load_scenario_text(tank("preset = \"water\"", "classic"), "water.toml").warnings.empty());
+}
+
 TEST(MaterialFile, FaultsNameTheFileTheLineAndTheKey) {
   mpsoil::testing::TempDir dir;
   write(dir / "missing.toml", tank("from = \"nowhere/material.toml\""));
