@@ -83,7 +83,11 @@ def svg_plot(plot, title):
 def main():
     # Record folders: the tests' (first), then any further ones (the UCT
     # studies of scripts/uct-studies.sh), the output path last.
-    rec_dirs, out_path = sys.argv[1:-1], sys.argv[-1]
+    args = sys.argv[1:]
+    keep_from = None
+    if len(args) >= 2 and args[0] == "--keep-from":
+        keep_from, args = args[1], args[2:]
+    rec_dirs, out_path = args[:-1], args[-1]
     records = []
     for rec_dir in rec_dirs:
         if not os.path.isdir(rec_dir):
@@ -92,6 +96,7 @@ def main():
             if name.endswith(".json"):
                 with open(os.path.join(rec_dir, name)) as f:
                     records.append(json.load(f))
+    kept = kept_cases(keep_from, {r["case"] for r in records}) if keep_from else []
     rev = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True, text=True).stdout.strip()
     lines = [
         "# Verification",
@@ -104,6 +109,15 @@ def main():
         "against which exact or published solution, the measured error and the tolerance the "
         "test asserts.",
         "",
+    ]
+    if kept:
+        lines += [
+            "Kept as they were in the previous document, since their records were not rerun here "
+            "(the studies of scripts/uct-studies.sh, scripts/calibration-studies.sh and the "
+            "dam-break studies take minutes each): " + ", ".join(c for c, _, _ in kept) + ".",
+            "",
+        ]
+    lines += [
         "| case | quantity | measured | reference | error | tolerance | passed |",
         "|---|---|---|---|---|---|---|",
     ]
@@ -113,6 +127,7 @@ def main():
             f"| [{r['case']}](#{r['case']}) | {fmt(r.get('quantity', ''))} | {fmt(r.get('measured', ''))} "
             f"| {fmt(ref)} | {fmt(r.get('error', ''))} | {fmt(r.get('tolerance', ''))} | {fmt(r.get('passed', ''))} |"
         )
+    lines += [row for _, row, _ in kept]
     lines.append("")
     for r in records:
         lines += [f"## {r['case']}", "", f"**{r.get('title', r['case'])}**", ""]
@@ -138,9 +153,30 @@ def main():
             with open(os.path.join(svg_dir, f"{r['case']}.svg"), "w") as f:
                 f.write(svg_plot(r["plot"], r.get("title", r["case"])))
             lines += [f"![{r['case']}](verification/{r['case']}.svg)", ""]
+    for _, _, section in kept:
+        lines += section
     with open(out_path, "w") as f:
         f.write("\n".join(lines))
-    print(f"wrote {out_path} from {len(records)} records")
+    print(f"wrote {out_path} from {len(records)} records" + (f", {len(kept)} cases kept" if kept else ""))
+
+
+def kept_cases(old_doc, rerun):
+    """(case, summary row, section lines) of the cases of `old_doc` that are not in `rerun`."""
+    if not os.path.isfile(old_doc):
+        return []
+    with open(old_doc) as f:
+        text = f.read().split("\n")
+    rows, sections, current = {}, {}, None
+    for line in text:
+        if line.startswith("| [") and "](#" in line:
+            case = line[3 : line.index("]")]
+            rows.setdefault(case, line)
+        if line.startswith("## "):
+            current = line[3:].strip()
+            sections[current] = []
+        if current is not None:
+            sections[current].append(line)
+    return [(c, rows[c], sections.get(c, [])) for c in rows if c not in rerun]
 
 
 if __name__ == "__main__":

@@ -13,4 +13,7 @@ ctest --preset release -j "$(nproc)"
 # scripts/dam-break-front-study.sh, scripts/dam-break-lobovsky-study.sh;
 # minutes each) are included when their records exist; they are not rerun
 # here.
-/usr/bin/python3 scripts/gen-verification.py build/release/verification build/release/studies docs/VERIFICATION.md
+# A case of the document whose record is not there (a study not rerun)
+# keeps its section as it was.
+/usr/bin/python3 scripts/gen-verification.py --keep-from docs/VERIFICATION.md build/release/verification \
+  build/release/studies docs/VERIFICATION.md
