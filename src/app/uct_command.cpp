@@ -114,9 +114,9 @@ int uct_command(const RunOptions& opt) {
   if (o.status == uct::UctStatus::Interrupted)
     return report_interrupted("uct", out, o.interrupt_signal, o.last_checkpoint);
   if (o.strength)
-    fmt::print("q_u = {:.2f} kPa at strain {:.2f} %, E50 = {:.3g} MPa ({}; {} steps, {:.1f} s)\n",
+    fmt::print("q_u = {:.2f} kPa at strain {:.2f} %, E50 = {:.3g} MPa ({}; {} steps, {:.1f} s); {}\n",
                o.strength->qu / 1e3, 100 * o.strength->strain_at_qu, o.strength->e50 / 1e6,
-               uct::to_string(o.status), o.steps, o.wall_seconds);
+               uct::to_string(o.status), o.steps, o.wall_seconds, uct::yield_sentence(o));
   else
     fmt::print("no strength: the specimen carried no load ({}; {} steps)\n", uct::to_string(o.status),
                o.steps);

@@ -60,6 +60,13 @@ std::vector<CsvColumn> uct_columns() {
           {"pressure_iterations", "-"}};
 }
 
+// The plot title's short form of yield_sentence.
+std::string yielded_from(const std::vector<UctRow>& rows) {
+  const YieldRecord y = yield_record(rows);
+  return y.yielded() ? fmt::format("yielded from {:.2f} % strain", 100 * *y.strain_at_first_yield)
+                     : std::string("did not yield");
+}
+
 void write_plot(const std::filesystem::path& file, const UctCase& c, const UctOutcome& o,
                 const std::vector<std::pair<double, double>>& measured) {
   PlotSeries sim{.label = "simulated (area-corrected)"};
@@ -75,7 +82,8 @@ void write_plot(const std::filesystem::path& file, const UctCase& c, const UctOu
         {o.strength->strain_at_qu, o.strength->qu,
          fmt::format("q_u = {:.2f} kPa at {:.2f} %", o.strength->qu / 1e3, 100 * o.strength->strain_at_qu)});
   const PlotSpec spec{
-      .title = fmt::format("UCT, l0 = {:g} mm ({})", c.spec.spacing * 1e3, to_string(o.status)),
+      .title = fmt::format("UCT, l0 = {:g} mm ({}; {})", c.spec.spacing * 1e3, to_string(o.status),
+                           yielded_from(o.rows)),
       .x_label = "axial strain [%]",
       .y_label = c.spec.dimension == 3 ? "axial stress [kPa]" : "axial stress [kPa] (plane strain)",
       .x_scale = 100.0,
@@ -107,7 +115,32 @@ void restore(const std::string& bytes, std::vector<UctRow>& rows, double& wall_s
   }
 }
 
-// summary.json: the status, the strength and what the run was.
+}  // namespace
+
+YieldRecord yield_record(const std::vector<UctRow>& rows) {
+  YieldRecord y;
+  for (const UctRow& r : rows) {
+    y.max_fluid_fraction = std::max(y.max_fluid_fraction, r.fluid_fraction);
+    if (!y.strain_at_first_yield && r.fluid_fraction > 0.0) y.strain_at_first_yield = r.strain;
+  }
+  return y;
+}
+
+std::string yield_sentence(const UctOutcome& o) {
+  const YieldRecord y = yield_record(o.rows);
+  if (y.yielded())
+    return fmt::format("first yield at strain {:.2f} %, largest fluid fraction {:.1f} %",
+                       100 * *y.strain_at_first_yield, 100 * y.max_fluid_fraction);
+  if (o.strength && !o.strength->peak_found)
+    return fmt::format("no failure: the specimen did not yield; q_u is the stress at {:.2f} % strain",
+                       100 * o.strength->strain_at_qu);
+  return "the specimen did not yield (no particle in the fluid state)";
+}
+
+namespace {
+
+// summary.json: the status, the strength, whether and where the specimen
+// yielded, and what the run was.
 void write_summary(const std::filesystem::path& dir, const UctCase& c, const UctOutcome& out) {
   const Scenario& sc = c.scenario;
   nlohmann::json j;
@@ -127,6 +160,12 @@ void write_summary(const std::filesystem::path& dir, const UctCase& c, const Uct
   } else {
     j[kStrengthResult] = nullptr;
   }
+  const YieldRecord y = yield_record(out.rows);
+  j["yielded"] = y.yielded();
+  j["max_fluid_fraction"] = y.max_fluid_fraction;
+  j["strain_at_first_yield"] =
+      y.yielded() ? nlohmann::json(*y.strain_at_first_yield) : nlohmann::json(nullptr);
+  j["yield"] = yield_sentence(out);
   j["peak_strain"] = out.strength ? out.strength->strain_at_qu : 0.0;
   j["final_strain"] = out.rows.empty() ? 0.0 : out.rows.back().strain;
   j["steps"] = out.steps;

@@ -3,6 +3,7 @@
 // summary.json (q_u, eps_f, E50 by JIS A 1216, status, timings, counts),
 // stress_strain.svg, and the solver's frames and log.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,21 @@ struct UctOutcome {
   double area = 0.0;    // A0 [m^2] (per unit depth [m] in 2-D)
   double height = 0.0;  // H0 [m]
 };
+
+// Whether and where the specimen yielded (issue 35): a UCT whose curve
+// ends at the 15 % rule without a particle in the fluid state measured the
+// rigid branch, whose q_u depends on eta_r = eta_p + tau_y/gamma_c alone
+// and fixes nothing about tau_y.
+struct YieldRecord {
+  double max_fluid_fraction = 0.0;              // the largest share of soil particles in the fluid state
+  std::optional<double> strain_at_first_yield;  // the first row with a yielded particle
+  bool yielded() const { return strain_at_first_yield.has_value(); }
+};
+YieldRecord yield_record(const std::vector<UctRow>& rows);
+// The same in words, for the console and the plot: "first yield at strain
+// 0.42 %, largest fluid fraction 37.5 %", or "no failure: the specimen did
+// not yield; q_u is the stress at 15.00 % strain".
+std::string yield_sentence(const UctOutcome& o);
 
 struct UctRunOptions {
   std::filesystem::path out_dir;  // empty: nothing written (tests)
