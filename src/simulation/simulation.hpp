@@ -59,6 +59,9 @@ struct SimulationOptions {
 class Simulation final : private StepContext {
  public:
   Simulation(const Scenario& scenario, SimulationOptions options);
+  // The simulation keeps a reference to its scenario: a temporary one
+  // would be gone after the constructor.
+  Simulation(Scenario&&, SimulationOptions) = delete;
 
   // Advances one step; throws NumericalFault.
   const StepReport& step();

@@ -61,6 +61,7 @@ TEST(InertialSchur, WithoutItThePenaltyAloneDoesNotConvergeInTheFirstStep) {
   // The same column with the correction switched off: the smooth pressure
   // mode contracts by about 1 - kappa (l0/H)^2 per update, and 40 updates
   // (the default limit) leave the divergence far above its tolerance.
-  Simulation sim(consistent_column("hydrostatic_2d.toml", false), {});
+  const Scenario sc = consistent_column("hydrostatic_2d.toml", false);
+  Simulation sim(sc, {});
   EXPECT_THROW(sim.step(), NumericalFault);
 }
