@@ -399,7 +399,6 @@ StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
 
   compute_block_jacobi();
   const bool poisson = s.inertial_pressure && needs_inertial_schur(c, props, dt);
-  used_inertial_ = poisson;
   if (poisson) schur_.build(st_, pair_scale_, fixed_, v_rho_dt_);
   divergence_.resize(rows);
   correction_.resize(rows);

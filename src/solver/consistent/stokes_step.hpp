@@ -82,8 +82,6 @@ class StokesStep {
   const std::vector<Vec3>& reaction_pressure() const { return reaction_p_; }
   const std::vector<Vec3>& reaction_viscous() const { return reaction_v_; }
   const GradientStencil& stencil() const { return st_; }
-  // Whether the last solve used the inertial Schur complement.
-  bool used_inertial_pressure() const { return used_inertial_; }
 
  private:
   // The Morris factors 1 + d_j/d_i of fluid-wall pairs (see pair_scale_).
@@ -125,7 +123,6 @@ class StokesStep {
   std::vector<double> u_, b_, base_, r_, z_, d_, ad_;
   std::vector<Vec3> reaction_p_, reaction_v_;
   InertialSchur schur_;
-  bool used_inertial_ = false;
   std::vector<double> divergence_, correction_, source_;  // per row
 };
 
