@@ -13,6 +13,8 @@
 #include "lab/calibration/calibrated_material.hpp"
 #include "lab/calibration/calibration_report.hpp"
 #include "lab/calibration/calibration_spec.hpp"
+#include "lab/calibration/joint_calibration.hpp"
+#include "lab/calibration/joint_report.hpp"
 #include "output/atomic_file.hpp"
 
 namespace mpsoil::app {
@@ -45,7 +47,11 @@ void check_bounds_make_valid_tests(const trials::StudyInput& input, const cal::C
     std::vector<double> x;
     for (const cal::FreeParameter& p : spec.free) x.push_back(upper ? p.upper : p.lower);
     try {
-      (void)input.load_test(cal::trial_settings(spec, x));
+      if (spec.joint())
+        for (const cal::RunGroup& g : cal::run_groups(spec.targets))
+          (void)input.load_test(cal::joint_trial_settings(spec, g, x));
+      else
+        (void)input.load_test(cal::trial_settings(spec, x));
     } catch (const InputError& e) {
       throw InputError(
           fmt::format("[calibrate]: the {} bounds{} do not make a valid {}: {}", upper ? "upper" : "lower",
@@ -63,6 +69,22 @@ std::string fitted_text(const cal::CalibrationSpec& spec, const cal::Calibration
     fitted += fmt::format("{}{} = {}", k ? ", " : "", spec.free[k].name,
                           cal::format_parameter(spec.free[k], out.values[out.best][k]));
   return fitted;
+}
+
+// The console's account of a joint fit: the fitted values with their
+// intervals, and a warning for every parameter the data leave open.
+void print_joint_outcome(const cal::CalibrationSpec& spec, const cal::JointOutcome& out,
+                         const fs::path& report_dir) {
+  std::FILE* stream = out.converged ? stdout : stderr;
+  fmt::print(stream, "{} jointly ({} simulations; {}):\n", out.converged ? "calibrated" : "not calibrated",
+             out.simulations(), out.message);
+  for (std::size_t k = 0; k < spec.free.size(); ++k)
+    fmt::print(stream, "  {}\n", cal::fitted_parameter_text(spec, out, k));
+  std::fflush(stdout);  // the warnings after the values they are about
+  for (const std::string& note : cal::undetermined_notes(spec, out))
+    fmt::print(stderr, "warning: {}\n", note);
+  fmt::print(stream, "report {}, material {}\n", (report_dir / "calibration.md").string(),
+             (report_dir / "material.toml").string());
 }
 
 // A folder name for one for_each value: "particle_spacing_0.002".
@@ -102,8 +124,9 @@ int calibrate_command(const StudyOptions& opt) {
     if (!opt.quiet) {
       fmt::print(
           "mpsoil calibrate: {} free ({}), {}{}{} -> {}\n", common.free.size(), common.free[0].name,
-          common.target_qu ? fmt::format("target q_u = {:.2f} kPa", *common.target_qu / 1e3)
-                           : fmt::format("target curve {}", common.target_curve_file),
+          common.joint()     ? fmt::format("{} targets, jointly", common.targets.size())
+          : common.target_qu ? fmt::format("target q_u = {:.2f} kPa", *common.target_qu / 1e3)
+                             : fmt::format("target curve {}", common.target_curve_file),
           common.for_each ? fmt::format(", for each of {} values of {}", specs.size(), common.for_each->key)
                           : std::string(),
           world.size() > 1 ? fmt::format(", {} MPI ranks", world.size()) : std::string(), study.dir.string());
@@ -137,21 +160,30 @@ int calibrate_command(const StudyOptions& opt) {
       const lab::LabCase base = input.load_test(cal::trial_settings(spec, start));
       const int run_before = study.executor->trials_run(), reused_before = study.executor->trials_reused();
       const auto t_spec = Clock::now();
-      const cal::CalibrationOutcome out = cal::calibrate(spec, start, *study.executor, study.dir);
       const fs::path report_dir =
           spec.for_each ? study.dir / value_folder(*spec.for_each, spec.extra_settings[0].value) : study.dir;
+      const auto context = [&] {
+        return cal::ReportContext{
+            .input_name =
+                input.file ? input.file->string() : fmt::format("the built-in {}", input.test->default_name),
+            .dimension = base.scenario.dimension,
+            .particle_spacing = base.scenario.spacing,
+            .scheme = base.scenario.scheme,
+            .trials_run = study.executor->trials_run() - run_before,
+            .trials_reused = study.executor->trials_reused() - reused_before,
+            .wall_seconds = seconds_since(t_spec)};
+      };
+      if (spec.joint()) {
+        const cal::JointOutcome out = cal::calibrate_jointly(spec, start, *study.executor, study.dir);
+        fs::create_directories(report_dir);
+        cal::write_joint_report(report_dir, study.dir, input, spec, out, context());
+        all_converged = all_converged && out.converged;
+        print_joint_outcome(spec, out, report_dir);
+        continue;
+      }
+      const cal::CalibrationOutcome out = cal::calibrate(spec, start, *study.executor, study.dir);
       fs::create_directories(report_dir);
-      cal::write_calibration_report(
-          report_dir, study.dir, spec, out,
-          cal::ReportContext{.input_name = input.file
-                                               ? input.file->string()
-                                               : fmt::format("the built-in {}", input.test->default_name),
-                             .dimension = base.scenario.dimension,
-                             .particle_spacing = base.scenario.spacing,
-                             .scheme = base.scenario.scheme,
-                             .trials_run = study.executor->trials_run() - run_before,
-                             .trials_reused = study.executor->trials_reused() - reused_before,
-                             .wall_seconds = seconds_since(t_spec)});
+      cal::write_calibration_report(report_dir, study.dir, spec, out, context());
       cal::write_calibrated_material(report_dir, input, spec, out);
       all_converged = all_converged && out.converged;
       const std::string where =

@@ -20,6 +20,9 @@ int docs_command(const std::string& topic) {
   md += fmt::format("### [calibrate] (calibration files: `mpsoil calibrate FILE`)\n\n{}\n\n",
                     calibration::calibrate_schema().doc);
   schema_table_markdown(md, calibration::calibrate_schema());
+  md += fmt::format("### [[calibrate.targets]] (joint calibrations)\n\n{}\n\n",
+                    calibration::calibrate_target_schema().doc);
+  schema_table_markdown(md, calibration::calibrate_target_schema());
   md += fmt::format("### [sweep] (study files: `mpsoil sweep FILE`)\n\n{}\n\n", sweep::sweep_schema().doc);
   schema_table_markdown(md, sweep::sweep_schema());
   std::fwrite(md.data(), 1, md.size(), stdout);

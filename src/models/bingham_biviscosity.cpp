@@ -43,16 +43,29 @@ const params::Schema& BinghamBiviscosityModel::schema() {
                .log_scale = true,
                .strength_exponent = 1.0,
                .unit = "kPa",
-               .unit_scale = 1e-3}),
+               .unit_scale = 1e-3,
+               .identified_by = "a slump test, or a UCT fast enough that the specimen yields "
+                                "(docs/rate-dependence.md)"}),
           params::with_search(
               params::real("plastic_viscosity", units::kViscosity, std::nullopt, params::kViscosityRange,
                            "plastic viscosity eta_p (paper Table 1 ground: 17000 Pa*s)"),
-              {.lower = 1e3, .upper = 1e5, .log_scale = true, .strength_exponent = 1.0, .unit = "Pa·s"}),
+              {.lower = 1e3,
+               .upper = 1e5,
+               .log_scale = true,
+               .strength_exponent = 1.0,
+               .unit = "Pa·s",
+               .identified_by = "UCTs at two or more rates at which the specimen flows (its share of q_u "
+                                "is small: rates well above the critical one), or a slump's time to rest"}),
           params::with_search(params::real("yield_parameter", units::kDimensionless, std::nullopt,
                                            params::Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
                                            "yield parameter C_y: the rigid state is 1 + 1/(2 C_y) times as "
                                            "viscous as eta_p (paper Table 1 ground: 1e-4)"),
-                              {.lower = 1e-6, .upper = 1e-2, .log_scale = true, .strength_exponent = -1.0})}};
+                              {.lower = 1e-6,
+                               .upper = 1e-2,
+                               .log_scale = true,
+                               .strength_exponent = -1.0,
+                               .identified_by = "a UCT slow enough that the specimen stays rigid (it fixes "
+                                                "eta_r = eta_p (1 + 1/(2 C_y))), with eta_p known"})}};
   return s;
 }
 

@@ -8,10 +8,15 @@ const params::Schema& NewtonianModel::schema() {
       .doc = "Newtonian fluid with constant dynamic viscosity.",
       // A calibration searches it over the viscous fluids of practice, from
       // water to pastes; a loading at a given rate meets a stress ~ eta.
-      .params = {params::with_search(
-          params::real("viscosity", units::kViscosity, 1.0e-3, params::kViscosityRange,
-                       "dynamic viscosity eta (water at 20 °C: 1.0e-3 Pa*s)"),
-          {.lower = 1e-3, .upper = 1e5, .log_scale = true, .strength_exponent = 1.0, .unit = "Pa·s"})}};
+      .params = {
+          params::with_search(params::real("viscosity", units::kViscosity, 1.0e-3, params::kViscosityRange,
+                                           "dynamic viscosity eta (water at 20 °C: 1.0e-3 Pa*s)"),
+                              {.lower = 1e-3,
+                               .upper = 1e5,
+                               .log_scale = true,
+                               .strength_exponent = 1.0,
+                               .unit = "Pa·s",
+                               .identified_by = "any test at a known rate (a UCT curve or a flow time)"})}};
   return s;
 }
 

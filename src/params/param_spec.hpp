@@ -49,6 +49,9 @@ struct SearchHint {
   double strength_exponent = 0.0;
   std::string unit;         // e.g. "kPa"
   double unit_scale = 1.0;  // SI value x unit_scale = shown value
+  // The lab tests that determine it: a joint calibration's report names
+  // them for a parameter its data leave undetermined.
+  std::string identified_by;
 };
 
 struct ParamSpec {

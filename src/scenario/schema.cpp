@@ -182,7 +182,10 @@ const Schema& material_common() {
             // changes a strength (paper Table 2), so it has no law.
             auto p =
                 with_search(real("density", u::kDensity, std::nullopt, kDensityRange, "mass density rho"),
-                            {.lower = 500.0, .upper = 2500.0, .unit = "kg/m³"});
+                            {.lower = 500.0,
+                             .upper = 2500.0,
+                             .unit = "kg/m³",
+                             .identified_by = "weighing the specimen (it is measured, not fitted)"});
             p.default_note = "required unless a preset gives it";
             return p;
           }(),

@@ -9,23 +9,38 @@
 
 namespace mpsoil::calibration {
 
+bool write_material_toml(const std::filesystem::path& report_dir, const trials::StudyInput& input,
+                         const std::vector<trials::Setting>& settings, toml::table calibrated) {
+  // The soil exactly as the trial ran it: its settings on the base test.
+  const lab::LabCase c = input.load_test(settings);
+  const MaterialSpec* soil = nullptr;
+  for (const MaterialSpec& m : c.scenario.materials)
+    if (m.name == c.material) soil = &m;
+  if (!soil) return false;
+  // How it was fitted first, then what the caller adds.
+  toml::table how;
+  how.insert("test", input.test->name);
+  how.insert("scheme", c.scenario.scheme);
+  how.insert("particle_spacing", c.scenario.spacing);
+  how.insert("dimension", c.scenario.dimension);
+  how.insert("input", input.file ? input.file->string() : input.test->default_name);
+  for (auto&& [k, node] : calibrated) how.insert(k, std::move(node));
+  const std::string header = fmt::format(
+      "# The material fitted by `mpsoil calibrate` (mpsoil {}, {}), {}.\n"
+      "# Values in SI units. Take it into a scenario with\n"
+      "#   [materials.{}]\n#   from = \"{}\"\n"
+      "# (keys given there override these); [calibrated] says how it was fitted.\n\n",
+      build_info::version, build_info::git_revision, utc_now_iso8601(), soil->name,
+      std::filesystem::absolute(report_dir / "material.toml").string());
+  write_file_atomic(report_dir / "material.toml", material_file_text(*soil, how, header));
+  return true;
+}
+
 void write_calibrated_material(const std::filesystem::path& report_dir, const trials::StudyInput& input,
                                const CalibrationSpec& spec, const CalibrationOutcome& out) {
   if (out.best < 0) return;
   const trials::TrialResult& best = out.trials[static_cast<std::size_t>(out.best)];
-  // The soil exactly as the best trial ran it: its settings on the base test.
-  const lab::LabCase c = input.load_test(best.request.settings);
-  const MaterialSpec* soil = nullptr;
-  for (const MaterialSpec& m : c.scenario.materials)
-    if (m.name == c.material) soil = &m;
-  if (!soil) return;
-
   toml::table calibrated;
-  calibrated.insert("test", input.test->name);
-  calibrated.insert("scheme", c.scenario.scheme);
-  calibrated.insert("particle_spacing", c.scenario.spacing);
-  calibrated.insert("dimension", c.scenario.dimension);
-  calibrated.insert("input", input.file ? input.file->string() : input.test->default_name);
   toml::array fitted;
   for (const FreeParameter& p : spec.free) fitted.push_back(p.name);
   calibrated.insert("fitted", std::move(fitted));
@@ -41,15 +56,7 @@ void write_calibrated_material(const std::filesystem::path& report_dir, const tr
   calibrated.insert("converged", out.converged);
   calibrated.insert("trial", best.index);
   calibrated.insert("trial_dir", best.out_dir);
-
-  const std::string header = fmt::format(
-      "# The material fitted by `mpsoil calibrate` (mpsoil {}, {}), {}.\n"
-      "# Values in SI units. Take it into a scenario with\n"
-      "#   [materials.{}]\n#   from = \"{}\"\n"
-      "# (keys given there override these); [calibrated] says how it was fitted.\n\n",
-      build_info::version, build_info::git_revision, utc_now_iso8601(), soil->name,
-      std::filesystem::absolute(report_dir / "material.toml").string());
-  write_file_atomic(report_dir / "material.toml", material_file_text(*soil, calibrated, header));
+  write_material_toml(report_dir, input, best.request.settings, std::move(calibrated));
 }
 
 }  // namespace mpsoil::calibration

@@ -11,6 +11,13 @@
 
 namespace mpsoil::calibration {
 
+// Writes report_dir/material.toml: the tested material as the trial with
+// `settings` ran it, and [calibrated]: the test, scheme, spacing, dimension
+// and input, then the entries of `calibrated`. False when the test has no
+// such material.
+bool write_material_toml(const std::filesystem::path& report_dir, const trials::StudyInput& input,
+                         const std::vector<trials::Setting>& settings, toml::table calibrated);
+
 // Writes report_dir/material.toml (atomically; recorded in the run folder's
 // manifest) for the best trial of `out`; nothing when there is none.
 void write_calibrated_material(const std::filesystem::path& report_dir, const trials::StudyInput& input,

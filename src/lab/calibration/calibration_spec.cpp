@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "lab/calibration/free_parameters.hpp"
+#include "lab/calibration/joint_calibration.hpp"
 #include "lab/uct/uct_test.hpp"
 #include "params/closest.hpp"
 #include "params/toml_parse.hpp"
@@ -15,9 +16,6 @@ namespace mpsoil::calibration {
 
 using namespace params;
 namespace u = units;
-
-double FreeParameter::to_search(double v) const { return log_scale ? std::log(v) : v; }
-double FreeParameter::from_search(double s) const { return log_scale ? std::exp(s) : s; }
 
 namespace {
 // "plastic_viscosity 1e3 ... 1e5 Pa*s, ..." from the models' declarations.
@@ -46,7 +44,10 @@ const Schema& calibrate_schema() {
           "steps "
           "along q_u ~ eta_p (~ 1/C_y, ~ tau_y) until it brackets the target, then runs Brent-Dekker; "
           "otherwise "
-          "NLopt minimises the objective of `optimizer`.",
+          "NLopt minimises the objective of `optimizer`. `[[calibrate.targets]]` (below) makes it a joint "
+          "calibration: several measurements, each of the test at its own settings, fitted at once by "
+          "weighted least squares, with confidence intervals and what the data do not determine "
+          "(docs/joint-calibration.md).",
       .params = {
           trials::lab_test_param(),
           with_default_note(real("target_strength", u::kPressure, std::nullopt, greater_than(0.0),
@@ -76,7 +77,17 @@ const Schema& calibrate_schema() {
                "with target_curve: stop when the RMS gap / peak target stress is at most this"),
           real("failure_strain_weight", u::kDimensionless, 1.0, at_least(0.0),
                "weight of the eps_f error in the objective (q_u error)^2 + w (eps_f error)^2"),
-          integer("max_trials", 12, between(2, 1000), "the most simulations the calibration may run"),
+          with_default_note(
+              integer("max_trials", 12, between(2, 1000), "the most simulations the calibration may run"),
+              "12; with targets: 20, or 2 (free + 1) per distinct target setting if that is more"),
+          real("difference_step", u::kDimensionless, 0.05,
+               Range{.min = 0.0, .max = 0.5, .min_inclusive = false},
+               "with targets: the finite-difference step of the sensitivities, in the log of a parameter "
+               "on a log scale (0.05: 5 %), else as a share of its bounds' width"),
+          real("step_tolerance", u::kDimensionless, 0.01,
+               Range{.min = 0.0, .max = 0.5, .min_inclusive = false},
+               "with targets: stop when the next step would move no parameter by more than this (same "
+               "measure as difference_step)"),
           choice("optimizer", "auto", {"auto", "bobyqa", "cobyla", "sbplx", "neldermead"},
                  "NLopt's derivative-free method for several parameters or a curve target; auto: bobyqa for "
                  "two or more parameters, cobyla for one"),
@@ -149,6 +160,16 @@ CalibrationSpec read_calibration_spec(const trials::StudyInput& input) {
     bounds = std::move(*b->as_table());
     table.erase("bounds");
   }
+  toml::array targets;
+  bool has_targets = false;
+  if (toml::node* t = table.get("targets")) {
+    has_targets = true;
+    if (!t->is_array())
+      throw InputError(location_of(t->source()),
+                       "[calibrate]: targets must be an array of tables ([[calibrate.targets]])");
+    targets = std::move(*t->as_array());
+    table.erase("targets");
+  }
   std::optional<sweep::SweepAxis> for_each;
   if (toml::node* fe = table.get("for_each")) {
     const toml::table* t = fe->as_table();
@@ -171,6 +192,22 @@ CalibrationSpec read_calibration_spec(const trials::StudyInput& input) {
                                    input.test->name, key, uct::kStrengthResult, uct::kFailureStrainResult));
   CalibrationSpec s;
   s.test = input.test;
+  const bool joint = has_targets;
+  if (joint) {
+    // The single-target keys have no meaning in a joint fit: refused, not ignored.
+    for (const char* key : {"target_strength", "target_failure_strain", "target_curve", "tolerance",
+                            "strain_tolerance", "curve_tolerance", "failure_strain_weight", "optimizer"})
+      if (v.has(key) && !v.is_default(key))
+        throw InputError(v.where(key),
+                         fmt::format("[calibrate]: {} belongs to a calibration with one target; "
+                                     "with [[calibrate.targets]] every measurement is a target "
+                                     "of its own",
+                                     key));
+    if (v.boolean("fix_yield_stress") && !v.is_default("fix_yield_stress"))
+      throw InputError(v.where("fix_yield_stress"),
+                       "[calibrate]: fix_yield_stress fixes tau_y at one target's q_u; with "
+                       "[[calibrate.targets]] fit it (free) or fix it in the test's section (yield_stress)");
+  }
   if (v.has("target_strength")) s.target_qu = v.real("target_strength");
   if (v.has("target_failure_strain")) {
     if (!s.target_qu)
@@ -191,7 +228,7 @@ CalibrationSpec read_calibration_spec(const trials::StudyInput& input) {
       throw InputError(fmt::format("{}: a target curve needs at least 3 points ([calibrate] target_curve)",
                                    s.target_curve_file));
   }
-  if (!s.target_qu && s.target_curve.empty())
+  if (!joint && !s.target_qu && s.target_curve.empty())
     throw InputError(
         v.table_location(),
         "[calibrate]: no target: give target_strength (e.g. \"60 kPa\", or --target-strength) or "
@@ -203,7 +240,14 @@ CalibrationSpec read_calibration_spec(const trials::StudyInput& input) {
   }
   if (s.free.empty()) throw InputError(v.where("free"), "[calibrate]: free must name at least one parameter");
   read_bounds(bounds, s.free, input.test->schema());
-  if (v.boolean("fix_yield_stress")) {
+  if (joint) {
+    if (for_each)
+      throw InputError(v.table_location(),
+                       "[calibrate]: for_each and [[calibrate.targets]] together are not supported yet; give "
+                       "each value its own joint calibration (a file per particle size)");
+    s.targets = read_joint_targets(targets, input, s.free);
+  }
+  if (!joint && v.boolean("fix_yield_stress")) {
     if (std::any_of(s.free.begin(), s.free.end(),
                     [](const FreeParameter& f) { return f.name == "yield_stress"; }))
       throw InputError(v.where("free"),
@@ -218,6 +262,20 @@ CalibrationSpec read_calibration_spec(const trials::StudyInput& input) {
   s.curve_tolerance = v.real("curve_tolerance");
   s.strain_weight = v.real("failure_strain_weight");
   s.max_trials = static_cast<int>(v.integer("max_trials"));
+  s.difference_step = v.real("difference_step");
+  s.step_tolerance = v.real("step_tolerance");
+  if (joint) {
+    const int least = minimum_joint_trials(s);
+    if (v.is_default("max_trials"))
+      s.max_trials = std::max(20, least);
+    else if (s.max_trials < least)
+      throw InputError(
+          v.where("max_trials"),
+          fmt::format("[calibrate]: max_trials = {} is below the {} simulations the least joint "
+                      "fit of {} free parameters over {} distinct target settings needs (the "
+                      "start and its finite differences, one step, the differences at the fit)",
+                      s.max_trials, least, s.free.size(), least / (2 * static_cast<int>(s.free.size()) + 2)));
+  }
   s.optimizer = v.string("optimizer");
   s.for_each = std::move(for_each);
   if (s.for_each)

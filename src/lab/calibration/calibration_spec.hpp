@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "lab/calibration/free_parameters.hpp"
+#include "lab/calibration/joint_targets.hpp"
 #include "lab/sweep/sweep_spec.hpp"
 #include "lab/trials/study_input.hpp"
 #include "lab/uct/measured_curve.hpp"
@@ -15,16 +16,6 @@
 #include "params/param_spec.hpp"
 
 namespace mpsoil::calibration {
-
-// A calibratable parameter as this calibration uses it: its declaration
-// with the bounds of [calibrate.bounds] in place of the defaults.
-struct FreeParameter : Calibratable {
-  std::string section;  // the test's section, whose key of this name overrides the material's
-  std::string setting_path() const { return section + "." + name; }
-  // Search coordinate: log(value) or value.
-  double to_search(double v) const;
-  double from_search(double u) const;
-};
 
 struct CalibrationSpec {
   std::optional<double> target_qu;      // [Pa]
@@ -43,9 +34,14 @@ struct CalibrationSpec {
   // Settings every trial of this calibration carries besides the free
   // parameters (the for_each value).
   std::vector<trials::Setting> extra_settings;
+  // [[calibrate.targets]]: a joint calibration over these measurements
+  // (joint_calibration.hpp); empty: the single target above.
+  std::vector<JointTarget> targets;
+  double difference_step = 0.05, step_tolerance = 0.01;  // of the joint fit (least_squares.hpp)
+  bool joint() const { return !targets.empty(); }
   // Whether this is the one-parameter strength problem (a root, not a fit).
   bool root_problem() const {
-    return free.size() == 1 && target_qu && !target_strain && target_curve.empty();
+    return !joint() && free.size() == 1 && target_qu && !target_strain && target_curve.empty();
   }
 };
 

@@ -1,9 +1,14 @@
 #include "lab/calibration/free_parameters.hpp"
 
+#include <cmath>
+
 #include "models/material_model.hpp"
 #include "scenario/schema.hpp"
 
 namespace mpsoil::calibration {
+
+double FreeParameter::to_search(double v) const { return log_scale ? std::log(v) : v; }
+double FreeParameter::from_search(double s) const { return log_scale ? std::exp(s) : s; }
 
 namespace {
 void add_searchable(const params::Schema& schema, std::vector<Calibratable>& list) {
@@ -13,7 +18,8 @@ void add_searchable(const params::Schema& schema, std::vector<Calibratable>& lis
     for (const Calibratable& c : list) known = known || c.name == p.key;
     if (known) continue;  // two models with one parameter name share its hint (the first model's)
     const params::SearchHint& h = *p.search;
-    list.push_back({p.key, h.lower, h.upper, h.log_scale, h.unit, h.unit_scale, h.strength_exponent});
+    list.push_back(
+        {p.key, h.lower, h.upper, h.log_scale, h.unit, h.unit_scale, h.strength_exponent, h.identified_by});
   }
 }
 }  // namespace

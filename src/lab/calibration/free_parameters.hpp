@@ -17,6 +17,19 @@ struct Calibratable {
   // How q_u of the rigid-state soil scales with the parameter, q_u ~ x^k
   // (0: no law to use). It only guides the first steps of a search.
   double response_exponent;
+  // Which tests determine it, for a report that finds the data do not
+  // ("a slump test or a UCT fast enough to yield").
+  std::string identified_by;
+};
+
+// A calibratable parameter as a calibration uses it: its declaration with
+// the bounds of [calibrate.bounds] in place of the defaults.
+struct FreeParameter : Calibratable {
+  std::string section;  // the test's section, whose key of this name overrides the material's
+  std::string setting_path() const { return section + "." + name; }
+  // Search coordinate: log(value) or value.
+  double to_search(double v) const;
+  double from_search(double u) const;
 };
 
 const std::vector<Calibratable>& calibratable_parameters();
