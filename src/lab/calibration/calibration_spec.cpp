@@ -245,7 +245,7 @@ CalibrationSpec read_calibration_spec(const trials::StudyInput& input) {
       throw InputError(v.table_location(),
                        "[calibrate]: for_each and [[calibrate.targets]] together are not supported yet; give "
                        "each value its own joint calibration (a file per particle size)");
-    s.targets = read_joint_targets(targets, input, s.free);
+    s.targets = read_joint_targets(std::move(targets), input, s.free);
   }
   if (!joint && v.boolean("fix_yield_stress")) {
     if (std::any_of(s.free.begin(), s.free.end(),

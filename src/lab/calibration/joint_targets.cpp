@@ -197,16 +197,16 @@ JointTarget read_target(toml::table table, int index, const trials::StudyInput& 
 
 }  // namespace
 
-std::vector<JointTarget> read_joint_targets(const toml::array& targets, const trials::StudyInput& input,
+std::vector<JointTarget> read_joint_targets(toml::array targets, const trials::StudyInput& input,
                                             const std::vector<FreeParameter>& free) {
   std::vector<JointTarget> out;
   for (std::size_t i = 0; i < targets.size(); ++i) {
-    const toml::node& node = *targets.get(i);
+    toml::node& node = *targets.get(i);
     if (!node.is_table())
       throw InputError(location_of(node.source()),
                        "[calibrate]: targets must be an array of tables ([[calibrate.targets]])");
-    toml::table copy = *node.as_table();
-    out.push_back(read_target(std::move(copy), static_cast<int>(i), input, free));
+    // Moved, not copied: toml++ keeps a node's file:line only then.
+    out.push_back(read_target(std::move(*node.as_table()), static_cast<int>(i), input, free));
   }
   if (out.empty()) throw InputError("[calibrate]: targets is empty; give at least one [[calibrate.targets]]");
   return out;

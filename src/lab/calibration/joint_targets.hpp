@@ -42,7 +42,7 @@ struct JointTarget {
 const params::Schema& calibrate_target_schema();
 
 // Reads `targets` (file:line errors); `free`: a target may not set a free parameter.
-std::vector<JointTarget> read_joint_targets(const toml::array& targets, const trials::StudyInput& input,
+std::vector<JointTarget> read_joint_targets(toml::array targets, const trials::StudyInput& input,
                                             const std::vector<FreeParameter>& free);
 
 // The target's residuals from its trial (and the trial's curve for a curve
