@@ -102,7 +102,8 @@ grep -q "warning: yield_stress: not determined by these tests (no target respond
 py "
 j = json.load(open('paper/calibration.json'))
 assert j['determination']['yield_stress'] == 'not determined', j['determination']
-assert j['interval_95']['yield_stress'] == [None, None], j['interval_95']
+lo, hi = j['interval_95']['yield_stress']
+assert abs(lo / 10e3 - 1) < 1e-9 and abs(hi / 300e3 - 1) < 1e-9, ('only the bounds limit tau_y', lo, hi)
 assert len(j['determined_combinations']) == 1, j.get('determined_combinations')
 d = j['determined_combinations'][0]['direction']
 assert abs(d[0]) < 1e-3 and abs(d[1] + d[2]) < 0.1, d  # ln eta_p - ln C_y: eta_r

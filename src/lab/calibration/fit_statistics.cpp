@@ -28,10 +28,27 @@ constexpr double kZ95 = 1.959963984540054;  // two-sided 95 % of the normal dist
 constexpr double kNullRatio = 1e-10;
 }  // namespace
 
+namespace {
+// How far from `value` the box lets a move along +d or -d go (the larger).
+double extent_in_box(const VectorXd& d, const VectorXd& value, const VectorXd& lower, const VectorXd& upper) {
+  double best = 0;
+  for (const double sign : {1.0, -1.0}) {
+    double t = std::numeric_limits<double>::infinity();
+    for (Eigen::Index k = 0; k < d.size(); ++k) {
+      const double dk = sign * d[k];
+      if (std::abs(dk) < 1e-12) continue;
+      t = std::min(t, (dk > 0 ? upper[k] - value[k] : lower[k] - value[k]) / dk);
+    }
+    if (std::isfinite(t)) best = std::max(best, t);
+  }
+  return best;
+}
+}  // namespace
+
 FitStatistics fit_statistics(const MatrixXd& jacobian, const VectorXd& residuals,
-                             const std::vector<bool>& log_scale, const VectorXd& value) {
+                             const std::vector<bool>& log_scale, const VectorXd& value, const VectorXd& lower,
+                             const VectorXd& upper) {
   const Eigen::Index n = jacobian.cols();
-  const double inf = std::numeric_limits<double>::infinity();
   FitStatistics s;
   s.residuals = static_cast<int>(jacobian.rows());
   s.parameters = static_cast<int>(n);
@@ -45,16 +62,15 @@ FitStatistics fit_statistics(const MatrixXd& jacobian, const VectorXd& residuals
   const VectorXd lambda = eig.eigenvalues();
   const MatrixXd v = eig.eigenvectors();
   const double largest = n > 0 ? lambda.maxCoeff() : 0.0;
-  MatrixXd pinv = MatrixXd::Zero(n, n);
-  std::vector<bool> unseen(static_cast<std::size_t>(n), false);
+  MatrixXd seen = MatrixXd::Zero(n, n), unseen = MatrixXd::Zero(n, n);
   for (Eigen::Index j = 0; j < n; ++j) {
     if (largest > 0 && lambda[j] > kNullRatio * largest) {
-      pinv += v.col(j) * v.col(j).transpose() / lambda[j];
+      seen += s.scale * v.col(j) * v.col(j).transpose() / lambda[j];
       continue;
     }
     s.null_directions.push_back(v.col(j));
-    for (Eigen::Index k = 0; k < n; ++k)
-      if (std::abs(v(k, j)) > 1e-3) unseen[static_cast<std::size_t>(k)] = true;
+    const double extent = extent_in_box(v.col(j), value, lower, upper) / kZ95;
+    unseen += extent * extent * v.col(j) * v.col(j).transpose();
   }
   if (!s.null_directions.empty())
     for (Eigen::Index j = 0; j < n; ++j)
@@ -62,19 +78,14 @@ FitStatistics fit_statistics(const MatrixXd& jacobian, const VectorXd& residuals
         s.determined_directions.push_back(v.col(j));
         s.determined_half_width_95.push_back(kZ95 * std::sqrt(s.scale / lambda[j]));
       }
-  s.covariance = s.scale * pinv;
+  s.covariance = seen + unseen;
   s.correlation = MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN());
   for (Eigen::Index k = 0; k < n; ++k) {
     ParameterStatistics p;
     p.sensitivity = std::sqrt(std::max(a(k, k), 0.0));
-    if (unseen[static_cast<std::size_t>(k)]) {
-      p.standard_error = p.half_width_95 = inf;
-      s.covariance.row(k).setConstant(inf);
-      s.covariance.col(k).setConstant(inf);
-    } else {
-      p.standard_error = std::sqrt(s.covariance(k, k));
-      p.half_width_95 = kZ95 * p.standard_error;
-    }
+    p.standard_error = std::sqrt(std::max(s.covariance(k, k), 0.0));
+    p.half_width_95 = kZ95 * p.standard_error;
+    p.unseen_share = s.covariance(k, k) > 0 ? unseen(k, k) / s.covariance(k, k) : 0.0;
     // Interval widths comparable across parameters: a factor on a log
     // scale, a share of the value on a linear one.
     const bool is_log = log_scale[static_cast<std::size_t>(k)];
@@ -87,7 +98,7 @@ FitStatistics fit_statistics(const MatrixXd& jacobian, const VectorXd& residuals
   }
   for (Eigen::Index i = 0; i < n; ++i)
     for (Eigen::Index k = 0; k < n; ++k)
-      if (std::isfinite(s.covariance(i, k)) && s.covariance(i, i) > 0 && s.covariance(k, k) > 0)
+      if (s.covariance(i, i) > 0 && s.covariance(k, k) > 0)
         s.correlation(i, k) = s.covariance(i, k) / std::sqrt(s.covariance(i, i) * s.covariance(k, k));
   return s;
 }

@@ -3,9 +3,12 @@
 // covariance (J^T J)^-1 from the sensitivities at the fit, scaled by the
 // reduced chi-square when the data scatter more than their stated
 // uncertainties (never narrowed when they scatter less), 95 % intervals,
-// the correlation matrix, and which parameters the data do not determine:
-// those along a direction that changes no residual (J^T J singular there)
-// or whose interval spans more than a factor of 3.
+// the correlation matrix, and which parameters the data do not determine.
+// Along a direction that changes no residual (J^T J singular there) only
+// the search box limits the parameters: such a direction adds its extent
+// to the box's edge, taken as a 95 % half-width, to the covariance, so that
+// every interval is finite and says how far the bounds alone let a
+// parameter go.
 #include <Eigen/Dense>
 #include <string>
 #include <vector>
@@ -20,8 +23,11 @@ enum class Determination {
 const char* to_string(Determination d);
 
 struct ParameterStatistics {
-  double standard_error = 0;  // search coordinates; +inf: not determined
-  double half_width_95 = 0;   // 1.96 standard errors; +inf: not determined
+  double standard_error = 0;  // search coordinates
+  double half_width_95 = 0;   // 1.96 standard errors
+  // The share of the variance that comes from directions the data do not
+  // see (the bounds' extent): near 1, only the bounds limit the parameter.
+  double unseen_share = 0;
   // How much the residuals move per unit of this parameter alone,
   // sqrt((J^T J)_kk): 0 when no target responds to it.
   double sensitivity = 0;
@@ -34,8 +40,8 @@ struct FitStatistics {
   double reduced_chi_square = 0;  // chi_square / (residuals - parameters); 0 without degrees of freedom
   double scale = 1;               // covariance factor: max(1, reduced chi-square)
   std::vector<ParameterStatistics> params;
-  Eigen::MatrixXd covariance;   // search coordinates, scaled; rows of undetermined ones are +inf
-  Eigen::MatrixXd correlation;  // NaN where a parameter is not determined
+  Eigen::MatrixXd covariance;  // search coordinates
+  Eigen::MatrixXd correlation;
   // Directions of parameter space (unit vectors, search coordinates) along
   // which the residuals do not change: what the data cannot tell apart.
   std::vector<Eigen::VectorXd> null_directions;
@@ -46,8 +52,10 @@ struct FitStatistics {
 };
 
 // `log_scale[k]`: parameter k is the log of its value (its interval is a
-// factor); otherwise relative widths are taken against |value[k]|.
+// factor); otherwise relative widths are taken against |value[k]|. `value`,
+// `lower`, `upper`: the fit and the search box, in search coordinates.
 FitStatistics fit_statistics(const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& residuals,
-                             const std::vector<bool>& log_scale, const Eigen::VectorXd& value);
+                             const std::vector<bool>& log_scale, const Eigen::VectorXd& value,
+                             const Eigen::VectorXd& lower, const Eigen::VectorXd& upper);
 
 }  // namespace mpsoil::calibration

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace mpsoil::calibration {
 
@@ -132,13 +131,17 @@ JointOutcome calibrate_jointly(const CalibrationSpec& spec, const std::vector<do
     log_scale.push_back(spec.free[k].log_scale);
     coordinate[static_cast<Eigen::Index>(k)] = joint_coordinate(spec.free[k], out.fitted[k]);
   }
-  out.statistics = fit_statistics(out.fit.jacobian, out.fit.residuals, log_scale, coordinate);
-  const double inf = std::numeric_limits<double>::infinity();
+  const auto box = [&](const std::vector<double>& v) {
+    return Eigen::Map<const VectorXd>(v.data(), v.size());
+  };
+  out.statistics = fit_statistics(out.fit.jacobian, out.fit.residuals, log_scale, coordinate, box(opt.lower),
+                                  box(opt.upper));
+  // The intervals, within the bounds (which the fit never leaves).
   for (std::size_t k = 0; k < n; ++k) {
     const double hw = out.statistics.params[k].half_width_95;
     const double c = coordinate[static_cast<Eigen::Index>(k)];
-    out.lower_95.push_back(std::isfinite(hw) ? joint_value(spec.free[k], c - hw) : -inf);
-    out.upper_95.push_back(std::isfinite(hw) ? joint_value(spec.free[k], c + hw) : inf);
+    out.lower_95.push_back(std::max(joint_value(spec.free[k], c - hw), spec.free[k].lower));
+    out.upper_95.push_back(std::min(joint_value(spec.free[k], c + hw), spec.free[k].upper));
   }
   return out;
 }

@@ -25,8 +25,9 @@ nlohmann::json finite_or_null(double v) {
 }
 
 std::string interval_text(const FreeParameter& p, double lo, double hi) {
-  if (!std::isfinite(lo) || !std::isfinite(hi)) return "unbounded";
-  return fmt::format("{} ... {}", format_parameter(p, lo), format_parameter(p, hi));
+  const bool at_bounds = lo <= p.lower * (1 + 1e-9) && hi >= p.upper * (1 - 1e-9);
+  return fmt::format("{} ... {}{}", format_parameter(p, lo), format_parameter(p, hi),
+                     at_bounds ? " (the bounds)" : "");
 }
 
 // The first residual row of each target.
@@ -82,11 +83,10 @@ std::vector<std::string> undetermined_notes(const CalibrationSpec& spec, const J
     const std::string add = p.identified_by.empty() ? "" : "; add " + p.identified_by;
     if (s.determination == Determination::NotDetermined)
       notes.push_back(fmt::format("{}: not determined by these tests ({}){}", p.name,
-                                  std::isfinite(s.half_width_95)
-                                      ? "its 95 % interval spans more than a factor 3"
-                                  : s.sensitivity <= 1e-5 * strongest
-                                      ? "no target responds to it"
-                                      : "with the others adjusted, it can move without changing any result",
+                                  s.sensitivity <= 1e-5 * strongest ? "no target responds to it"
+                                  : s.unseen_share > 0.5
+                                      ? "with the others adjusted, it can move without changing any result"
+                                      : "its 95 % interval spans more than a factor 3",
                                   add));
     else if (s.determination == Determination::Weak)
       notes.push_back(fmt::format("{}: only weakly determined (95 % interval {}){}", p.name,
@@ -134,9 +134,10 @@ void write_joint_report(const std::filesystem::path& dir, const std::filesystem:
     j["free"].push_back(
         {{"name", p.name}, {"lower", p.lower}, {"upper", p.upper}, {"log_scale", p.log_scale}});
     j["fitted"][p.name] = out.fitted[k];
-    j["interval_95"][p.name] = {finite_or_null(out.lower_95[k]), finite_or_null(out.upper_95[k])};
+    j["interval_95"][p.name] = {out.lower_95[k], out.upper_95[k]};
     j["determination"][p.name] = to_string(s.determination);
-    j["standard_error"][p.name] = finite_or_null(s.standard_error);
+    j["standard_error"][p.name] = s.standard_error;
+    j["unseen_share"][p.name] = s.unseen_share;
   }
   j["correlation"] = nlohmann::json::array();
   for (Index i = 0; i < st.correlation.rows(); ++i) {
@@ -254,9 +255,7 @@ void write_joint_report(const std::filesystem::path& dir, const std::filesystem:
     const ParameterStatistics& s = st.params[k];
     md += fmt::format("| {} | {} | {} | {} | {} |\n", p.name, format_parameter(p, out.fitted[k]),
                       interval_text(p, out.lower_95[k], out.upper_95[k]),
-                      std::isfinite(s.standard_error)
-                          ? fmt::format("{:.3g}{}", s.standard_error, p.log_scale ? " (in ln)" : "")
-                          : "∞",
+                      fmt::format("{:.3g}{}", s.standard_error, p.log_scale ? " (in ln)" : ""),
                       to_string(s.determination));
   }
   md +=
@@ -266,7 +265,8 @@ void write_joint_report(const std::filesystem::path& dir, const std::filesystem:
     md += "### What these tests do not determine\n\n";
     for (const std::string& note : notes) md += "- " + note + "\n";
     for (const Eigen::VectorXd& d : st.null_directions)
-      md += fmt::format("- moving along {} changes no result\n", null_direction_text(spec, d));
+      md += fmt::format("- moving along {} changes no result (only the bounds limit it)\n",
+                        null_direction_text(spec, d));
     for (std::size_t i = 0; i < st.determined_directions.size(); ++i)
       md +=
           fmt::format("- the tests do fix the combination {} (to ± {:.3g} at 95 %)\n",
@@ -350,8 +350,7 @@ void write_joint_report(const std::filesystem::path& dir, const std::filesystem:
   for (std::size_t k = 0; k < n; ++k) {
     toml::table f;
     f.insert("value", out.fitted[k]);
-    if (std::isfinite(out.lower_95[k]) && std::isfinite(out.upper_95[k]))
-      f.insert("interval_95", toml::array{out.lower_95[k], out.upper_95[k]});
+    f.insert("interval_95", toml::array{out.lower_95[k], out.upper_95[k]});
     f.insert("determination", to_string(st.params[k].determination));
     fitted.insert(spec.free[k].name, std::move(f));
   }

@@ -88,7 +88,8 @@ TEST(FitStatistics, AStraightLineGivesTheTextbookCovariance) {
   x.col(0).setOnes();
   x.col(1) = t;
   const VectorXd r{{0.1, -0.2, 0.05, 0.1, -0.05}};
-  const FitStatistics s = fit_statistics(x, r, {false, false}, VectorXd{{10.0, 2.0}});
+  const FitStatistics s = fit_statistics(x, r, {false, false}, VectorXd{{10.0, 2.0}},
+                                         VectorXd{{-100.0, -100.0}}, VectorXd{{100.0, 100.0}});
   const MatrixXd exact = (x.transpose() * x).inverse();
   EXPECT_NEAR(s.covariance(0, 0), exact(0, 0), 1e-12);
   EXPECT_NEAR(s.covariance(0, 1), exact(0, 1), 1e-12);
@@ -104,25 +105,33 @@ TEST(FitStatistics, DataThatScatterMoreThanTheirUncertaintiesWidenTheIntervals) 
   MatrixXd x(4, 1);
   x << 1, 1, 1, 1;
   const VectorXd r{{3.0, -3.0, 3.0, -3.0}};  // chi^2 = 36 over 3 degrees of freedom
-  const FitStatistics s = fit_statistics(x, r, {false}, VectorXd{{1.0}});
+  const FitStatistics s = fit_statistics(x, r, {false}, VectorXd{{1.0}}, VectorXd{{-10.0}}, VectorXd{{10.0}});
   EXPECT_DOUBLE_EQ(s.reduced_chi_square, 12.0);
   EXPECT_NEAR(s.covariance(0, 0), 12.0 / 4.0, 1e-12);
 }
 
-TEST(FitStatistics, WhatNoTargetSeesIsNotDeterminedAndTheCombinationThatIsSeenIsNamed) {
+TEST(FitStatistics, WhatNoTargetSeesIsLimitedByTheBoundsAloneAndTheCombinationThatIsSeenIsNamed) {
   // The paper's UCT: q_u responds to ln eta_p - ln C_y (eta_r) and not to
-  // tau_y at all.
+  // tau_y at all. The box: ln tau_y in [-1, 2] around 0, the others [-3, 3].
   MatrixXd j(1, 3);
   j << 0.0, 50.0, -50.0;
-  const FitStatistics s = fit_statistics(j, VectorXd{{0.1}}, {true, true, true}, VectorXd::Zero(3));
+  const VectorXd lower{{-1.0, -3.0, -3.0}}, upper{{2.0, 3.0, 3.0}};
+  const FitStatistics s =
+      fit_statistics(j, VectorXd{{0.1}}, {true, true, true}, VectorXd::Zero(3), lower, upper);
   for (const ParameterStatistics& p : s.params) EXPECT_EQ(p.determination, Determination::NotDetermined);
   EXPECT_EQ(s.params[0].sensitivity, 0.0);
+  // tau_y: the larger side of the box, 2, is its 95 % half-width, and none of it is seen.
+  EXPECT_NEAR(s.params[0].half_width_95, 2.0, 1e-9);
+  EXPECT_NEAR(s.params[0].unseen_share, 1.0, 1e-12);
+  EXPECT_GT(s.params[1].unseen_share, 0.99);
   ASSERT_EQ(s.null_directions.size(), 2u);
   ASSERT_EQ(s.determined_directions.size(), 1u);
   const VectorXd d = s.determined_directions[0];
   EXPECT_NEAR(std::abs(d[1]), std::sqrt(0.5), 1e-9);
   EXPECT_NEAR(d[1], -d[2], 1e-9);
   EXPECT_NEAR(s.determined_half_width_95[0], 1.959963984540054 / (50.0 * std::sqrt(2.0)), 1e-9);
+  // Along the unseen eta_p + C_y direction the two move together.
+  EXPECT_GT(s.correlation(1, 2), 0.99);
 }
 
 TEST(FitStatistics, ParametersSeenOnlyWeaklyAreSaidToBe) {
@@ -131,7 +140,8 @@ TEST(FitStatistics, ParametersSeenOnlyWeaklyAreSaidToBe) {
   j(0, 0) = 1.96 / 0.1;
   j(1, 1) = 1.96 / std::log(2.0);
   j(2, 2) = 1.96 / std::log(20.0);
-  const FitStatistics s = fit_statistics(j, VectorXd::Zero(3), {true, true, true}, VectorXd::Zero(3));
+  const FitStatistics s = fit_statistics(j, VectorXd::Zero(3), {true, true, true}, VectorXd::Zero(3),
+                                         VectorXd::Constant(3, -10.0), VectorXd::Constant(3, 10.0));
   EXPECT_EQ(s.params[0].determination, Determination::Determined);
   EXPECT_EQ(s.params[1].determination, Determination::Weak);
   EXPECT_EQ(s.params[2].determination, Determination::NotDetermined);
