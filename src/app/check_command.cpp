@@ -51,9 +51,18 @@ void check_lab_tables(const ScenarioInput& input) {
       const calibration::CalibrationSpec c = calibration::read_calibration_spec(study);
       std::string free;
       for (const auto& f : c.free) free += fmt::format(" {} in [{:g}, {:g}]", f.name, f.lower, f.upper);
+      std::string target =
+          c.target_qu ? fmt::format("q_u = {:g} kPa", *c.target_qu / 1e3) : c.target_curve_file;
+      if (c.joint()) {
+        target = fmt::format("{} jointly:", c.targets.size());
+        for (const calibration::JointTarget& t : c.targets)
+          target += fmt::format(
+              " '{}' {}{};", t.name, t.describe(),
+              t.settings.empty() ? "" : fmt::format(" at {} = {}", t.settings[0].path, t.settings[0].value));
+        target.pop_back();
+      }
       fmt::print("[calibrate] is valid: target {}; free:{}; {} calibration(s), at most {} trials each\n",
-                 c.target_qu ? fmt::format("q_u = {:g} kPa", *c.target_qu / 1e3) : c.target_curve_file, free,
-                 c.for_each ? c.for_each->values.size() : 1, c.max_trials);
+                 target, free, c.for_each ? c.for_each->values.size() : 1, c.max_trials);
     } else {
       const sweep::SweepSpec sw = sweep::read_sweep_spec(study);
       fmt::print("[sweep] is valid: {} points ({} keys, {}), each a valid UCT\n", sw.points.size(), sw.axes.size(),
