@@ -15,6 +15,24 @@ std::string format_parameter(const FreeParameter& p, double value) {
   return p.unit.empty() ? fmt::format("{:.4g}", shown) : fmt::format("{:.5g} {}", shown, p.unit);
 }
 
+void add_context_json(nlohmann::json& j, const ReportContext& ctx) {
+  j["trials_run"] = ctx.trials_run;
+  j["trials_reused"] = ctx.trials_reused;
+  j["wall_time_s"] = ctx.wall_seconds;
+  j["particle_spacing_m"] = ctx.particle_spacing;
+  j["dimension"] = ctx.dimension;
+  j["scheme"] = ctx.scheme;
+}
+
+std::string settings_and_free_markdown(const CalibrationSpec& spec) {
+  std::string md;
+  for (const trials::Setting& e : spec.extra_settings) md += fmt::format("- for: {} = {}\n", e.path, e.value);
+  for (const FreeParameter& p : spec.free)
+    md += fmt::format("- free: {} in [{}, {}]{}\n", p.name, format_parameter(p, p.lower),
+                      format_parameter(p, p.upper), p.log_scale ? " (log scale)" : "");
+  return md;
+}
+
 namespace {
 
 std::string target_text(const CalibrationSpec& spec) {
@@ -60,25 +78,17 @@ void write_calibration_report(const std::filesystem::path& dir, const std::files
   }
   j["trials"] = nlohmann::json::array();
   for (const auto& t : out.trials) j["trials"].push_back(trials::to_json(t));
-  j["trials_run"] = ctx.trials_run;
-  j["trials_reused"] = ctx.trials_reused;
-  j["wall_time_s"] = ctx.wall_seconds;
-  j["particle_spacing_m"] = ctx.particle_spacing;
-  j["dimension"] = ctx.dimension;
-  j["scheme"] = ctx.scheme;
+  add_context_json(j, ctx);
   write_file_atomic(dir / "calibration.json", j.dump(2) + "\n");
 
   // Markdown
   std::string md = fmt::format("# Calibration: {}\n\n", ctx.input_name);
   md += fmt::format("- target: {}\n", target_text(spec));
-  for (const trials::Setting& e : spec.extra_settings) md += fmt::format("- for: {} = {}\n", e.path, e.value);
   md += fmt::format("- UCT: {}-D, l0 = {:g} mm, scheme {}\n", ctx.dimension, ctx.particle_spacing * 1e3,
                     ctx.scheme);
   if (spec.fixed_yield_stress)
     md += fmt::format("- fixed: yield_stress = {:.2f} kPa\n", *spec.fixed_yield_stress / 1e3);
-  for (const FreeParameter& p : spec.free)
-    md += fmt::format("- free: {} in [{}, {}]{}\n", p.name, format_parameter(p, p.lower),
-                      format_parameter(p, p.upper), p.log_scale ? " (log scale)" : "");
+  md += settings_and_free_markdown(spec);
   md += fmt::format("- method: {}\n", out.method);
   md += fmt::format("- trials: {} run, {} reused from the journal; {:.1f} s\n\n", ctx.trials_run,
                     ctx.trials_reused, ctx.wall_seconds);

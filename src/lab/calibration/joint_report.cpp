@@ -193,22 +193,14 @@ void write_joint_report(const std::filesystem::path& dir, const std::filesystem:
   }
   j["best_evaluation"] = out.best;
   j["simulations"] = out.simulations();
-  j["trials_run"] = ctx.trials_run;
-  j["trials_reused"] = ctx.trials_reused;
-  j["wall_time_s"] = ctx.wall_seconds;
-  j["particle_spacing_m"] = ctx.particle_spacing;
-  j["dimension"] = ctx.dimension;
-  j["scheme"] = ctx.scheme;
+  add_context_json(j, ctx);
   write_file_atomic(dir / "calibration.json", j.dump(2) + "\n");
 
   // Markdown
   std::string md = fmt::format("# Joint calibration: {}\n\n", ctx.input_name);
   md += fmt::format("- test: {}, {}-D, l0 = {:g} mm, scheme {}\n", spec.test->title, ctx.dimension,
                     ctx.particle_spacing * 1e3, ctx.scheme);
-  for (const trials::Setting& e : spec.extra_settings) md += fmt::format("- for: {} = {}\n", e.path, e.value);
-  for (const FreeParameter& p : spec.free)
-    md += fmt::format("- free: {} in [{}, {}]{}\n", p.name, format_parameter(p, p.lower),
-                      format_parameter(p, p.upper), p.log_scale ? " (log scale)" : "");
+  md += settings_and_free_markdown(spec);
   md += fmt::format(
       "- method: Levenberg-Marquardt on sum weight (simulated - measured)^2 / uncertainty^2; sensitivities "
       "by "
