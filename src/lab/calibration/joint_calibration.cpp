@@ -61,11 +61,10 @@ JointOutcome calibrate_jointly(const CalibrationSpec& spec, const std::vector<do
   JointOutcome out;
   out.groups = run_groups(spec.targets);
   const std::size_t n = spec.free.size(), groups = out.groups.size();
-  out.max_evaluations = spec.max_trials / static_cast<int>(groups);
-
+  // The budget counts simulations; an evaluation costs one per group.
   LeastSquaresOptions opt{.step = spec.difference_step,
                           .step_tolerance = spec.step_tolerance,
-                          .max_evaluations = out.max_evaluations};
+                          .max_evaluations = spec.max_trials / static_cast<int>(groups)};
   for (std::size_t k = 0; k < n; ++k) {
     const FreeParameter& p = spec.free[k];
     opt.start.push_back(joint_coordinate(p, std::clamp(start[k], p.lower, p.upper)));

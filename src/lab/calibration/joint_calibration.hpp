@@ -38,7 +38,6 @@ struct JointOutcome {
   std::vector<double> fitted;                            // [SI], the best evaluation's
   std::vector<double> lower_95, upper_95;                // [SI]; +-inf: not determined
   int best = -1;                                         // evaluation index
-  int max_evaluations = 0;
   bool converged = false;
   std::string message;
   int simulations() const;

@@ -30,28 +30,44 @@ std::string interval_text(const FreeParameter& p, double lo, double hi) {
                      at_bounds ? " (the bounds)" : "");
 }
 
-// The first residual row of each target.
-std::vector<Index> target_rows(const CalibrationSpec& spec) {
-  std::vector<Index> rows;
-  Index r = 0;
-  for (const JointTarget& t : spec.targets) rows.push_back(r), r += t.residual_count();
-  return rows;
-}
+// One target at the fit: its trial, what that gave, the RMS residual and
+// d ln(result) / d ln(parameter) for every free parameter (for a curve, the
+// RMS change of its points relative to its peak), from the sensitivities.
+struct TargetAtFit {
+  const trials::TrialResult* run = nullptr;
+  std::size_t group = 0;
+  std::optional<double> simulated;
+  double rms_residual = 0;
+  std::vector<double> elasticity;
+};
 
-// d ln(result) / d ln(parameter) at the fit, from the sensitivities; for a
-// curve, the RMS over its points relative to its peak.
-double elasticity(const CalibrationSpec& spec, const JointOutcome& out, std::size_t t, std::size_t k,
-                  Index row, double simulated) {
-  const JointTarget& target = spec.targets[t];
-  const FreeParameter& p = spec.free[k];
-  const double back = target.uncertainty / std::sqrt(target.weight);  // residual -> result units
-  const double per_log = p.log_scale ? 1.0 : joint_coordinate(p, out.fitted[k]);
-  const Eigen::VectorXd column = out.fit.jacobian.col(static_cast<Index>(k));
-  if (target.result) return column[row] * back * per_log / (simulated != 0 ? simulated : target.value);
-  double peak = 0, sum = 0;
-  for (const auto& [e, s] : target.curve) peak = std::max(peak, std::abs(s));
-  for (int i = 0; i < target.residual_count(); ++i) sum += std::pow(column[row + i] * back * per_log, 2);
-  return std::sqrt(sum / target.residual_count()) / peak;
+std::vector<TargetAtFit> targets_at_fit(const CalibrationSpec& spec, const JointOutcome& out) {
+  const std::vector<trials::TrialResult>& runs = out.trials[static_cast<std::size_t>(out.best)];
+  std::vector<TargetAtFit> at(spec.targets.size());
+  for (std::size_t g = 0; g < out.groups.size(); ++g)
+    for (int t : out.groups[g].targets) at[static_cast<std::size_t>(t)].group = g;
+  Index row = 0;  // the target's first residual
+  for (std::size_t t = 0; t < spec.targets.size(); ++t) {
+    const JointTarget& target = spec.targets[t];
+    TargetAtFit& a = at[t];
+    a.run = &runs[a.group];
+    a.simulated = simulated_value(target, *a.run);
+    const int m = target.residual_count();
+    a.rms_residual = std::sqrt(out.fit.residuals.segment(row, m).squaredNorm() / m);
+    const double back = target.uncertainty / std::sqrt(target.weight);  // residual -> result units
+    double peak = 0;
+    for (const auto& [e, stress] : target.curve) peak = std::max(peak, std::abs(stress));
+    for (std::size_t k = 0; k < spec.free.size(); ++k) {
+      const FreeParameter& p = spec.free[k];
+      const double per_log = p.log_scale ? 1.0 : joint_coordinate(p, out.fitted[k]);
+      const auto column = out.fit.jacobian.col(static_cast<Index>(k)).segment(row, m);
+      const double sim = a.simulated.value_or(0.0);
+      a.elasticity.push_back(target.result ? column[0] * back * per_log / (sim != 0 ? sim : target.value)
+                                           : column.norm() * back * std::abs(per_log) / std::sqrt(m) / peak);
+    }
+    row += m;
+  }
+  return at;
 }
 
 std::string null_direction_text(const CalibrationSpec& spec, const Eigen::VectorXd& d) {
@@ -108,12 +124,8 @@ void write_joint_report(const std::filesystem::path& dir, const std::filesystem:
                         const trials::StudyInput& input, const CalibrationSpec& spec, const JointOutcome& out,
                         const ReportContext& ctx) {
   const std::size_t n = spec.free.size();
-  const std::vector<Index> rows = target_rows(spec);
   const std::vector<trials::TrialResult>& best_runs = out.trials[static_cast<std::size_t>(out.best)];
-  // Which group (and so which trial of an evaluation) each target is in.
-  std::vector<std::size_t> group_of(spec.targets.size());
-  for (std::size_t g = 0; g < out.groups.size(); ++g)
-    for (int t : out.groups[g].targets) group_of[static_cast<std::size_t>(t)] = g;
+  const std::vector<TargetAtFit> at = targets_at_fit(spec, out);
   const FitStatistics& st = out.statistics;
   const std::vector<std::string> notes = undetermined_notes(spec, out);
   const std::string step_unit = "in ln x for a log-scale parameter, else a share of its bounds' width";
@@ -164,26 +176,21 @@ void write_joint_report(const std::filesystem::path& dir, const std::filesystem:
       {"simulations", out.fit.jacobian_evaluations * static_cast<int>(out.groups.size())}};
   for (std::size_t t = 0; t < spec.targets.size(); ++t) {
     const JointTarget& target = spec.targets[t];
-    const trials::TrialResult& run = best_runs[group_of[t]];
     nlohmann::json tj{{"name", target.name},
                       {"uncertainty", target.uncertainty},
                       {"weight", target.weight},
-                      {"trial", run.index}};
+                      {"trial", at[t].run->index}};
     for (const trials::Setting& s : target.settings) tj["set"][s.path] = s.value;
     if (target.result) {
       tj["result"] = target.result->key;
       tj["value"] = target.value;
-      const std::optional<double> sim = simulated_value(target, run);
-      tj["simulated"] = sim ? nlohmann::json(*sim) : nlohmann::json(nullptr);
+      tj["simulated"] = at[t].simulated ? nlohmann::json(*at[t].simulated) : nlohmann::json(nullptr);
     } else {
       tj["curve"] = target.curve_file;
       tj["points"] = target.curve.size();
     }
-    const Eigen::VectorXd r = out.fit.residuals.segment(rows[t], target.residual_count());
-    tj["rms_residual"] = std::sqrt(r.squaredNorm() / static_cast<double>(r.size()));
-    for (std::size_t k = 0; k < n; ++k)
-      tj["elasticity"][spec.free[k].name] =
-          elasticity(spec, out, t, k, rows[t], simulated_value(target, run).value_or(0.0));
+    tj["rms_residual"] = at[t].rms_residual;
+    for (std::size_t k = 0; k < n; ++k) tj["elasticity"][spec.free[k].name] = at[t].elasticity[k];
     j["targets"].push_back(tj);
   }
   for (std::size_t e = 0; e < out.values.size(); ++e) {
@@ -220,16 +227,14 @@ void write_joint_report(const std::filesystem::path& dir, const std::filesystem:
       "trial |\n|---|---|---|---|---|---|---|---|\n";
   for (std::size_t t = 0; t < spec.targets.size(); ++t) {
     const JointTarget& target = spec.targets[t];
-    const trials::TrialResult& run = best_runs[group_of[t]];
-    const Eigen::VectorXd r = out.fit.residuals.segment(rows[t], target.residual_count());
-    const std::optional<double> sim = simulated_value(target, run);
+    const std::optional<double>& sim = at[t].simulated;
     md += fmt::format(
-        "| {} | {} | {} | {} | {:g} | {} | {:.2f} | {} |\n", target.name, out.groups[group_of[t]].label,
+        "| {} | {} | {} | {} | {:g} | {} | {:.2f} | {} |\n", target.name, out.groups[at[t].group].label,
         target.result ? target.shown(target.value)
                       : fmt::format("curve {} ({} points)", target.curve_file, target.curve.size()),
         target.shown(target.uncertainty), target.weight,
-        target.result ? (sim ? target.shown(*sim) : "-") : "see fit.svg",
-        std::sqrt(r.squaredNorm() / static_cast<double>(r.size())), run.index);
+        target.result ? (sim ? target.shown(*sim) : "-") : "see fit.svg", at[t].rms_residual,
+        at[t].run->index);
   }
   md += fmt::format(
       "\nchi² = {:.3g} over {} residuals and {} parameters (reduced {:.3g}); the intervals use the "
@@ -289,9 +294,7 @@ void write_joint_report(const std::filesystem::path& dir, const std::filesystem:
   md += "\n";
   for (std::size_t t = 0; t < spec.targets.size(); ++t) {
     md += fmt::format("| {} |", spec.targets[t].name);
-    const double sim = simulated_value(spec.targets[t], best_runs[group_of[t]]).value_or(0.0);
-    for (std::size_t k = 0; k < n; ++k)
-      md += fmt::format(" {:+.3g} |", elasticity(spec, out, t, k, rows[t], sim));
+    for (std::size_t k = 0; k < n; ++k) md += fmt::format(" {:+.3g} |", at[t].elasticity[k]);
     md += "\n";
   }
   md += fmt::format("\nFinite-difference steps at the fit: {}.\n\n", fmt::join(out.fit.jacobian_steps, ", "));
@@ -327,7 +330,7 @@ void write_joint_report(const std::filesystem::path& dir, const std::filesystem:
                                            .markers = true,
                                            .line = false});
     } else if (target.result->key == std::string("qu_Pa")) {
-      const std::optional<double> eps = best_runs[group_of[t]].result("strain_at_qu");
+      const std::optional<double> eps = at[t].run->result("strain_at_qu");
       plot.markers.push_back(PlotMarker{.x = eps.value_or(0.0), .y = target.value, .label = target.name});
     }
   }

@@ -113,7 +113,6 @@ LeastSquaresResult least_squares(const LeastSquaresOptions& o, const BatchEvalua
           o.max_evaluations, evaluations, reserve);
       break;
     }
-    ++res.iterations;
     const Residuals r_new = evaluate({u_new})[0];
     res.evaluated.push_back(u_new);
     ++evaluations;
@@ -157,7 +156,6 @@ LeastSquaresResult least_squares(const LeastSquaresOptions& o, const BatchEvalua
     res.message += fmt::format("; the finite differences of parameter(s) {} gave no result", missing);
   res.best = u;
   res.residuals = r;
-  res.sum_of_squares = cost;
   res.jacobian = jac;
   return res;
 }

@@ -40,7 +40,6 @@ using BatchEvaluator = std::function<std::vector<Residuals>(const std::vector<Ei
 struct LeastSquaresResult {
   Eigen::VectorXd best;       // search coordinates of the lowest sum of squares
   Eigen::VectorXd residuals;  // at best
-  double sum_of_squares = 0;
   int best_evaluation = -1;                // index into `evaluated`
   std::vector<Eigen::VectorXd> evaluated;  // every parameter vector, in the order asked for
   // d r / d u at best: by forward differences at best when the budget
@@ -49,7 +48,6 @@ struct LeastSquaresResult {
   bool jacobian_at_best = false;
   std::vector<double> jacobian_steps;  // the step of each column (signed)
   int jacobian_evaluations = 0;        // evaluations spent on finite differences
-  int iterations = 0;                  // Levenberg-Marquardt steps tried
   bool converged = false;
   std::string message;  // why it stopped
 };
