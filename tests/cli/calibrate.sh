@@ -10,10 +10,8 @@ set -euo pipefail
 bin=$1
 # shellcheck source=../tools/kill_after_trials.sh
 source "$2/tests/tools/kill_after_trials.sh"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+# shellcheck source=../tools/scratch_dir.sh
+source "$2/tests/tools/scratch_dir.sh"
 py() { python3 -c "import json,sys; $1"; }
 loud=(--set uct.dimension=2 --threads-per-run 1)
 common=("${loud[@]}" --quiet)

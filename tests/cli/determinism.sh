@@ -7,10 +7,8 @@
 # vector length, not by the thread count (src/linear/kernels.hpp).
 set -euo pipefail
 bin=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+# shellcheck source=../tools/scratch_dir.sh
+source "$2/tests/tools/scratch_dir.sh"
 strip() { grep -v '"wall_time_s"' "$1"; }
 for t in 1 2; do
   for run in a b; do

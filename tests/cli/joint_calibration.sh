@@ -12,10 +12,8 @@
 # refused (exit 2) before any simulation.
 set -euo pipefail
 bin=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+# shellcheck source=../tools/scratch_dir.sh
+source "$2/tests/tools/scratch_dir.sh"
 py() { python3 -c "import json,sys; $1"; }
 
 # The measurements, from the known soil.

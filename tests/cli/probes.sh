@@ -11,10 +11,8 @@
 set -euo pipefail
 bin=$1
 src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+# shellcheck source=../tools/scratch_dir.sh
+source "$2/tests/tools/scratch_dir.sh"
 command -v /usr/bin/python3 >/dev/null && /usr/bin/python3 -c "import numpy" 2>/dev/null ||
   { echo "numpy not found: skipped"; exit 77; }
 cp "$src/examples/hydrostatic_2d.toml" column.toml

@@ -5,10 +5,8 @@
 # tables, with the figures of the run.
 set -euo pipefail
 bin=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+# shellcheck source=../tools/scratch_dir.sh
+source "$2/tests/tools/scratch_dir.sh"
 browser=$(command -v chromium || command -v chromium-browser || true)
 [[ -n $browser ]] || { echo "chromium not found (scripts/install-deps.sh --with-tests installs it): skipped"; exit 77; }
 render() {  # the DOM after the page loaded

@@ -9,10 +9,8 @@
 # tolerance.
 set -euo pipefail
 bin=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+# shellcheck source=../tools/scratch_dir.sh
+source "$2/tests/tools/scratch_dir.sh"
 py() { python3 -c "import json, csv, sys; $1"; }
 
 "$bin" calibrate --set uct.dimension=2 --target-strength "60 kPa" --out cal --threads-per-run 1 --quiet ||

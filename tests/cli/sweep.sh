@@ -7,10 +7,8 @@ set -euo pipefail
 bin=$1
 # shellcheck source=../tools/kill_after_trials.sh
 source "$2/tests/tools/kill_after_trials.sh"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+# shellcheck source=../tools/scratch_dir.sh
+source "$2/tests/tools/scratch_dir.sh"
 cat >study.toml <<'TOML'
 [uct]
 dimension = 2
