@@ -71,13 +71,21 @@ std::string fitted_text(const cal::CalibrationSpec& spec, const cal::Calibration
   return fitted;
 }
 
+// " [uct.particle_spacing = 0.002]": the for_each value of a calibration, if any.
+std::string for_each_text(const cal::CalibrationSpec& spec) {
+  return spec.extra_settings.empty()
+             ? std::string()
+             : fmt::format(" [{} = {}]", spec.extra_settings[0].path, spec.extra_settings[0].value);
+}
+
 // The console's account of a joint fit: the fitted values with their
 // intervals, and a warning for every parameter the data leave open.
 void print_joint_outcome(const cal::CalibrationSpec& spec, const cal::JointOutcome& out,
                          const fs::path& report_dir) {
   std::FILE* stream = out.converged ? stdout : stderr;
-  fmt::print(stream, "{} jointly ({} simulations; {}):\n", out.converged ? "calibrated" : "not calibrated",
-             out.simulations(), out.message);
+  const std::string where = for_each_text(spec);
+  fmt::print(stream, "{} jointly{} ({} simulations; {}):\n", out.converged ? "calibrated" : "not calibrated",
+             where, out.simulations(), out.message);
   for (std::size_t k = 0; k < spec.free.size(); ++k)
     fmt::print(stream, "  {}\n", cal::fitted_parameter_text(spec, out, k));
   std::fflush(stdout);  // the warnings after the values they are about
@@ -179,6 +187,22 @@ int calibrate_command(const StudyOptions& opt) {
         cal::write_joint_report(report_dir, study.dir, input, spec, out, context());
         all_converged = all_converged && out.converged;
         print_joint_outcome(spec, out, report_dir);
+        if (spec.for_each) {
+          nlohmann::json row{{"value", spec.extra_settings[0].value},
+                             {"converged", out.converged},
+                             {"trials", out.simulations()},
+                             {"report", fs::relative(report_dir, study.dir).string()}};
+          std::string fitted;
+          for (std::size_t k = 0; k < spec.free.size(); ++k) {
+            row["fitted"][spec.free[k].name] = out.fitted[k];
+            row["interval_95"][spec.free[k].name] = {out.lower_95[k], out.upper_95[k]};
+            fitted += (k ? "; " : "") + cal::fitted_parameter_text(spec, out, k);
+          }
+          summary.push_back(row);
+          summary_md += fmt::format("| {} | {} | - | - | {} | [report]({}/calibration.md) |\n",
+                                    spec.extra_settings[0].value, fitted, out.converged ? "yes" : "no",
+                                    fs::relative(report_dir, study.dir).string());
+        }
         continue;
       }
       const cal::CalibrationOutcome out = cal::calibrate(spec, start, *study.executor, study.dir);
@@ -186,10 +210,7 @@ int calibrate_command(const StudyOptions& opt) {
       cal::write_calibration_report(report_dir, study.dir, spec, out, context());
       cal::write_calibrated_material(report_dir, input, spec, out);
       all_converged = all_converged && out.converged;
-      const std::string where =
-          spec.extra_settings.empty()
-              ? std::string()
-              : fmt::format(" [{} = {}]", spec.extra_settings[0].path, spec.extra_settings[0].value);
+      const std::string where = for_each_text(spec);
       if (out.best < 0) {
         fmt::print(stderr, "calibration{} ended without any trial: {}\n", where, out.message);
         continue;

@@ -108,6 +108,40 @@ assert abs(d[0]) < 1e-3 and abs(d[1] + d[2]) < 0.1, d  # ln eta_p - ln C_y: eta_
 print('paper rate alone: tau_y not determined; the data fix %+.2f ln eta_p %+.2f ln C_y' % (d[1], d[2]))
 "
 
+# One joint calibration per for_each value, with a summary of them.
+cat >per_size.toml <<EOF
+[uct]
+dimension = 2
+yield_stress = "40 kPa"
+
+[calibrate]
+free = ["yield_stress"]
+
+[calibrate.for_each]
+particle_spacing = ["3 mm", "4 mm"]
+
+[[calibrate.targets]]
+set = { strain_rate = "20 %/min" }
+result = "q_u"
+value = "$fast_qu"
+uncertainty = "1 kPa"
+EOF
+"$bin" calibrate per_size.toml --threads-per-run 1 --out per_size --quiet >/dev/null 2>per_size.err ||
+  fail "joint calibration per size: exit $? $(cat per_size.err)"
+py "
+j = json.load(open('per_size/summary.json'))
+c = j['calibrations']
+assert [x['value'] for x in c] == ['3 mm', '4 mm'], c
+for x in c:
+    assert x['converged'] and x['trials'] > 2, x  # it had to move from 40 kPa
+    lo, hi = x['interval_95']['yield_stress']
+    assert lo <= x['fitted']['yield_stress'] <= hi, x
+    assert open('per_size/' + x['report'] + '/calibration.md').read().startswith('# Joint calibration')
+print('per size: tau_y = %s kPa' % ', '.join('%.2f' % (x['fitted']['yield_stress'] / 1e3) for x in c))
+"
+grep -q "| yield_stress = .* (determined) |" per_size/summary.md ||
+  fail "summary.md lists no joint fits: $(cat per_size/summary.md)"
+
 # Bad input: exit 2, no simulation.
 bad() {
   local expected=$1

@@ -240,13 +240,7 @@ CalibrationSpec read_calibration_spec(const trials::StudyInput& input) {
   }
   if (s.free.empty()) throw InputError(v.where("free"), "[calibrate]: free must name at least one parameter");
   read_bounds(bounds, s.free, input.test->schema());
-  if (joint) {
-    if (for_each)
-      throw InputError(v.table_location(),
-                       "[calibrate]: for_each and [[calibrate.targets]] together are not supported yet; give "
-                       "each value its own joint calibration (a file per particle size)");
-    s.targets = read_joint_targets(std::move(targets), input, s.free);
-  }
+  if (joint) s.targets = read_joint_targets(std::move(targets), input, s.free);
   if (!joint && v.boolean("fix_yield_stress")) {
     if (std::any_of(s.free.begin(), s.free.end(),
                     [](const FreeParameter& f) { return f.name == "yield_stress"; }))
@@ -282,6 +276,12 @@ CalibrationSpec read_calibration_spec(const trials::StudyInput& input) {
     for (const FreeParameter& p : s.free)
       if (s.for_each->path == p.setting_path())
         throw InputError(v.where("free"), fmt::format("[calibrate]: {} is free and in for_each", p.name));
+  if (s.for_each)
+    for (const JointTarget& t : s.targets)
+      for (const trials::Setting& set : t.settings)
+        if (set.path == s.for_each->path)
+          throw InputError(t.where, fmt::format("[[calibrate.targets]] '{}': sets {}, which for_each varies",
+                                                t.name, set.path));
   if (s.optimizer == "auto") s.optimizer = s.free.size() >= 2 ? "bobyqa" : "cobyla";
   if (s.optimizer == "bobyqa" && s.free.size() < 2) s.optimizer = "cobyla";  // BOBYQA needs n >= 2
   return s;

@@ -210,6 +210,14 @@ TEST_F(JointInput, TargetsWithUnitsAndSharedRuns) {
   EXPECT_EQ(minimum_joint_trials(s), 16);
 }
 
+TEST_F(JointInput, OneJointCalibrationPerForEachValue) {
+  const CalibrationSpec s =
+      load(std::string(kTwoTargets) + "[calibrate.for_each]\nparticle_spacing = [\"3 mm\", \"4 mm\"]\n");
+  ASSERT_TRUE(s.for_each);
+  EXPECT_EQ(s.for_each->values.size(), 2u);
+  EXPECT_EQ(s.targets.size(), 3u);
+}
+
 TEST_F(JointInput, BadTargetsAreRefusedWithFileLineAndKey) {
   const auto refused = [&](const std::string& text, const std::string& expected) {
     const std::string e = error_of(text);
@@ -241,6 +249,10 @@ TEST_F(JointInput, BadTargetsAreRefusedWithFileLineAndKey) {
   refused("free = [\"yield_stres\"]\n[[calibrate.targets]]\nresult = \"q_u\"\nvalue = \"60 kPa\"\n",
           "yield_stress");
   refused("free = [\"yield_stress\"]\ntargets = []\n", "targets is empty");
+  refused(head +
+              "set = { particle_spacing = \"2 mm\" }\nresult = \"q_u\"\nvalue = \"60 kPa\"\n"
+              "[calibrate.for_each]\nparticle_spacing = [\"3 mm\", \"4 mm\"]\n",
+          "which for_each varies");
   // file:line of the offending key
   const std::string e = error_of(head + "result = \"q_u\"\nvalue = \"60\"\n");
   EXPECT_NE(e.find("joint.toml:8"), std::string::npos) << e;
