@@ -12,6 +12,10 @@
 #include "params/param_values.hpp"
 
 namespace mpsoil {
+class StressMemoryModel;
+}
+
+namespace mpsoil {
 
 // Which branch of its law a particle of a material follows at a shear rate:
 // Newtonian materials have one; the bi-viscosity Bingham model has a rigid
@@ -32,6 +36,9 @@ class MaterialModel {
   // computes the strain rate of every particle each step).
   virtual bool shear_dependent() const { return false; }
   virtual FlowState state(double /*shear_rate*/) const { return FlowState::Newtonian; }
+  // A model with an elastic stress memory (models/stress_memory.hpp), or
+  // null: then viscosity() is its whole law.
+  virtual const StressMemoryModel* stress_memory() const { return nullptr; }
 };
 
 struct ModelInfo {

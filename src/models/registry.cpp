@@ -4,6 +4,7 @@
 #include <array>
 
 #include "models/bingham_biviscosity.hpp"
+#include "models/elasto_viscoplastic.hpp"
 #include "models/material_model.hpp"
 #include "models/newtonian.hpp"
 
@@ -14,6 +15,8 @@ std::span<const ModelInfo> material_models() {
       ModelInfo{"newtonian", "Newtonian fluid (water)", &NewtonianModel::schema, &NewtonianModel::create},
       ModelInfo{"bingham", "Bingham fluid, bi-viscosity form (soil)", &BinghamBiviscosityModel::schema,
                 &BinghamBiviscosityModel::create},
+      ModelInfo{"elasto_viscoplastic", "Elasto-viscoplastic soil with strain softening (soil that fails)",
+                &ElastoViscoplasticModel::schema, &ElastoViscoplasticModel::create},
   };
   return models;
 }

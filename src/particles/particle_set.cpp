@@ -36,6 +36,9 @@ std::size_t ParticleSet::add(const Vec3& p, ParticleRole r, std::uint16_t mat, s
   pressure.push_back(0.0);
   number_density.push_back(0.0);
   shear_rate.push_back(0.0);
+  deviatoric_stress.push_back({});
+  plastic_strain.push_back(0.0);
+  elastic_ratio.push_back(1.0);
   id.push_back(static_cast<std::uint32_t>(i));
   material.push_back(mat);
   body.push_back(bod);

@@ -3,6 +3,7 @@
 // contiguous vector, so a loop over particles streams only the fields it
 // needs. The neighbour search reorders particles by cell for locality; the
 // stable `id` survives every reordering and is what output and restarts use.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -56,13 +57,23 @@ class ParticleSet {
  private:
   // Every per-particle field, as pointers to members, in one fixed order.
   static constexpr auto fields() {
-    return std::tuple{&ParticleSet::x,          &ParticleSet::y,
-                      &ParticleSet::z,          &ParticleSet::vx,
-                      &ParticleSet::vy,         &ParticleSet::vz,
-                      &ParticleSet::pressure,   &ParticleSet::number_density,
-                      &ParticleSet::shear_rate, &ParticleSet::id,
-                      &ParticleSet::material,   &ParticleSet::body,
-                      &ParticleSet::role,       &ParticleSet::inlet_buffer};
+    return std::tuple{&ParticleSet::x,
+                      &ParticleSet::y,
+                      &ParticleSet::z,
+                      &ParticleSet::vx,
+                      &ParticleSet::vy,
+                      &ParticleSet::vz,
+                      &ParticleSet::pressure,
+                      &ParticleSet::number_density,
+                      &ParticleSet::shear_rate,
+                      &ParticleSet::deviatoric_stress,
+                      &ParticleSet::plastic_strain,
+                      &ParticleSet::elastic_ratio,
+                      &ParticleSet::id,
+                      &ParticleSet::material,
+                      &ParticleSet::body,
+                      &ParticleSet::role,
+                      &ParticleSet::inlet_buffer};
   }
 
  public:
@@ -92,6 +103,14 @@ class ParticleSet {
   // models take their viscosity from it (lagged by one step), so it is
   // state a restart must carry.
   std::vector<double> shear_rate;
+  // The stress memory of the elasto-viscoplastic soils (models/stress_memory.hpp):
+  // deviatoric stress S (xx, yy, zz, xy, yz, xz) [Pa], accumulated plastic
+  // shear strain xi [-], and |S|/|S_trial| of the last step (1: elastic),
+  // which the next step's linearisation takes. Zero, zero and 1 for every
+  // other material.
+  std::vector<std::array<double, 6>> deviatoric_stress;
+  std::vector<double> plastic_strain;
+  std::vector<double> elastic_ratio;
   // Stable particle id, 0-based: the set-up's particles are 0..n-1, and
   // particles made during a run (inlets) take the next free id
   // (SimulationState::next_id); removed ids are never reused.

@@ -557,6 +557,12 @@ Scenario load_scenario_table(const toml::table& root, std::string_view text, con
                          fmt::format("materials.{} must be a table: [materials.{}] with model, density, ...", name, name));
       sc.materials.push_back(
           load_material(name, *v.as_table(), dim, std::filesystem::path(source_name).parent_path()));
+      const MaterialSpec& m = sc.materials.back();
+      if (m.instance && m.instance->stress_memory() && !scheme.stress_memory)
+        throw InputError(
+            m.where, fmt::format("material '{}' (model {}) carries an elastic stress, which "
+                                 "needs [solver] scheme = {}; this scenario runs the {} scheme",
+                                 m.name, m.model, schemes_supporting(&SchemeInfo::stress_memory), sc.scheme));
     }
   }
 

@@ -119,7 +119,11 @@ void Simulation::rebuild_neighbors_in_place() {
 FlowState Simulation::flow_state(std::size_t i) const {
   const ParticleSet& ps = state_.particles;
   if (ps.role[i] != ParticleRole::Fluid) return FlowState::Newtonian;
-  return sc_.materials[ps.material[i]].instance->state(ps.shear_rate[i]);
+  const MaterialModel& model = *sc_.materials[ps.material[i]].instance;
+  // A soil with a stress memory has yielded where its last step returned
+  // the stress to the yield surface.
+  if (model.stress_memory()) return ps.elastic_ratio[i] < 1.0 ? FlowState::Fluid : FlowState::Rigid;
+  return model.state(ps.shear_rate[i]);
 }
 
 void Simulation::wrap_periodic() {

@@ -108,6 +108,8 @@ struct SchemeInfo {
   // more, naming the scheme that has it.
   bool surface_tension = false;
   bool inflow = false;  // inlets and outlets
+  // Materials whose stress has a memory (models/stress_memory.hpp).
+  bool stress_memory = false;
 };
 
 // Every scheme compiled in; the order is the order of the docs.

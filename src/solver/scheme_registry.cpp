@@ -22,7 +22,8 @@ std::span<const SchemeInfo> solver_schemes() {
           .sections = &classic_sections,
           .create = &ClassicScheme::create,
           .surface_tension = false,
-          .inflow = true},
+          .inflow = true,
+          .stress_memory = false},
       SchemeInfo{
           .name = "consistent",
           .doc = "one implicit, coupled velocity-pressure solve per step in the energy form, with the full "
@@ -31,7 +32,8 @@ std::span<const SchemeInfo> solver_schemes() {
           .sections = &consistent_sections,
           .create = &ConsistentScheme::create,
           .surface_tension = true,
-          .inflow = false},
+          .inflow = false,
+          .stress_memory = true},
   };
   return schemes;
 }

@@ -23,7 +23,9 @@ namespace mpsoil {
 // 2: particles carry inlet_buffer; the state carries next_id and the
 // inlet and outlet tallies. 3: the state carries last_pressure_accel.
 // 4: the identity carries the run id of the folder it was written in.
-inline constexpr std::uint32_t kCheckpointVersion = 4;
+// 5: particles carry the stress memory (deviatoric_stress, plastic_strain,
+// elastic_ratio) of the elasto-viscoplastic soils.
+inline constexpr std::uint32_t kCheckpointVersion = 5;
 
 // Which run a checkpoint belongs to.
 struct CheckpointIdentity {

@@ -233,10 +233,26 @@ CalibrationSpec read_calibration_spec(const trials::StudyInput& input) {
         v.table_location(),
         "[calibrate]: no target: give target_strength (e.g. \"60 kPa\", or --target-strength) or "
         "target_curve (a CSV of strain, stress)");
+  // The tested material's model declares what each free parameter is.
+  const lab::LabCase base = input.load_test({});
+  const MaterialSpec* tested = nullptr;
+  for (const MaterialSpec& m : base.scenario.materials)
+    if (m.name == base.material) tested = &m;
+  const std::string model = tested ? tested->model : std::string();
   for (const std::string& name : v.list("free")) {
     if (std::any_of(s.free.begin(), s.free.end(), [&](const FreeParameter& f) { return f.name == name; }))
       throw InputError(v.where("free"), fmt::format("[calibrate]: '{}' is listed twice in free", name));
-    s.free.push_back(make_free(*find_calibratable(name), input.test->name));
+    const Calibratable* c = find_calibratable(name, model);
+    if (!c) {
+      std::vector<std::string> own;
+      for (const Calibratable& k : calibratable_parameters())
+        if (find_calibratable(k.name, model)) own.push_back(k.name);
+      throw InputError(v.where("free"),
+                       fmt::format("[calibrate]: '{}' is no parameter of material '{}' (model {}); its "
+                                   "calibratable parameters: {}",
+                                   name, base.material, model, fmt::join(own, ", ")));
+    }
+    s.free.push_back(make_free(*c, input.test->name));
   }
   if (s.free.empty()) throw InputError(v.where("free"), "[calibrate]: free must name at least one parameter");
   read_bounds(bounds, s.free, input.test->schema());

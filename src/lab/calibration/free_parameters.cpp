@@ -37,7 +37,24 @@ const std::vector<Calibratable>& calibratable_parameters() {
   return list;
 }
 
-const Calibratable* find_calibratable(const std::string& name) {
+const Calibratable* find_calibratable(const std::string& name, std::string_view model) {
+  // Per model: its own hints, then the keys every material has.
+  static const std::vector<std::pair<std::string, std::vector<Calibratable>>> per_model = [] {
+    std::vector<std::pair<std::string, std::vector<Calibratable>>> all;
+    for (const ModelInfo& m : material_models()) {
+      std::vector<Calibratable> list;
+      add_searchable(m.schema(), list);
+      add_searchable(scenario_schema::material_common(), list);
+      all.emplace_back(m.name, std::move(list));
+    }
+    return all;
+  }();
+  for (const auto& [model_name, list] : per_model)
+    if (model_name == model) {
+      for (const Calibratable& c : list)
+        if (c.name == name) return &c;
+      return nullptr;
+    }
   for (const Calibratable& c : calibratable_parameters())
     if (c.name == name) return &c;
   return nullptr;

@@ -4,6 +4,7 @@
 // (params::SearchHint), each also a [uct] key that overrides the soil's
 // value. A new model's parameters are calibratable without a change here.
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace mpsoil::calibration {
@@ -32,8 +33,11 @@ struct FreeParameter : Calibratable {
   double from_search(double u) const;
 };
 
+// Every model's, the first model's hint where two share a name (for the
+// list of names); find_calibratable with the tested material's model takes
+// that model's own declaration (a yield stress means another thing to each).
 const std::vector<Calibratable>& calibratable_parameters();
-const Calibratable* find_calibratable(const std::string& name);
+const Calibratable* find_calibratable(const std::string& name, std::string_view model = {});
 std::vector<std::string> calibratable_names();
 
 }  // namespace mpsoil::calibration

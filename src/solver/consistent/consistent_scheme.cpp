@@ -55,6 +55,7 @@ ConsistentScheme::ConsistentScheme(const SchemeSetup& setup)
                      setup.domain),
       free_slip_axis_(free_slip_axes(setup.bodies, setup.dimension)),
       forces_(setup.bodies.size(), BodyForce{}),
+      stress_memory_(setup.materials),
       surface_settings_(read_free_surface_settings(params::section(*setup.sections, "pressure"))) {
   for (const auto& m : setup.materials) shear_dependent_ = shear_dependent_ || m.instance->shear_dependent();
 }
@@ -87,7 +88,7 @@ StokesResult ConsistentScheme::solve(StepContext& ctx, double dt) {
   SimulationState& state = ctx.step_state();
   return stokes_.solve(state.particles, ctx.neighbor_list(), ctx.particle_properties(), consts_, gravity_, dt,
                        settings_, fixed_components(state.particles), wall_distance_, state.body_displacement,
-                       surface_);
+                       surface_, solid_);
 }
 
 void ConsistentScheme::step(StepContext& ctx, double dt, double) {
@@ -95,6 +96,7 @@ void ConsistentScheme::step(StepContext& ctx, double dt, double) {
   StepReport& report = ctx.report();
   // No density term to stiffen: the divergence is solved for.
   report.density_dt = 0.0;
+  solid_ = stress_memory_.prepare(ps, ctx.particle_properties(), dt);
   prepare_inertial_step(ctx, dt);
   ctx.apply_surface_tension(dt);
   const auto t0 = Clock::now();
@@ -106,6 +108,7 @@ void ConsistentScheme::step(StepContext& ctx, double dt, double) {
     // increment). One more solve with the rates of the first gives the step
     // the state of its own flow. Later steps lag by one step, as tested.
     ctx.refresh_properties();
+    solid_ = stress_memory_.prepare(ps, ctx.particle_properties(), dt);
     const auto u0x = ctx.start_velocity(0), u0y = ctx.start_velocity(1), u0z = ctx.start_velocity(2);
     ps.vx.assign(u0x.begin(), u0x.end());
     ps.vy.assign(u0y.begin(), u0y.end());
@@ -118,6 +121,7 @@ void ConsistentScheme::step(StepContext& ctx, double dt, double) {
   report.viscosity = res.velocity;
   report.pressure = res.pressure;
   check_converged(res, ctx.step_state());
+  stress_memory_.advance(ps, stokes_, dt);
   store_reactions(ps);  // now, while the particle order matches the solve
   ctx.move_particles(dt);
 }

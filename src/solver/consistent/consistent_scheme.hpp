@@ -9,6 +9,7 @@
 
 #include "solver/consistent/consistent_settings.hpp"
 #include "solver/consistent/stokes_step.hpp"
+#include "solver/consistent/stress_memory_step.hpp"
 #include "solver/consistent/wall_distance.hpp"
 #include "solver/free_surface.hpp"
 #include "solver/particle_shifting.hpp"
@@ -55,6 +56,8 @@ class ConsistentScheme final : public SolverScheme {
   std::vector<int> free_slip_axis_;  // per body: the normal axis of a free-slip plate, or -1
   std::vector<BodyForce> forces_;
   StokesStep stokes_;
+  StressMemoryStep stress_memory_;
+  SolidTerms solid_;  // the stress memory's terms of this step
   FreeSurfaceSettings surface_settings_;
   std::vector<std::uint8_t> surface_;  // free-surface flags of this step, or empty
   std::vector<std::uint8_t> held_;     // surface flags, and set where a particle does not shift

@@ -59,13 +59,22 @@ double masked_dot(std::span<const double> a, std::span<const double> b) {
 }  // namespace
 
 void StokesStep::set_coefficients(const ParticleProperties& props, const MpsConstants& c, double dt,
-                                  const ConsistentSettings& s) {
+                                  const ConsistentSettings& s, const SolidTerms& solid) {
   const std::size_t rows = st_.rows();
   v_eta_.resize(rows);
   v_kappa_.resize(rows);
   stab_.resize(rows);
   v_rho_dt_.resize(rows);
+  compressible_.assign(rows, 0);
+  v_prestress_.clear();
   const double vol = c.volume;
+  if (!solid.prestress.empty()) {
+    v_prestress_.resize(rows);
+    for (std::size_t r = 0; r < rows; ++r) {
+      v_prestress_[r] = solid.prestress[st_.row_particle(r)];
+      for (double& t : v_prestress_[r]) t *= vol;
+    }
+  }
   for (std::size_t r = 0; r < rows; ++r) {
     const std::size_t i = st_.row_particle(r);
     const double eta = props.viscosity[i], rho = props.density[i];
@@ -78,6 +87,10 @@ void StokesStep::set_coefficients(const ParticleProperties& props, const MpsCons
     v_kappa_[r] = vol * s.penalty * stiffness;
     stab_[r] = st_.weighted_r2(r) > 0 ? 2.0 * vol * eta * s.stabilization / st_.weighted_r2(r) : 0.0;
     v_rho_dt_[r] = vol * rho / dt;
+    if (!solid.bulk_stiffness.empty() && solid.bulk_stiffness[i] > 0.0) {
+      compressible_[r] = 1;
+      v_kappa_[r] = vol * solid.bulk_stiffness[i];
+    }
   }
 }
 
@@ -188,19 +201,30 @@ void StokesStep::apply(std::span<const double> u, std::span<double> y, bool iner
 }
 
 void StokesStep::pressure_rhs(std::span<double> b) const {
+  const bool prestressed = !v_prestress_.empty();
+  // The force of row `row`'s linear terms on a neighbour through pair k,
+  // component c: the pressure's -p div and a solid's prestress : L.
+  auto linear_force = [&](std::size_t row, std::size_t k, int c) {
+    const auto& a = st_.a(k);
+    const double vp = p_[row] + v_kappa_[row] * source_[row];
+    double f = vp * pair_scale_[k][c] * a[c];
+    if (prestressed) {
+      const Mat3& t = v_prestress_[row];
+      f -= pair_scale_[k][c] * (t[3 * c] * a[0] + t[3 * c + 1] * a[1] + t[3 * c + 2] * a[2]);
+    }
+    return f;
+  };
   parallel_for(n_, [&](std::size_t p) {
     double acc[3] = {0, 0, 0};
     for (std::size_t t = st_.rev_begin(p); t < st_.rev_end(p); ++t) {
       const std::size_t k = st_.rev_pair(t);
       const std::size_t row = st_.pair_row(k);
-      const double vp = p_[row] + v_kappa_[row] * source_[row];
-      for (int c = 0; c < 3; ++c) acc[c] += vp * pair_scale_[k][c] * st_.a(k)[c];
+      for (int c = 0; c < 3; ++c) acc[c] += linear_force(row, k, c);
     }
     const std::uint32_t r = st_.row_of(p);
     if (r != GradientStencil::kNoRow) {
-      const double vp = p_[r] + v_kappa_[r] * source_[r];
       for (std::size_t k = st_.begin(r); k < st_.end(r); ++k)
-        for (int c = 0; c < 3; ++c) acc[c] -= vp * pair_scale_[k][c] * st_.a(k)[c];
+        for (int c = 0; c < 3; ++c) acc[c] -= linear_force(r, k, c);
     }
     for (int c = 0; c < 3; ++c) b[3 * p + c] = base_[3 * p + c] + acc[c];
   });
@@ -357,7 +381,11 @@ void StokesStep::compute_reactions(const ParticleSet& ps) {
       const auto& m = pair_scale_[k];
       for (int c = 0; c < 3; ++c) {
         // Viscous part: dE/dL without the penalty's isotropic part.
-        const double qa = q[3 * c] * a[0] + q[3 * c + 1] * a[1] + q[3 * c + 2] * a[2] - pen * a[c];
+        double qa = q[3 * c] * a[0] + q[3 * c + 1] * a[1] + q[3 * c + 2] * a[2] - pen * a[c];
+        if (!v_prestress_.empty()) {
+          const Mat3& ps_t = v_prestress_[r];
+          qa += ps_t[3 * c] * a[0] + ps_t[3 * c + 1] * a[1] + ps_t[3 * c + 2] * a[2];
+        }
         fv[c] -= m[c] * (qa + s_[k][c]);
         fp[c] += m[c] * p_[r] * a[c];  // p_ already holds the updated V p = V (p_old - kappa div)
       }
@@ -370,10 +398,11 @@ void StokesStep::compute_reactions(const ParticleSet& ps) {
 StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props,
                                const MpsConstants& c, const Vec3& g, double dt, const ConsistentSettings& s,
                                std::span<const std::uint8_t> fixed_components, const WallDistance& walls,
-                               std::span<const Vec3> body_offsets, std::span<const std::uint8_t> surface) {
+                               std::span<const Vec3> body_offsets, std::span<const std::uint8_t> surface,
+                               const SolidTerms& solid) {
   n_ = ps.size();
   st_.build(ps, nl, c.r_nd);
-  set_coefficients(props, c, dt, s);
+  set_coefficients(props, c, dt, s, solid);
   const std::size_t rows = st_.rows();
   fixed_.assign(fixed_components.begin(), fixed_components.end());
   for (std::size_t p = 0; p < n_; ++p)
@@ -417,20 +446,29 @@ StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
     // leaves q_, s_ and lgrad_ of the final velocity for compute_reactions.
     apply(u_, ad_, false);
     double div2 = 0.0, gam2 = 0.0;
+    std::size_t constrained = 0;
     for (std::size_t r = 0; r < rows; ++r) {
       const Mat3& L = lgrad_[r];
-      const double div = L[0] + L[4] + L[8] - source_[r];
-      div2 += div * div;
       const double gamma = shear_rate_of(L);
       gam2 += gamma * gamma;
+      // A compressible solid's row has no constraint to converge: its
+      // pressure follows from the final divergence, after the loop.
+      if (compressible_[r]) {
+        divergence_[r] = 0.0;
+        continue;
+      }
+      const double div = L[0] + L[4] + L[8] - source_[r];
+      div2 += div * div;
+      ++constrained;
       divergence_[r] = div;
       p_[r] -= v_kappa_[r] * div;
     }
     if (poisson) {
       schur_.solve(divergence_, correction_);
-      for (std::size_t r = 0; r < rows; ++r) p_[r] -= correction_[r];
+      for (std::size_t r = 0; r < rows; ++r)
+        if (!compressible_[r]) p_[r] -= correction_[r];
     }
-    const double rms_div = rows ? std::sqrt(div2 / double(rows)) : 0.0;
+    const double rms_div = constrained ? std::sqrt(div2 / double(constrained)) : 0.0;
     const double rms_gamma = rows ? std::sqrt(gam2 / double(rows)) : 0.0;
     // Relative to the flow's own rate; a body at rest is measured against a
     // volume change of 1e-9 per step.
@@ -443,6 +481,8 @@ StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
     }
   }
 
+  for (std::size_t r = 0; r < rows; ++r)
+    if (compressible_[r]) p_[r] -= v_kappa_[r] * (lgrad_[r][0] + lgrad_[r][4] + lgrad_[r][8]);
   compute_reactions(ps);
   for (std::size_t p = 0; p < n_; ++p) {
     if (fixed_[p] == kAllFixed) continue;

@@ -56,6 +56,18 @@ inline bool inertia_matters(double rho, double eta, double spacing, double dt) {
   return inertia > 1e-5 * (eta + inertia);
 }
 
+// The terms of solids with a stress memory (solver/consistent/stress_memory_step.hpp),
+// per particle; both empty for fluids only.
+struct SolidTerms {
+  // A stress the particle carries into the step, independent of its
+  // velocity: the energy gains V prestress : L [Pa].
+  std::span<const std::array<double, 9>> prestress;
+  // K dt [Pa*s] of a compressible solid: its row has the bulk energy
+  // V (K dt div^2 / 2 - p_n div) in place of the divergence constraint, and
+  // p = p_n - K dt div; 0: the row is constrained (incompressible).
+  std::span<const double> bulk_stiffness;
+};
+
 class StokesStep {
  public:
   // Velocity components that are prescribed, per particle: bit c set =
@@ -75,20 +87,23 @@ class StokesStep {
                      const MpsConstants& c, const Vec3& gravity, double dt,
                      const ConsistentSettings& settings, std::span<const std::uint8_t> fixed_components,
                      const WallDistance& walls, std::span<const Vec3> body_offsets,
-                     std::span<const std::uint8_t> surface);
+                     std::span<const std::uint8_t> surface, const SolidTerms& solid = {});
 
   // The force of the fluid on every particle of the last solve (zero on
   // fluid particles), split into pressure and viscous parts [N, N/m in 2-D].
   const std::vector<Vec3>& reaction_pressure() const { return reaction_p_; }
   const std::vector<Vec3>& reaction_viscous() const { return reaction_v_; }
   const GradientStencil& stencil() const { return st_; }
+  // The velocity gradient of a stencil row at the final velocity of the
+  // last solve: L[3 p + b] = d u_p / d x_b.
+  const std::array<double, 9>& velocity_gradient(std::size_t row) const { return lgrad_[row]; }
 
  private:
   // The Morris factors 1 + d_j/d_i of fluid-wall pairs (see pair_scale_).
   void set_wall_factors(const ParticleSet& ps, const MpsConstants& c, const WallDistance& walls,
                         std::span<const Vec3> body_offsets);
   void set_coefficients(const ParticleProperties& props, const MpsConstants& c, double dt,
-                        const ConsistentSettings& s);
+                        const ConsistentSettings& s, const SolidTerms& solid);
   // y = A u for the quadratic part of the energy (inertia included when
   // `inertia`); also leaves L-derived per-row data (Q, div) for u.
   void apply(std::span<const double> u, std::span<double> y, bool inertia);
@@ -110,6 +125,8 @@ class StokesStep {
   // Per row: V eta, V kappa, stabilisation coefficient, V rho / dt.
   std::vector<double> v_eta_, v_kappa_, stab_, v_rho_dt_;
   std::vector<double> p_;                     // per row, the pressure iterate
+  std::vector<std::array<double, 9>> v_prestress_;  // per row, V times the solid's prestress (empty: none)
+  std::vector<std::uint8_t> compressible_;          // per row: 1 where the bulk term replaces the constraint
   std::vector<std::array<double, 9>> q_;      // per row, dE/dL
   std::vector<std::array<double, 9>> lgrad_;  // per row, L of the last apply
   std::vector<std::array<double, 3>> s_;      // per pair, the stabilisation force

@@ -41,7 +41,7 @@ TEST(LabRegistry, EveryRealModelParameterIsASectionKeyAndCalibratableWhenItHasAH
       const params::ParamSpec* key = section.find(p.key);
       ASSERT_NE(key, nullptr) << model.name << "." << p.key << " is not a [uct] key";
       EXPECT_FALSE(key->value.has_value()) << "an override has no default of its own: " << p.key;
-      const calibration::Calibratable* c = calibration::find_calibratable(p.key);
+      const calibration::Calibratable* c = calibration::find_calibratable(p.key, model.name);
       ASSERT_EQ(c != nullptr, p.search.has_value()) << p.key;
       if (c) {
         EXPECT_DOUBLE_EQ(c->lower, p.search->lower);
