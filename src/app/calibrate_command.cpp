@@ -72,6 +72,12 @@ std::string fitted_text(const cal::CalibrationSpec& spec, const cal::Calibration
 }
 
 // " [uct.particle_spacing = 0.002]": the for_each value of a calibration, if any.
+std::string free_names(const std::vector<cal::FreeParameter>& free) {
+  std::string names;
+  for (const cal::FreeParameter& f : free) names += (names.empty() ? "" : ", ") + f.name;
+  return names;
+}
+
 std::string for_each_text(const cal::CalibrationSpec& spec) {
   return spec.extra_settings.empty()
              ? std::string()
@@ -131,7 +137,7 @@ int calibrate_command(const StudyOptions& opt) {
     }
     if (!opt.quiet) {
       fmt::print(
-          "mpsoil calibrate: {} free ({}), {}{}{} -> {}\n", common.free.size(), common.free[0].name,
+          "mpsoil calibrate: {} free ({}), {}{}{} -> {}\n", common.free.size(), free_names(common.free),
           common.joint()     ? fmt::format("{} targets, jointly", common.targets.size())
           : common.target_qu ? fmt::format("target q_u = {:.2f} kPa", *common.target_qu / 1e3)
                              : fmt::format("target curve {}", common.target_curve_file),

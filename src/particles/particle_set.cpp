@@ -39,6 +39,7 @@ std::size_t ParticleSet::add(const Vec3& p, ParticleRole r, std::uint16_t mat, s
   deviatoric_stress.push_back({});
   plastic_strain.push_back(0.0);
   elastic_ratio.push_back(1.0);
+  pressure_increment.push_back(0.0);
   id.push_back(static_cast<std::uint32_t>(i));
   material.push_back(mat);
   body.push_back(bod);

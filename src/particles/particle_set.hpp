@@ -111,6 +111,10 @@ class ParticleSet {
   std::vector<std::array<double, 6>> deviatoric_stress;
   std::vector<double> plastic_strain;
   std::vector<double> elastic_ratio;
+  // The change of pressure over the last step [Pa] of a stress-memory
+  // soil: an elastic solid's pressure grows with its load, and the next
+  // step's pressure iteration starts from p + this change.
+  std::vector<double> pressure_increment;
   // Stable particle id, 0-based: the set-up's particles are 0..n-1, and
   // particles made during a run (inlets) take the next free id
   // (SimulationState::next_id); removed ids are never reused.

@@ -275,6 +275,12 @@ UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
   };
   const double soil_density = sc.materials[sc.bodies[kSpecimen].material].density;
   const double self_weight_stress = soil_density * c.spec.gravity * c.spec.height;
+  // A viscous soil's stress under the plate is there from the first step
+  // (eta times the rate); an elastic soil's rises from zero with E eps, so
+  // for it "cannot carry its weight" means losing a load it once carried.
+  const MaterialModel& soil_model = *sc.materials[sc.bodies[kSpecimen].material].instance;
+  const bool stress_builds_up = soil_model.stress_memory() != nullptr;
+  bool carried_weight = false;
   so.observer = [&](const Simulation& sim) {
     const ParticleSet& ps = sim.state().particles;
     if (out.area == 0.0) {
@@ -298,10 +304,12 @@ UctOutcome run_uct(const UctCase& c, const UctRunOptions& options) {
     // beyond barrelling, or it cannot carry its own weight — the top plate
     // sees less than the self-weight stress rho g H0 once loading has begun.
     std::string collapse;
+    carried_weight = carried_weight || r.stress >= self_weight_stress;
     if (spread > c.spec.collapse_spread * rad)
       collapse =
           fmt::format("soil spread to {:.1f} mm from the axis ({:.2f} radii)", spread * 1e3, spread / rad);
-    else if (sim.state().step > 0 && c.spec.gravity > 0 && r.stress < self_weight_stress)
+    else if (sim.state().step > 0 && c.spec.gravity > 0 && r.stress < self_weight_stress &&
+             (carried_weight || !stress_builds_up))
       collapse = fmt::format(
           "it cannot carry its own weight: the axial stress {:.4g} kPa is below rho g H0 = {:.4g} kPa",
           r.stress / 1e3, self_weight_stress / 1e3);

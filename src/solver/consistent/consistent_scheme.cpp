@@ -144,9 +144,12 @@ void ConsistentScheme::prepare_inertial_step(StepContext& ctx, double dt) {
   // holds its place, and its neighbours shift only along it, as along a
   // free surface.
   held_ = surface_;
+  // Nor does a solid: its stress belongs to its material points, and a
+  // shift would move the stress off them.
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (ps.role[i] == ParticleRole::Fluid &&
-        !inertia_matters(props.density[i], props.viscosity[i], consts_.spacing, dt))
+        (!inertia_matters(props.density[i], props.viscosity[i], consts_.spacing, dt) ||
+         stress_memory_.carries_stress(ps, i)))
       held_[i] = 1;
   const ShiftingSettings shift{
       .enabled = true, .coefficient = settings_.shifting, .max_shift = kMaxShift * consts_.spacing};

@@ -95,7 +95,8 @@ void StokesStep::set_coefficients(const ParticleProperties& props, const MpsCons
 }
 
 void StokesStep::set_density_source(const MpsConstants& c, double dt, double relaxation,
-                                    std::span<const std::uint8_t> surface) {
+                                    std::span<const std::uint8_t> surface,
+                                    std::span<const std::uint8_t> solid) {
   const std::size_t rows = st_.rows();
   source_.assign(rows, 0.0);
   if (relaxation == 0.0 || surface.empty()) return;
@@ -112,7 +113,8 @@ void StokesStep::set_density_source(const MpsConstants& c, double dt, double rel
     // (a few particles pressed together) cannot move apart under a
     // constraint on its few rows, whose divergences sum to nothing (the
     // pressures of such a pair rose to 1e10 Pa).
-    if (surface[st_.row_particle(r)] || st_.end(r) - st_.begin(r) < full) continue;
+    const std::size_t i = st_.row_particle(r);
+    if (surface[i] || st_.end(r) - st_.begin(r) < full || (!solid.empty() && solid[i])) continue;
     double n = 0.0;
     for (std::size_t k = st_.begin(r); k < st_.end(r); ++k) n += st_.weight(k);
     const double inertia = v_rho_dt_[r] * l2;
@@ -431,7 +433,7 @@ StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
   if (poisson) schur_.build(st_, pair_scale_, fixed_, v_rho_dt_);
   divergence_.resize(rows);
   correction_.resize(rows);
-  set_density_source(c, dt, poisson ? s.density_relaxation : 0.0, surface);
+  set_density_source(c, dt, poisson ? s.density_relaxation : 0.0, surface, solid.solid);
   StokesResult result;
   int cg_total = 0;
   double div_measure = 0.0;

@@ -66,6 +66,9 @@ struct SolidTerms {
   // V (K dt div^2 / 2 - p_n div) in place of the divergence constraint, and
   // p = p_n - K dt div; 0: the row is constrained (incompressible).
   std::span<const double> bulk_stiffness;
+  // 1 for a particle of such a solid: it keeps its own packing (no density
+  // source), as its stress is measured from it.
+  std::span<const std::uint8_t> solid;
 };
 
 class StokesStep {
@@ -112,7 +115,7 @@ class StokesStep {
   bool needs_inertial_schur(const MpsConstants& c, const ParticleProperties& props, double dt) const;
   // The right-hand side of the divergence constraint, per row.
   void set_density_source(const MpsConstants& c, double dt, double relaxation,
-                          std::span<const std::uint8_t> surface);
+                          std::span<const std::uint8_t> surface, std::span<const std::uint8_t> solid);
   void compute_block_jacobi();
   int pcg(std::span<double> u, std::span<const double> b, double tol, int max_it, double& rel_res);
   // Wall reactions of the final velocity, from the q_, s_ and lgrad_ that the

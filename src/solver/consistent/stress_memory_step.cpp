@@ -24,15 +24,18 @@ const StressMemoryModel* StressMemoryStep::model_of(const ParticleSet& ps, std::
   return models_[ps.material[i]];
 }
 
-SolidTerms StressMemoryStep::prepare(const ParticleSet& ps, ParticleProperties& props, double dt) {
+SolidTerms StressMemoryStep::prepare(ParticleSet& ps, ParticleProperties& props, double dt) {
   if (!active_) return {};
   const std::size_t n = ps.size();
   prestress_.assign(n, Mat3{});
   bulk_stiffness_.assign(n, 0.0);
+  start_pressure_.assign(ps.pressure.begin(), ps.pressure.end());
+  solid_.assign(n, 0);
   double eta_max = props.max_viscosity, eta_min = props.min_viscosity;
   for (std::size_t i = 0; i < n; ++i) {
     const StressMemoryModel* model = model_of(ps, i);
     if (!model) continue;
+    solid_[i] = 1;
     const double beta = ps.elastic_ratio[i];
     props.viscosity[i] = beta * model->shear_modulus() * dt;
     eta_max = std::max(eta_max, props.viscosity[i]);
@@ -40,11 +43,18 @@ SolidTerms StressMemoryStep::prepare(const ParticleSet& ps, ParticleProperties& 
     Mat3 s = full(ps.deviatoric_stress[i]);
     for (double& c : s) c *= beta;
     prestress_[i] = s;
-    if (std::isfinite(model->bulk_modulus())) bulk_stiffness_[i] = model->bulk_modulus() * dt;
+    if (std::isfinite(model->bulk_modulus())) {
+      bulk_stiffness_[i] = model->bulk_modulus() * dt;
+    } else {
+      // The Uzawa iteration converges from wherever it starts; starting
+      // where a steady loading takes it saves most of its updates (the
+      // elastic rise of a UCT: 2 updates a step instead of 4).
+      ps.pressure[i] = start_pressure_[i] + ps.pressure_increment[i];
+    }
   }
   props.max_viscosity = eta_max;
   props.min_viscosity = eta_min;
-  return SolidTerms{.prestress = prestress_, .bulk_stiffness = bulk_stiffness_};
+  return SolidTerms{.prestress = prestress_, .bulk_stiffness = bulk_stiffness_, .solid = solid_};
 }
 
 void StressMemoryStep::advance(ParticleSet& ps, const StokesStep& stokes, double dt) const {
@@ -82,6 +92,7 @@ void StressMemoryStep::advance(ParticleSet& ps, const StokesStep& stokes, double
     ps.deviatoric_stress[i] = u.stress;
     ps.plastic_strain[i] = u.plastic_strain;
     ps.elastic_ratio[i] = u.elastic_ratio;
+    ps.pressure_increment[i] = ps.pressure[i] - start_pressure_[i];
   }
 }
 

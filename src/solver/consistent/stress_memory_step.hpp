@@ -14,6 +14,7 @@
 // A compressible soil (nu < 0.5) adds the bulk term p = p_n - K dt div u
 // in place of the divergence constraint.
 #include <array>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -30,9 +31,13 @@ class StressMemoryStep {
   explicit StressMemoryStep(std::span<const MaterialSpec> materials);
   // Whether any material has a stress memory.
   bool active() const { return active_; }
+  // Whether particle i carries a stress (a fluid particle of such a material).
+  bool carries_stress(const ParticleSet& ps, std::size_t i) const { return active_ && model_of(ps, i); }
   // Before the solve: the viscosity of every stress-memory particle becomes
-  // beta G dt; returns the solve's solid terms (empty when inactive).
-  SolidTerms prepare(const ParticleSet& ps, ParticleProperties& props, double dt);
+  // beta G dt, and its pressure (the start of the pressure iteration) is
+  // extrapolated by the last step's increment; returns the solve's solid
+  // terms (empty when inactive).
+  SolidTerms prepare(ParticleSet& ps, ParticleProperties& props, double dt);
   // After the solve: S, xi and beta of every stress-memory particle from
   // the velocity gradient of its stencil row.
   void advance(ParticleSet& ps, const StokesStep& stokes, double dt) const;
@@ -44,6 +49,8 @@ class StressMemoryStep {
   std::vector<const StressMemoryModel*> models_;  // per material; null: no stress memory
   std::vector<std::array<double, 9>> prestress_;  // per particle [Pa]
   std::vector<double> bulk_stiffness_;            // per particle, K dt [Pa*s]; 0: incompressible
+  std::vector<double> start_pressure_;            // per particle, p_n before the extrapolation [Pa]
+  std::vector<std::uint8_t> solid_;               // per particle, 1: carries a stress
 };
 
 }  // namespace mpsoil
