@@ -24,6 +24,9 @@ particle_spacing = "20 mm"
 end_time = "0.02 s"
 gravity = [0, 0]
 
+[solver]
+scheme = "consistent"        # every model runs under it (the elastic soils only under it)
+
 [materials.m]
 )" + material_table +
          R"(
@@ -60,6 +63,11 @@ TEST(MaterialLibrary, AScenarioTakesEveryEntryByNameWithTheFilesValues) {
     EXPECT_DOUBLE_EQ(m.density, file_value(lib, "density")) << lib.name;
     if (m.model == "bingham") {
       for (const char* key : {"yield_stress", "plastic_viscosity", "yield_parameter"})
+        EXPECT_DOUBLE_EQ(m.model_params.real(key), file_value(lib, key)) << lib.name << " " << key;
+    }
+    if (m.model == "elasto_viscoplastic") {
+      for (const char* key :
+           {"shear_modulus", "yield_stress", "plastic_viscosity", "remoulded_ratio", "softening_strain"})
         EXPECT_DOUBLE_EQ(m.model_params.real(key), file_value(lib, key)) << lib.name << " " << key;
     }
     // Where each value came from: the library file and its line.
