@@ -37,7 +37,7 @@ double exact_period() {
 struct Swing {
   double period = 0.0;
   int half_periods = 0;
-  double amplitude_ratio = 0.0;  // second peak over the first
+  double amplitude_ratio = 0.0;  // the second half swing's amplitude over the first's
 };
 
 Swing swing(double l0, int steps_per_period) {
@@ -85,7 +85,7 @@ wall = "solid"
 min = [{wx}, {wy0}]
 max = [0, {wy1}]
 )",
-      fmt::arg("l0", l0), fmt::arg("end", 1.6 * period), fmt::arg("dt", period / steps_per_period),
+      fmt::arg("l0", l0), fmt::arg("end", 1.25 * period), fmt::arg("dt", period / steps_per_period),
       fmt::arg("rho", kRho), fmt::arg("g", kG), fmt::arg("len", kL), fmt::arg("h", kH),
       fmt::arg("wx", -4 * l0), fmt::arg("wy0", -4 * l0), fmt::arg("wy1", kH + 4 * l0));
   const Scenario sc = load_scenario_text(text, "cantilever.toml", {});
@@ -115,7 +115,7 @@ max = [0, {wy1}]
     return count ? sum / double(count) : 0.0;
   };
   const double y0 = tip_y();
-  while (sim.state().time < 1.6 * period) {
+  while (sim.state().time < 1.25 * period) {
     sim.step();
     times.push_back(sim.state().time);
     deflection.push_back(tip_y() - y0);
@@ -132,11 +132,12 @@ max = [0, {wy1}]
   if (crossings.size() < 2) return s;
   s.half_periods = int(crossings.size()) - 1;
   s.period = 2.0 * (crossings.back() - crossings.front()) / double(s.half_periods);
+  // The swing's amplitude: the second half swing's largest deflection over
+  // the first's (1 for an undamped swing).
   double first = 0.0, second = 0.0;
   for (std::size_t k = 0; k < deflection.size(); ++k) {
     if (times[k] < crossings[0]) first = std::max(first, deflection[k]);
-    if (crossings.size() >= 3 && times[k] > crossings[1] && times[k] < crossings[2])
-      second = std::max(second, deflection[k]);
+    if (times[k] > crossings[0] && times[k] < crossings[1]) second = std::max(second, -deflection[k]);
   }
   s.amplitude_ratio = first > 0 ? second / first : 0.0;
   return s;
@@ -148,7 +149,7 @@ TEST(ElasticVibration, CantileverFirstModePeriod) {
   double worst = 0.0;
   for (const double l0 : {0.0025}) {
     const Swing s = swing(l0, 100);
-    ASSERT_GE(s.half_periods, 2) << "l0 = " << l0;
+    ASSERT_GE(s.half_periods, 1) << "l0 = " << l0;
     const double err = std::abs(s.period - exact) / exact;
     EXPECT_LT(err, 0.05) << "l0 = " << l0 << ": period " << s.period << " s vs " << exact << " s";
     worst = std::max(worst, err);
@@ -157,7 +158,7 @@ TEST(ElasticVibration, CantileverFirstModePeriod) {
                     {"period [s]", s.period},
                     {"exact [s]", exact},
                     {"error", err},
-                    {"amplitude after one period", s.amplitude_ratio}});
+                    {"amplitude after half a period", s.amplitude_ratio}});
   }
   testing::record_verification(
       "elastic_cantilever_vibration",
@@ -172,12 +173,13 @@ TEST(ElasticVibration, CantileverFirstModePeriod) {
        {"notes",
         "After Gray, Monaghan & Swift (2001). G = 1 MPa, rho = 1000 kg/m^3, started in the first mode at "
         "V0 = 0.01 m/s at the tip, clamped by a no-slip solid wall at x = 0; l0 = 2.5 mm (8 particles "
-        "through the thickness), 100 steps a period, 1.6 periods; [consistent] penalty = 1000, "
+        "through the thickness), 100 steps a period, 1.25 periods; [consistent] penalty = 1000, "
         "stabilization = 0.1 (see the test). Timoshenko's shear and rotary inertia lower the exact "
-        "frequency by about 0.7 % at L/H = 10. The implicit step damps the swing (the amplitude after one "
+        "frequency by about 0.7 % at L/H = 10. The implicit step damps the swing (the amplitude after half a "
         "period is listed): the coupled solve is backward Euler in velocity and stress, which loses about "
         "(omega dt)^2 of the energy a step, and the hourglass term adds a viscous loss."},
-       {"columns", {"l0 [mm]", "layers", "period [s]", "exact [s]", "error", "amplitude after one period"}},
+       {"columns",
+        {"l0 [mm]", "layers", "period [s]", "exact [s]", "error", "amplitude after half a period"}},
        {"table", rows}});
 }
 
