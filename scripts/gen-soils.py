@@ -53,15 +53,19 @@ def main(argv):
         name, label, cal_dir, uct3, uct15 = argv[k:k + 5]
         cal = load(os.path.join(cal_dir, "calibration.json"))
         s3 = load(os.path.join(uct3, "summary.json"))
-        s15 = load(os.path.join(uct15, "summary.json"))
+        # "-": the 1.5 mm check was not run (it takes the longest).
+        s15 = load(os.path.join(uct15, "summary.json")) if uct15 != "-" else None
         targets = cal["targets"]
         measured = ", ".join(f"{t['name']} {value(t['result'], t['value'])}" for t in targets)
         fitted = ", ".join(f"{t['name']} {value(t['result'], t['simulated'])}" for t in targets)
-        change = s15["qu_Pa"] / s3["qu_Pa"] - 1
+        change = s15["qu_Pa"] / s3["qu_Pa"] - 1 if s15 else None
         within = {t["name"]: abs(t["simulated"] / t["value"] - 1) for t in targets}
-        ok = within.get("q_u", 1) < 0.02 and within.get("eps_f", 1) < 0.05 and abs(change) < 0.03
-        summary.append(f"| {label} | {measured} | {fitted} | {kpa(s15['qu_Pa'])} | {100 * change:+.2f} % | "
-                       f"{'yes' if ok else '**NO**'} |")
+        fit_ok = within.get("q_u", 1) < 0.02 and within.get("eps_f", 1) < 0.05
+        ok = "not checked at 1.5 mm" if change is None else "yes" if fit_ok and abs(change) < 0.03 else "**NO**"
+        if not fit_ok:
+            ok = "**NO**"
+        summary.append(f"| {label} | {measured} | {fitted} | {kpa(s15['qu_Pa']) if s15 else 'not run'} | "
+                       f"{f'{100 * change:+.2f} %' if s15 else '-'} | {ok} |")
         fig = f"{name}_fit.svg"
         shutil.copyfile(os.path.join(cal_dir, "fit.svg"), os.path.join(figures, fig))
         sec = [f"## {label} (`preset = \"{name}\"`)", "",
@@ -79,11 +83,14 @@ def main(argv):
                 "The fitted soil at two particle sizes (`mpsoil uct --set uct.material=" + name +
                 " --set uct.particle_spacing=...`, the calibration's strain steps):", "",
                 "| l0 | q_u | eps_f | E50 | steps |", "|---|---|---|---|---|"]
-        for s in (s3, s15):
+        for s in (s3, s15) if s15 else (s3,):
             sec.append(f"| {1e3 * s['particle_spacing_m']:.1f} mm | {kpa(s['qu_Pa'])} | "
                        f"{pct(s['strain_at_qu'])} | {s['E50_Pa'] / 1e6:.3g} MPa | {s['steps']} |")
-        sec += ["", f"q_u changes by {100 * change:+.2f} % from 3 mm to 1.5 mm (required: under 3 %); eps_f by "
-                f"{100 * (s15['strain_at_qu'] / s3['strain_at_qu'] - 1):+.1f} %.", ""]
+        if s15:
+            sec += ["", f"q_u changes by {100 * change:+.2f} % from 3 mm to 1.5 mm (required: under 3 %); eps_f by "
+                    f"{100 * (s15['strain_at_qu'] / s3['strain_at_qu'] - 1):+.1f} %.", ""]
+        else:
+            sec += ["", "The 1.5 mm check was not run for this record.", ""]
         sections += sec
     lines += summary + [""] + sections
     with open(out, "w") as f:
