@@ -75,7 +75,7 @@ def main(argv):
         for t in targets:
             sec.append(f"| {t['name']} | {value(t['result'], t['value'])} | {value(t['result'], t['uncertainty'])} | "
                        f"{value(t['result'], t['simulated'])} | {100 * within[t['name']]:.2f} % |")
-        sec += ["", "| parameter | fitted | 95 % interval | determination |", "|---|---|---|---|"]
+        sec += ["", "| parameter | fitted (SI) | 95 % interval (SI) | determination |", "|---|---|---|---|"]
         for p, v in cal["fitted"].items():
             lo, hi = cal["interval_95"][p]
             sec.append(f"| {p} | {v:.6g} | {lo:.6g} ... {hi:.6g} | {cal['determination'][p]} |")
