@@ -49,6 +49,13 @@ struct LabCase {
   std::string material;  // the tested material, by name in scenario.materials
 };
 
+// The tested material of a case, or null when the scenario has none of that name.
+inline const MaterialSpec* tested_material(const LabCase& c) {
+  for (const MaterialSpec& m : c.scenario.materials)
+    if (m.name == c.material) return &m;
+  return nullptr;
+}
+
 // One point of a sweep, as a test's own analysis of the sweep sees it.
 struct StudyPoint {
   std::vector<std::pair<std::string, std::string>> settings;  // (--set path, value text) of the point

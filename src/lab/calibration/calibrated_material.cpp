@@ -13,9 +13,7 @@ bool write_material_toml(const std::filesystem::path& report_dir, const trials::
                          const std::vector<trials::Setting>& settings, toml::table calibrated) {
   // The soil exactly as the trial ran it: its settings on the base test.
   const lab::LabCase c = input.load_test(settings);
-  const MaterialSpec* soil = nullptr;
-  for (const MaterialSpec& m : c.scenario.materials)
-    if (m.name == c.material) soil = &m;
+  const MaterialSpec* soil = lab::tested_material(c);
   if (!soil) return false;
   // How it was fitted first, then what the caller adds.
   toml::table how;

@@ -235,9 +235,7 @@ CalibrationSpec read_calibration_spec(const trials::StudyInput& input) {
         "target_curve (a CSV of strain, stress)");
   // The tested material's model declares what each free parameter is.
   const lab::LabCase base = input.load_test({});
-  const MaterialSpec* tested = nullptr;
-  for (const MaterialSpec& m : base.scenario.materials)
-    if (m.name == base.material) tested = &m;
+  const MaterialSpec* tested = lab::tested_material(base);
   const std::string model = tested ? tested->model : std::string();
   for (const std::string& name : v.list("free")) {
     if (std::any_of(s.free.begin(), s.free.end(), [&](const FreeParameter& f) { return f.name == name; }))

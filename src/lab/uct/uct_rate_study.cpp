@@ -47,12 +47,11 @@ double rate_value(const std::string& text) {
 }
 
 std::optional<BinghamParameters> bingham_of(const lab::LabCase& test) {
-  for (const MaterialSpec& m : test.scenario.materials)
-    if (m.name == test.material && m.model == "bingham")
-      return BinghamParameters{.yield_stress = m.model_params.real("yield_stress"),
-                               .plastic_viscosity = m.model_params.real("plastic_viscosity"),
-                               .yield_parameter = m.model_params.real("yield_parameter")};
-  return std::nullopt;
+  const MaterialSpec* m = lab::tested_material(test);
+  if (!m || m->model != "bingham") return std::nullopt;
+  return BinghamParameters{.yield_stress = m->model_params.real("yield_stress"),
+                           .plastic_viscosity = m->model_params.real("plastic_viscosity"),
+                           .yield_parameter = m->model_params.real("yield_parameter")};
 }
 
 std::optional<double> result(const lab::StudyPoint& p, const char* key) {
