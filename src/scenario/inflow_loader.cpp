@@ -182,8 +182,8 @@ void load_inlets_and_outlets(const toml::table& root, Scenario& sc, const std::s
       sc.outlets.push_back(load_outlet(*arr->get(i)->as_table(), sc, i));
   refuse_duplicate_names(sc.inlets, "inlet");
   refuse_duplicate_names(sc.outlets, "outlet");
-  // The consistent scheme keeps per-particle tables over the run (wall
-  // distances, reactions) that a changing particle count would break.
+  // Both schemes support them today; the check keeps a scheme that does
+  // not (it keeps per-particle tables over the run) from dropping them.
   if (!find_solver_scheme(sc.scheme)->inflow && (!sc.inlets.empty() || !sc.outlets.empty())) {
     const bool inlet = !sc.inlets.empty();
     throw InputError(

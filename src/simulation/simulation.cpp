@@ -196,6 +196,8 @@ void Simulation::move_particles(double dt) {
   wrap_periodic();
 }
 
+void Simulation::hold_inlet_velocities() { inflow_.hold_velocities(state_.particles); }
+
 std::span<const double> Simulation::start_velocity(int axis) const {
   return axis == 0 ? u0x_ : axis == 1 ? u0y_ : u0z_;
 }

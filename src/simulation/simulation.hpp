@@ -119,6 +119,7 @@ class Simulation final : private StepContext {
   std::span<const double> start_velocity(int axis) const override;
   void apply_surface_tension(double dt, bool recompute) override;
   void move_particles(double dt) override;
+  void hold_inlet_velocities() override;
   void rebuild_neighbors_in_place() override;
   void refresh_properties() override;
   void wrap_periodic() override;

@@ -62,6 +62,9 @@ class StepContext {
   // x += dt u for the fluid (inlet-held particles at the inlet velocity),
   // walls along their prescribed motion, periodic axes wrapped.
   virtual void move_particles(double dt) = 0;
+  // The particles held in an inlet's buffer at the inlet's velocity of the
+  // step (simulation/inflow.hpp); move_particles does it too.
+  virtual void hold_inlet_velocities() = 0;
   // The neighbour list at the present positions without re-sorting, so
   // that particle indices stay valid within the step, and the number
   // densities on it.

@@ -32,7 +32,7 @@ std::span<const SchemeInfo> solver_schemes() {
           .sections = &consistent_sections,
           .create = &ConsistentScheme::create,
           .surface_tension = true,
-          .inflow = false,
+          .inflow = true,
           .stress_memory = true},
   };
   return schemes;

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -85,10 +86,14 @@ struct JetRun {
   std::uint64_t emitted = 0, removed = 0;
 };
 
-const JetRun& jet_run() {
-  static const JetRun run = [] {
+// The jet under a scheme, run once per scheme for all the tests that read it.
+const JetRun& jet_run(const std::string& scheme) {
+  static std::map<std::string, JetRun> runs;
+  if (const auto it = runs.find(scheme); it != runs.end()) return it->second;
+  JetRun& run = runs[scheme];
+  run = [&] {
     JetRun r;
-    const Scenario sc = load_scenario_text(kJet, "jet.toml");
+    const Scenario sc = load_scenario_text(kJet, "jet.toml", {"solver.scheme=" + scheme});
     r.buffer_length = sc.inlets[0].buffer_length;
     SimulationOptions opt;
     opt.observer = [&](const Simulation& sim) {
@@ -138,6 +143,15 @@ const JetRun& jet_run() {
   return run;
 }
 
+// The record of a scheme: the classic records keep their names.
+std::string record_name(const std::string& base, const std::string& scheme) {
+  return scheme == "classic" ? base : base + "_" + scheme;
+}
+std::string scheme_title(const std::string& scheme) { return scheme == "classic" ? "" : " (" + scheme + " scheme)"; }
+std::string scheme_note(const std::string& scheme) { return fmt::format(" [solver] scheme = \"{}\".", scheme); }
+
+class InflowScheme : public ::testing::TestWithParam<std::string> {};
+
 }  // namespace
 
 TEST(NozzleLattice, ExitHoldsTheLatticePointsAcrossTheDiameter) {
@@ -163,8 +177,9 @@ TEST(NozzleLattice, ExitHoldsTheLatticePointsAcrossTheDiameter) {
   }
 }
 
-TEST(Inflow, EmittedMassFlowIsRhoUTimesTheLayerWidth) {
-  const JetRun& r = jet_run();
+TEST_P(InflowScheme, EmittedMassFlowIsRhoUTimesTheLayerWidth) {
+  const std::string scheme = GetParam();
+  const JetRun& r = jet_run(scheme);
   ASSERT_FALSE(r.samples.empty());
   const Sample& last = r.samples.back();
   ASSERT_NEAR(last.time, kEndTime, 1e-9);
@@ -178,8 +193,8 @@ TEST(Inflow, EmittedMassFlowIsRhoUTimesTheLayerWidth) {
   const double tolerance_nominal = 0.01 + 0.5 * kSpacing / kDiameter;
   const bool passed = std::abs(error) <= 0.01 && std::abs(error_nominal) <= tolerance_nominal;
   mpsoil::testing::record_verification(
-      "inflow_mass_flow",
-      {{"title", "Velocity inlet: emitted mass flow of a 2-D nozzle"},
+      record_name("inflow_mass_flow", scheme),
+      {{"title", "Velocity inlet: emitted mass flow of a 2-D nozzle" + scheme_title(scheme)},
        {"quantity", "mass emitted over the run / run time"},
        {"measured", fmt::format("{:.6g} kg/(s m)", measured)},
        {"exact", fmt::format("rho U N l0 = {:.6g} kg/(s m) (N = {} per layer); rho U d = {:.6g}", expected,
@@ -195,7 +210,8 @@ TEST(Inflow, EmittedMassFlowIsRhoUTimesTheLayerWidth) {
             "the floor of a 0.4 m channel into an outlet at x >= 0.3 m. A layer appears when its "
             "centre reaches the exit, so the count follows the emitted length without bias; the "
             "error of the run average is at most half a layer over the run.",
-            1000 * kDiameter, kSpeed, 1000 * kSpacing, kEndTime)}});
+            1000 * kDiameter, kSpeed, 1000 * kSpacing, kEndTime) +
+            scheme_note(scheme)}});
   EXPECT_LE(std::abs(error), 0.01) << measured << " vs " << expected;
   EXPECT_LE(std::abs(error_nominal), tolerance_nominal) << measured << " vs " << nominal;
   EXPECT_TRUE(r.ids_unique);
@@ -203,8 +219,9 @@ TEST(Inflow, EmittedMassFlowIsRhoUTimesTheLayerWidth) {
   EXPECT_EQ(r.new_particles + r.removed, r.emitted);
 }
 
-TEST(Inflow, OutflowMatchesInflowInSteadyState) {
-  const JetRun& r = jet_run();
+TEST_P(InflowScheme, OutflowMatchesInflowInSteadyState) {
+  const std::string scheme = GetParam();
+  const JetRun& r = jet_run(scheme);
   auto at = [&](double t) {
     return *std::lower_bound(r.samples.begin(), r.samples.end(), t,
                              [](const Sample& s, double x) { return s.time < x - 1e-12; });
@@ -225,8 +242,8 @@ TEST(Inflow, OutflowMatchesInflowInSteadyState) {
   const double tolerance = 0.03, spread_tolerance = 0.08;
   const bool passed = std::abs(error) <= tolerance && spread <= spread_tolerance;
   mpsoil::testing::record_verification(
-      "inflow_outflow_balance",
-      {{"title", "Outlet: outflow against inflow of the 2-D channel jet in steady state"},
+      record_name("inflow_outflow_balance", scheme),
+      {{"title", "Outlet: outflow against inflow of the 2-D channel jet in steady state" + scheme_title(scheme)},
        {"quantity", fmt::format("outlet mass flow over t = {} .. {} s", kSteadyFrom, kEndTime)},
        {"measured", fmt::format("{:.6g} kg/(s m); fluid particles {} .. {}", outflow, lo, hi)},
        {"reference", fmt::format("inlet mass flow over the same window {:.6g} kg/(s m)", inflow)},
@@ -235,14 +252,17 @@ TEST(Inflow, OutflowMatchesInflowInSteadyState) {
         fmt::format("{:.0f} % on the flow, {:.0f} % on the count", 100 * tolerance, 100 * spread_tolerance)},
        {"passed", passed},
        {"notes",
-        "tests/verification/test_inflow.cpp, the run of inflow_mass_flow. The fluid in the channel still "
-        "changes a little (the film on the floor thins as it runs), which the difference holds."}});
+        std::string("tests/verification/test_inflow.cpp, the run of inflow_mass_flow. The fluid in the channel "
+                    "still changes a little (the film on the floor thins as it runs), which the difference "
+                    "holds.") +
+            scheme_note(scheme)}});
   EXPECT_LE(std::abs(error), tolerance) << "outflow " << outflow << ", inflow " << inflow;
   EXPECT_LE(spread, spread_tolerance) << lo << " .. " << hi;
 }
 
-TEST(Inflow, ParticlesLeaveTheNozzleAtTheSetSpeed) {
-  const JetRun& r = jet_run();
+TEST_P(InflowScheme, ParticlesLeaveTheNozzleAtTheSetSpeed) {
+  const std::string scheme = GetParam();
+  const JetRun& r = jet_run(scheme);
   ASSERT_GT(r.held_count, 0u);
   ASSERT_GT(r.released_count, 0u);
   const double held = r.held_speed_sum / static_cast<double>(r.held_count);
@@ -252,8 +272,8 @@ TEST(Inflow, ParticlesLeaveTheNozzleAtTheSetSpeed) {
   const double tolerance_released = 0.05;
   const bool passed = std::abs(error) <= 0.01 && std::abs(error_released) <= tolerance_released;
   mpsoil::testing::record_verification(
-      "inflow_exit_speed",
-      {{"title", "Velocity inlet: speed of the emitted particles"},
+      record_name("inflow_exit_speed", scheme),
+      {{"title", "Velocity inlet: speed of the emitted particles" + scheme_title(scheme)},
        {"quantity",
         "mean speed of the held (buffer) particles; mean downstream velocity within 2 l0 past the buffer"},
        {"measured", fmt::format("held {:.6g} m/s (min {:.6g}, max {:.6g}); released {:.4g} m/s", held,
@@ -267,15 +287,17 @@ TEST(Inflow, ParticlesLeaveTheNozzleAtTheSetSpeed) {
             "tests/verification/test_inflow.cpp, the run of inflow_mass_flow, every step from t = {} s; "
             "buffer length {:.3g} l0. The held particles move at U by construction; the released "
             "ones show whether the pressure in front slows the jet as it leaves the buffer.",
-            kSteadyFrom, r.buffer_length / kSpacing)}});
+            kSteadyFrom, r.buffer_length / kSpacing) +
+            scheme_note(scheme)}});
   EXPECT_LE(std::abs(error), 0.01) << held;
   EXPECT_LE(std::abs(error_released), tolerance_released) << released;
 }
 
 // With the outlet close to the nozzle, particles are emitted and removed
 // both before and after the checkpoint.
-TEST(Inflow, ResumedRunContinuesBitForBit) {
-  const Scenario sc = load_scenario_text(kJet, "jet.toml", {"outlets.drain.min=[0.04, -0.1]"});
+TEST_P(InflowScheme, ResumedRunContinuesBitForBit) {
+  const Scenario sc =
+      load_scenario_text(kJet, "jet.toml", {"outlets.drain.min=[0.04, -0.1]", "solver.scheme=" + GetParam()});
   Simulation whole(sc, {});
   for (int k = 0; k < 60; ++k) whole.step();
   ASSERT_GT(whole.state().outlets[0].particles, 0u)
@@ -305,6 +327,9 @@ TEST(Inflow, ResumedRunContinuesBitForBit) {
       ++differing;
   EXPECT_EQ(differing, 0u) << "of " << a.size() << " particles";
 }
+
+INSTANTIATE_TEST_SUITE_P(Schemes, InflowScheme, ::testing::Values("classic", "consistent"),
+                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
 // The same code in 3-D: a round nozzle pointing down into a box with an
 // outlet on its floor. Few steps; checks the counts and ids only.

@@ -75,7 +75,11 @@ std::vector<std::uint8_t> ConsistentScheme::fixed_components(const ParticleSet& 
   std::vector<std::uint8_t> fixed(ps.size(), StokesStep::kAllFixed);
   for (std::size_t i = 0; i < ps.size(); ++i) {
     if (ps.role[i] == ParticleRole::Fluid) {
-      fixed[i] = planar;
+      // A particle in an inlet's buffer moves at the inlet's velocity: a
+      // given velocity, as on a moving wall, while its row keeps the
+      // divergence constraint, so its pressure is what the flow in front
+      // needs (simulation/inflow.hpp).
+      fixed[i] = ps.inlet_buffer[i] != 0 ? StokesStep::kAllFixed : planar;
     } else {
       const int axis = free_slip_axis_[ps.body[i]];
       if (axis >= 0) fixed[i] = static_cast<std::uint8_t>(planar | (1u << axis));
@@ -86,6 +90,7 @@ std::vector<std::uint8_t> ConsistentScheme::fixed_components(const ParticleSet& 
 
 StokesResult ConsistentScheme::solve(StepContext& ctx, double dt) {
   SimulationState& state = ctx.step_state();
+  ctx.hold_inlet_velocities();
   return stokes_.solve(state.particles, ctx.neighbor_list(), ctx.particle_properties(), consts_, gravity_, dt,
                        settings_, fixed_components(state.particles), wall_distance_, state.body_displacement,
                        surface_, solid_);
@@ -146,10 +151,11 @@ void ConsistentScheme::prepare_inertial_step(StepContext& ctx, double dt) {
   held_ = surface_;
   // Nor does a solid: its stress belongs to its material points, and a
   // shift would move the stress off them.
+  // Nor does a particle in an inlet's buffer: its motion is prescribed.
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (ps.role[i] == ParticleRole::Fluid &&
         (!inertia_matters(props.density[i], props.viscosity[i], consts_.spacing, dt) ||
-         stress_memory_.carries_stress(ps, i)))
+         stress_memory_.carries_stress(ps, i) || ps.inlet_buffer[i] != 0))
       held_[i] = 1;
   const ShiftingSettings shift{
       .enabled = true, .coefficient = settings_.shifting, .max_shift = kMaxShift * consts_.spacing};

@@ -30,7 +30,10 @@ void InertialSchur::build(const GradientStencil& st, std::span<const std::array<
     auto vals = d.row_vals_mut(r);
     std::size_t n = 0;
     std::array<double, 3> own{0.0, 0.0, 0.0};
-    for (std::size_t k = st.begin(r); k < st.end(r); ++k) {
+    // A particle whose velocity is given (an inlet's buffer) has no
+    // constraint: its row stays out of the coupling, as a wall's.
+    const bool given = fixed[i] == 7;  // all three components
+    for (std::size_t k = st.begin(r); k < st.end(r) && !given; ++k) {
       const std::uint32_t j = st.neighbor(k);
       for (int c = 0; c < 3; ++c) {
         const double coef = pair_scale[k][c] * st.a(k)[c];

@@ -397,6 +397,12 @@ void StokesStep::compute_reactions(const ParticleSet& ps) {
   });
 }
 
+void StokesStep::mark_given_rows() {
+  const std::size_t rows = st_.rows();
+  given_rows_.resize(rows);
+  for (std::size_t r = 0; r < rows; ++r) given_rows_[r] = fixed_[st_.row_particle(r)] == kAllFixed ? 1 : 0;
+}
+
 StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props,
                                const MpsConstants& c, const Vec3& g, double dt, const ConsistentSettings& s,
                                std::span<const std::uint8_t> fixed_components, const WallDistance& walls,
@@ -410,6 +416,7 @@ StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
   for (std::size_t p = 0; p < n_; ++p)
     if (ps.role[p] != ParticleRole::Fluid && st_.rev_begin(p) == st_.rev_end(p)) fixed_[p] = kAllFixed;
   set_wall_factors(ps, c, walls, body_offsets);
+  mark_given_rows();
   q_.resize(rows);
   lgrad_.resize(rows);
   s_.resize(rows ? st_.end(rows - 1) : 0);
@@ -455,7 +462,11 @@ StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
       gam2 += gamma * gamma;
       // A compressible solid's row has no constraint to converge: its
       // pressure follows from the final divergence, after the loop.
-      if (compressible_[r]) {
+      // Nor has a particle whose velocity is given (in an inlet's buffer):
+      // as at a wall, the rows of the free particles beside it carry the
+      // constraint. Its own would over-determine the few free particles
+      // that a new jet's first layers are (several buffer rows see each).
+      if (compressible_[r] || given_rows_[r]) {
         divergence_[r] = 0.0;
         continue;
       }
@@ -468,7 +479,7 @@ StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
     if (poisson) {
       schur_.solve(divergence_, correction_);
       for (std::size_t r = 0; r < rows; ++r)
-        if (!compressible_[r]) p_[r] -= correction_[r];
+        if (!compressible_[r] && !given_rows_[r]) p_[r] -= correction_[r];
     }
     const double rms_div = constrained ? std::sqrt(div2 / double(constrained)) : 0.0;
     const double rms_gamma = rows ? std::sqrt(gam2 / double(rows)) : 0.0;

@@ -105,6 +105,9 @@ class StokesStep {
   // The Morris factors 1 + d_j/d_i of fluid-wall pairs (see pair_scale_).
   void set_wall_factors(const ParticleSet& ps, const MpsConstants& c, const WallDistance& walls,
                         std::span<const Vec3> body_offsets);
+  // Rows of particles whose velocity is prescribed: they carry no
+  // divergence constraint (their pressure stays as it came in).
+  void mark_given_rows();
   void set_coefficients(const ParticleProperties& props, const MpsConstants& c, double dt,
                         const ConsistentSettings& s, const SolidTerms& solid);
   // y = A u for the quadratic part of the energy (inertia included when
@@ -130,6 +133,7 @@ class StokesStep {
   std::vector<double> p_;                     // per row, the pressure iterate
   std::vector<std::array<double, 9>> v_prestress_;  // per row, V times the solid's prestress (empty: none)
   std::vector<std::uint8_t> compressible_;          // per row: 1 where the bulk term replaces the constraint
+  std::vector<std::uint8_t> given_rows_;            // per row: 1 where the particle's velocity is given
   std::vector<std::array<double, 9>> q_;      // per row, dE/dL
   std::vector<std::array<double, 9>> lgrad_;  // per row, L of the last apply
   std::vector<std::array<double, 3>> s_;      // per pair, the stabilisation force
