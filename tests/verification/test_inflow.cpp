@@ -84,6 +84,9 @@ struct JetRun {
   bool ids_unique = true;
   std::size_t new_particles = 0;
   std::uint64_t emitted = 0, removed = 0;
+  // The deepest that any fluid particle was beyond the channel's wall
+  // surfaces (x = 0, y = 0) at the end of any step [m]; 0: none crossed.
+  double deepest_in_wall = 0;
 };
 
 // The jet under a scheme, run once per scheme for all the tests that read it.
@@ -100,6 +103,9 @@ const JetRun& jet_run(const std::string& scheme) {
       const SimulationState& s = sim.state();
       const ParticleSet& ps = s.particles;
       r.samples.push_back({s.time, s.inlets[0].mass, s.outlets[0].mass, ps.count(ParticleRole::Fluid)});
+      for (std::size_t i = 0; i < ps.size(); ++i)
+        if (ps.role[i] == ParticleRole::Fluid)
+          r.deepest_in_wall = std::max({r.deepest_in_wall, -ps.x[i], -ps.y[i]});
       if (s.time < kSteadyFrom) return true;
       const InletSpec& in = sc.inlets[0];
       for (std::size_t i = 0; i < ps.size(); ++i) {
@@ -209,13 +215,17 @@ TEST_P(InflowScheme, EmittedMassFlowIsRhoUTimesTheLayerWidth) {
             "tests/verification/test_inflow.cpp: water jet, d = {} mm, U = {} m/s, l0 = {} mm, {} s along "
             "the floor of a 0.4 m channel into an outlet at x >= 0.3 m. A layer appears when its "
             "centre reaches the exit, so the count follows the emitted length without bias; the "
-            "error of the run average is at most half a layer over the run.",
-            1000 * kDiameter, kSpeed, 1000 * kSpacing, kEndTime) +
+            "error of the run average is at most half a layer over the run. Deepest that a fluid particle "
+            "was beyond a wall surface at the end of a step: {:.3g} l0.",
+            1000 * kDiameter, kSpeed, 1000 * kSpacing, kEndTime, r.deepest_in_wall / kSpacing) +
             scheme_note(scheme)}});
   EXPECT_LE(std::abs(error), 0.01) << measured << " vs " << expected;
   EXPECT_LE(std::abs(error_nominal), tolerance_nominal) << measured << " vs " << nominal;
   EXPECT_TRUE(r.ids_unique);
   EXPECT_LT(r.max_id, r.next_id);
+  // The front hits the floor at 1 m/s; before solver/consistent/wall_guard.hpp
+  // it went 0.96 l0 into the floor under the consistent scheme.
+  EXPECT_EQ(r.deepest_in_wall, 0.0) << "a fluid particle crossed a wall surface";
   EXPECT_EQ(r.new_particles + r.removed, r.emitted);
 }
 

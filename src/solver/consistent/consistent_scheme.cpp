@@ -8,6 +8,7 @@
 #include "core/error.hpp"
 #include "core/stopwatch.hpp"
 #include "mps/operators.hpp"
+#include "solver/consistent/wall_guard.hpp"
 
 namespace mpsoil {
 
@@ -129,6 +130,9 @@ void ConsistentScheme::step(StepContext& ctx, double dt, double) {
   stress_memory_.advance(ps, stokes_, dt);
   store_reactions(ps);  // now, while the particle order matches the solve
   ctx.move_particles(dt);
+  report.collisions = guard_walls(ps, ctx.neighbor_list(), wall_distance_, ctx.step_state().body_displacement,
+                                  consts_.spacing, dimension_)
+                          .corrected;
 }
 
 void ConsistentScheme::prepare_inertial_step(StepContext& ctx, double dt) {
