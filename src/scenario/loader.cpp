@@ -422,9 +422,8 @@ void warn_about_scheme_and_materials(Scenario& sc) {
       sc.warnings.push_back(fmt::format(
           "material '{}' ({}) runs under the classic scheme, which is not a soil solver: the same parameters "
           "make another soil than the one `mpsoil uct` and `mpsoil calibrate` describe ({}), and a Bingham "
-          "soil under it does not come to rest; use [solver] scheme = \"consistent\"{}",
-          m.name, m.model, kSchemeConsequence,
-          sc.inlets.empty() ? "" : " (its inlets need the classic scheme today)"));
+          "soil under it does not come to rest; use [solver] scheme = \"consistent\"",
+          m.name, m.model, kSchemeConsequence));
     if (!m.from_file.empty() && !m.calibration_converged)
       sc.warnings.push_back(
           fmt::format("material '{}' (from {}): its calibration did not converge (see [calibrated] "

@@ -28,9 +28,11 @@ const Schema& consistent_schema() {
           real("divergence_tolerance", u::kDimensionless, 1e-3,
                Range{.min = 0.0, .max = 1.0, .min_inclusive = false},
                "the pressure iteration stops when rms(div u) falls below this times the rms shear rate"),
-          integer("max_pressure_iterations", 40, between(1, 10000),
+          integer("max_pressure_iterations", 400, between(1, 10000),
                   "pressure (Uzawa) updates per step; reaching it without meeting "
-                  "divergence_tolerance is a failed solve"),
+                  "divergence_tolerance is a failed solve. A viscous body that starts at rest needs the "
+                  "most: the soil bed of examples/jet_into_soil_2d.toml 193 at its first step (then 1 to 3), "
+                  "with about as many CG iterations in all as 20 updates at penalty 100"),
           boolean("inertial_pressure", true,
                   "add the pressure-Poisson correction (inertial Schur complement) to each pressure "
                   "update where inertia is not negligible; false: the penalty alone, as before "
