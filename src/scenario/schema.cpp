@@ -286,8 +286,9 @@ const Schema& inlet() {
           "the exit; a layer appears at the exit each time the emitted length (the integral of the speed "
           "over time) has grown by l0, so the mass flow is rho U (particles per layer) l0^(d-1). Emitted "
           "particles are held at the inlet velocity until they are buffer_length downstream of the exit, "
-          "so that the pressure of the flow in front cannot push them back into the nozzle. Classic "
-          "scheme only.",
+          "so that the pressure of the flow in front cannot push them back into the nozzle. Both "
+          "schemes: the classic one solves their pressure with the fluid's; the consistent one takes "
+          "their velocity as given, as a moving wall's, and the free fluid's rows carry the constraint.",
       .params = {
           text("name", std::nullopt,
                "unique name of the inlet (log.csv columns, messages, --set inlets.<name>.<key>)"),
@@ -335,7 +336,7 @@ const Schema& outlet() {
       .doc =
           "An array of tables ([[outlets]]): a sink. At the end of every step the fluid particles "
           "inside the box are removed (wall and dummy particles are never removed). The box must "
-          "overlap the domain. Classic scheme only.",
+          "overlap the domain. Both schemes.",
       .params = {
           text("name", std::nullopt, "unique name of the outlet (log.csv columns, messages)"),
           vector("min", u::kLength, std::nullopt, "lower corner of the box"),
