@@ -183,9 +183,8 @@ TEST(NozzleLattice, ExitHoldsTheLatticePointsAcrossTheDiameter) {
   }
 }
 
-TEST_P(InflowScheme, EmittedMassFlowIsRhoUTimesTheLayerWidth) {
-  const std::string scheme = GetParam();
-  const JetRun& r = jet_run(scheme);
+// EmittedMassFlowIsRhoUTimesTheLayerWidth
+void check_emitted_mass_flow(const JetRun& r, const std::string& scheme) {
   ASSERT_FALSE(r.samples.empty());
   const Sample& last = r.samples.back();
   ASSERT_NEAR(last.time, kEndTime, 1e-9);
@@ -229,9 +228,8 @@ TEST_P(InflowScheme, EmittedMassFlowIsRhoUTimesTheLayerWidth) {
   EXPECT_EQ(r.new_particles + r.removed, r.emitted);
 }
 
-TEST_P(InflowScheme, OutflowMatchesInflowInSteadyState) {
-  const std::string scheme = GetParam();
-  const JetRun& r = jet_run(scheme);
+// OutflowMatchesInflowInSteadyState
+void check_outflow_balance(const JetRun& r, const std::string& scheme) {
   auto at = [&](double t) {
     return *std::lower_bound(r.samples.begin(), r.samples.end(), t,
                              [](const Sample& s, double x) { return s.time < x - 1e-12; });
@@ -270,9 +268,8 @@ TEST_P(InflowScheme, OutflowMatchesInflowInSteadyState) {
   EXPECT_LE(spread, spread_tolerance) << lo << " .. " << hi;
 }
 
-TEST_P(InflowScheme, ParticlesLeaveTheNozzleAtTheSetSpeed) {
-  const std::string scheme = GetParam();
-  const JetRun& r = jet_run(scheme);
+// ParticlesLeaveTheNozzleAtTheSetSpeed
+void check_exit_speed(const JetRun& r, const std::string& scheme) {
   ASSERT_GT(r.held_count, 0u);
   ASSERT_GT(r.released_count, 0u);
   const double held = r.held_speed_sum / static_cast<double>(r.held_count);
@@ -301,6 +298,16 @@ TEST_P(InflowScheme, ParticlesLeaveTheNozzleAtTheSetSpeed) {
             scheme_note(scheme)}});
   EXPECT_LE(std::abs(error), 0.01) << held;
   EXPECT_LE(std::abs(error_released), tolerance_released) << released;
+}
+
+// One run per scheme for the three checks (ctest runs each test in a process
+// of its own, so separate tests would repeat the run).
+TEST_P(InflowScheme, ChannelJetMassFlowOutflowAndExitSpeed) {
+  const std::string scheme = GetParam();
+  const JetRun& r = jet_run(scheme);
+  check_emitted_mass_flow(r, scheme);
+  check_outflow_balance(r, scheme);
+  check_exit_speed(r, scheme);
 }
 
 // With the outlet close to the nozzle, particles are emitted and removed
