@@ -94,6 +94,20 @@ void StokesStep::set_coefficients(const ParticleProperties& props, const MpsCons
   }
 }
 
+void StokesStep::raise_penalties_to_neighbourhood() {
+  const std::size_t rows = st_.rows();
+  const std::vector<double> own(v_kappa_.begin(), v_kappa_.end());
+  parallel_for(rows, [&](std::size_t r) {
+    if (compressible_[r] || given_rows_[r]) return;
+    double stiffest = own[r];
+    for (std::size_t k = st_.begin(r); k < st_.end(r); ++k) {
+      const std::uint32_t rj = st_.row_of(st_.neighbor(k));
+      if (rj != GradientStencil::kNoRow && !compressible_[rj]) stiffest = std::max(stiffest, own[rj]);
+    }
+    v_kappa_[r] = stiffest;
+  });
+}
+
 void StokesStep::set_density_source(const MpsConstants& c, double dt, double relaxation,
                                     std::span<const std::uint8_t> surface,
                                     std::span<const std::uint8_t> solid) {
@@ -400,7 +414,12 @@ void StokesStep::compute_reactions(const ParticleSet& ps) {
 void StokesStep::mark_given_rows() {
   const std::size_t rows = st_.rows();
   given_rows_.resize(rows);
-  for (std::size_t r = 0; r < rows; ++r) given_rows_[r] = fixed_[st_.row_particle(r)] == kAllFixed ? 1 : 0;
+  for (std::size_t r = 0; r < rows; ++r) {
+    given_rows_[r] = fixed_[st_.row_particle(r)] == kAllFixed ? 1 : 0;
+    // No constraint, so no penalty either: it would pull the free
+    // neighbours towards a divergence that nothing asks of them.
+    if (given_rows_[r]) v_kappa_[r] = 0.0;
+  }
 }
 
 StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const ParticleProperties& props,
@@ -444,6 +463,7 @@ StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
   StokesResult result;
   int cg_total = 0;
   double div_measure = 0.0;
+  bool raised = false;
   for (int it = 1; it <= s.max_pressure_iterations; ++it) {
     pressure_rhs(b_);
     double rel = 0.0;
@@ -491,6 +511,19 @@ StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
     if (div_measure <= s.divergence_tolerance) {
       result.pressure.converged = true;
       break;
+    }
+    // A soft row beside a far stiffer one (water on a rigid soil: 1e5
+    // times) shares velocities with the stiff row's penalty term, which
+    // makes its own divergence all but immovable by its own small penalty:
+    // the update stalls (water over the paper's soil: 0.0037 of the shear
+    // rate after 400 updates). Past kStallUpdates the rows take the largest
+    // penalty of their stencil for the rest of the step; the augmented
+    // Lagrangian's solution does not depend on the penalty, only its
+    // convergence, and a step that converges sooner is not changed.
+    if (it == kStallUpdates && !raised) {
+      raise_penalties_to_neighbourhood();
+      compute_block_jacobi();
+      raised = true;
     }
   }
 

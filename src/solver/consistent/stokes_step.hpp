@@ -108,6 +108,12 @@ class StokesStep {
   // Rows of particles whose velocity is prescribed: they carry no
   // divergence constraint (their pressure stays as it came in).
   void mark_given_rows();
+  // Gives every constrained row the largest penalty among its stencil's
+  // constrained rows (see solve()).
+  void raise_penalties_to_neighbourhood();
+  // Pressure updates after which a step that has not converged raises its
+  // penalties (raise_penalties_to_neighbourhood).
+  static constexpr int kStallUpdates = 20;
   void set_coefficients(const ParticleProperties& props, const MpsConstants& c, double dt,
                         const ConsistentSettings& s, const SolidTerms& solid);
   // y = A u for the quadratic part of the energy (inertia included when
