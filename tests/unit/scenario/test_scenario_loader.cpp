@@ -351,8 +351,8 @@ TEST(ScenarioLoader, BadInletsAndOutletsAreRefusedWithReasons) {
   expect_contains(msg, "outlet 'drain': the box is empty");
   msg = error_of(with_flow(), {"outlets.drain.min=[7, 0]", "outlets.drain.max=[8, 1]"});
   expect_contains(msg, "outlet 'drain': the box [7, 0] .. [8, 1] m lies outside the domain");
-  msg = error_of(with_flow(), {"solver.scheme=consistent"});
-  expect_contains(msg, "inlets and outlets need [solver] scheme = \"classic\"");
+  // Both schemes take inlets and outlets.
+  EXPECT_EQ(load_scenario_text(with_flow(), "flow.toml", {"solver.scheme=consistent"}).inlets.size(), 1u);
   msg = error_of(with_flow() + "\n[[outlets]]\nname = \"drain\"\nmin = [0, 0]\nmax = [1, 1]\n");
   expect_contains(msg, "outlet name 'drain' is used twice");
   msg = error_of(with_flow("speed_table = [[0, 0], [1, 1]]\n"));

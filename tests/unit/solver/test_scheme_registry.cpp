@@ -98,5 +98,6 @@ TEST(SchemeRegistry, AKeyInTheWrongSectionNamesTheSectionsThatHaveIt) {
 TEST(SchemeRegistry, AFeatureASchemeLacksNamesTheSchemesThatHaveIt) {
   const std::string msg = error_of(kTank, {"surface_tension.enabled=true", "solver.scheme=classic"});
   EXPECT_NE(msg.find("needs [solver] scheme = \"consistent\""), std::string::npos) << msg;
-  EXPECT_EQ(schemes_supporting(&SchemeInfo::inflow), "\"classic\"");
+  EXPECT_EQ(schemes_supporting(&SchemeInfo::inflow), "\"classic\" or \"consistent\"");
+  EXPECT_EQ(schemes_supporting(&SchemeInfo::stress_memory), "\"consistent\"");
 }
