@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -89,64 +88,58 @@ struct JetRun {
   double deepest_in_wall = 0;
 };
 
-// The jet under a scheme, run once per scheme for all the tests that read it.
-const JetRun& jet_run(const std::string& scheme) {
-  static std::map<std::string, JetRun> runs;
-  if (const auto it = runs.find(scheme); it != runs.end()) return it->second;
-  JetRun& run = runs[scheme];
-  run = [&] {
-    JetRun r;
-    const Scenario sc = load_scenario_text(kJet, "jet.toml", {"solver.scheme=" + scheme});
-    r.buffer_length = sc.inlets[0].buffer_length;
-    SimulationOptions opt;
-    opt.observer = [&](const Simulation& sim) {
-      const SimulationState& s = sim.state();
-      const ParticleSet& ps = s.particles;
-      r.samples.push_back({s.time, s.inlets[0].mass, s.outlets[0].mass, ps.count(ParticleRole::Fluid)});
-      for (std::size_t i = 0; i < ps.size(); ++i)
-        if (ps.role[i] == ParticleRole::Fluid)
-          r.deepest_in_wall = std::max({r.deepest_in_wall, -ps.x[i], -ps.y[i]});
-      if (s.time < kSteadyFrom) return true;
-      const InletSpec& in = sc.inlets[0];
-      for (std::size_t i = 0; i < ps.size(); ++i) {
-        if (ps.role[i] != ParticleRole::Fluid) continue;
-        if (ps.inlet_buffer[i] != 0) {
-          const double speed = norm(ps.velocity(i));
-          r.held_speed_sum += speed;
-          r.held_speed_min = std::min(r.held_speed_min, speed);
-          r.held_speed_max = std::max(r.held_speed_max, speed);
-          ++r.held_count;
-          continue;
-        }
-        const double downstream = dot(ps.position(i) - in.center, in.direction);
-        const double across = std::abs(ps.y[i] - in.center[1]);
-        if (downstream >= in.buffer_length && downstream < in.buffer_length + 2 * kSpacing &&
-            across < 0.5 * in.diameter) {
-          r.released_u_sum += dot(ps.velocity(i), in.direction);
-          ++r.released_count;
-        }
+// The jet under a scheme.
+JetRun jet_run(const std::string& scheme) {
+  JetRun r;
+  const Scenario sc = load_scenario_text(kJet, "jet.toml", {"solver.scheme=" + scheme});
+  r.buffer_length = sc.inlets[0].buffer_length;
+  SimulationOptions opt;
+  opt.observer = [&](const Simulation& sim) {
+    const SimulationState& s = sim.state();
+    const ParticleSet& ps = s.particles;
+    r.samples.push_back({s.time, s.inlets[0].mass, s.outlets[0].mass, ps.count(ParticleRole::Fluid)});
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.role[i] == ParticleRole::Fluid)
+        r.deepest_in_wall = std::max({r.deepest_in_wall, -ps.x[i], -ps.y[i]});
+    if (s.time < kSteadyFrom) return true;
+    const InletSpec& in = sc.inlets[0];
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      if (ps.role[i] != ParticleRole::Fluid) continue;
+      if (ps.inlet_buffer[i] != 0) {
+        const double speed = norm(ps.velocity(i));
+        r.held_speed_sum += speed;
+        r.held_speed_min = std::min(r.held_speed_min, speed);
+        r.held_speed_max = std::max(r.held_speed_max, speed);
+        ++r.held_count;
+        continue;
       }
-      return true;
-    };
-    Simulation sim(sc, std::move(opt));
-    r.layer_size = sim.inflow().layer_size(0);
-    sim.run();
-    const ParticleSet& ps = sim.state().particles;
-    std::vector<std::uint32_t> ids(ps.id.begin(), ps.id.end());
-    std::sort(ids.begin(), ids.end());
-    r.ids_unique = std::adjacent_find(ids.begin(), ids.end()) == ids.end();
-    r.max_id = ids.empty() ? 0 : ids.back();
-    r.next_id = sim.state().next_id;
-    // The tallies against the particles themselves: every emitted particle
-    // (a new id) is in the set or was removed by the outlet.
-    const auto setup_size = static_cast<std::uint32_t>(sim.setup().particles.size());
-    r.new_particles = static_cast<std::size_t>(
-        std::count_if(ps.id.begin(), ps.id.end(), [&](std::uint32_t id) { return id >= setup_size; }));
-    r.emitted = sim.state().inlets[0].particles;
-    r.removed = sim.state().outlets[0].particles;
-    return r;
-  }();
-  return run;
+      const double downstream = dot(ps.position(i) - in.center, in.direction);
+      const double across = std::abs(ps.y[i] - in.center[1]);
+      if (downstream >= in.buffer_length && downstream < in.buffer_length + 2 * kSpacing &&
+          across < 0.5 * in.diameter) {
+        r.released_u_sum += dot(ps.velocity(i), in.direction);
+        ++r.released_count;
+      }
+    }
+    return true;
+  };
+  Simulation sim(sc, std::move(opt));
+  r.layer_size = sim.inflow().layer_size(0);
+  sim.run();
+  const ParticleSet& ps = sim.state().particles;
+  std::vector<std::uint32_t> ids(ps.id.begin(), ps.id.end());
+  std::sort(ids.begin(), ids.end());
+  r.ids_unique = std::adjacent_find(ids.begin(), ids.end()) == ids.end();
+  r.max_id = ids.empty() ? 0 : ids.back();
+  r.next_id = sim.state().next_id;
+  // The tallies against the particles themselves: every emitted particle
+  // (a new id) is in the set or was removed by the outlet.
+  const auto setup_size = static_cast<std::uint32_t>(sim.setup().particles.size());
+  r.new_particles = static_cast<std::size_t>(
+      std::count_if(ps.id.begin(), ps.id.end(), [&](std::uint32_t id) { return id >= setup_size; }));
+  r.emitted = sim.state().inlets[0].particles;
+  r.removed = sim.state().outlets[0].particles;
+  return r;
 }
 
 // The record of a scheme: the classic records keep their names.
@@ -304,7 +297,7 @@ void check_exit_speed(const JetRun& r, const std::string& scheme) {
 // of its own, so separate tests would repeat the run).
 TEST_P(InflowScheme, ChannelJetMassFlowOutflowAndExitSpeed) {
   const std::string scheme = GetParam();
-  const JetRun& r = jet_run(scheme);
+  const JetRun r = jet_run(scheme);
   check_emitted_mass_flow(r, scheme);
   check_outflow_balance(r, scheme);
   check_exit_speed(r, scheme);

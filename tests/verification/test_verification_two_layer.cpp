@@ -87,15 +87,13 @@ void check_hydrostatic_kink(const TankVariant& v, double t_settle, double t_end,
   double deepest_in_wall = 0.0;  // beyond the tank's wall surfaces x = 0, x = W, y = 0 [m]
   while (sim.state().time < sc.end_time - 1e-12) {
     sim.step();
-    for (std::size_t i = 0; i < sim.state().particles.size(); ++i) {
-      const ParticleSet& ps = sim.state().particles;
+    const ParticleSet& ps = sim.state().particles;
+    for (std::size_t i = 0; i < ps.size(); ++i)
       if (ps.role[i] == ParticleRole::Fluid)
         deepest_in_wall = std::max({deepest_in_wall, -ps.x[i], ps.x[i] - kWidth, -ps.y[i]});
-    }
     if (sim.state().time < t_settle) continue;
     force_sum += -sim.body_forces()[kTank].pressure[1];
     ++samples;
-    const ParticleSet& ps = sim.state().particles;
     for (std::size_t i = 0; i < ps.size(); ++i) {
       if (ps.role[i] != ParticleRole::Fluid) continue;
       const auto row = static_cast<std::ptrdiff_t>(std::floor(ps.y[i] / l0));

@@ -77,9 +77,8 @@ std::vector<std::uint8_t> ConsistentScheme::fixed_components(const ParticleSet& 
   for (std::size_t i = 0; i < ps.size(); ++i) {
     if (ps.role[i] == ParticleRole::Fluid) {
       // A particle in an inlet's buffer moves at the inlet's velocity: a
-      // given velocity, as on a moving wall, while its row keeps the
-      // divergence constraint, so its pressure is what the flow in front
-      // needs (simulation/inflow.hpp).
+      // given velocity, as on a moving wall; its row carries no constraint
+      // (StokesStep::mark_given_rows).
       fixed[i] = ps.inlet_buffer[i] != 0 ? StokesStep::kAllFixed : planar;
     } else {
       const int axis = free_slip_axis_[ps.body[i]];
@@ -131,8 +130,7 @@ void ConsistentScheme::step(StepContext& ctx, double dt, double) {
   store_reactions(ps);  // now, while the particle order matches the solve
   ctx.move_particles(dt);
   report.collisions = guard_walls(ps, ctx.neighbor_list(), wall_distance_, ctx.step_state().body_displacement,
-                                  consts_.spacing, dimension_)
-                          .corrected;
+                                  consts_.spacing, dimension_);
 }
 
 void ConsistentScheme::prepare_inertial_step(StepContext& ctx, double dt) {

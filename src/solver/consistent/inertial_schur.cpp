@@ -6,7 +6,8 @@
 namespace mpsoil {
 
 void InertialSchur::build(const GradientStencil& st, std::span<const std::array<double, 3>> pair_scale,
-                          std::span<const std::uint8_t> fixed, std::span<const double> mass) {
+                          std::span<const std::uint8_t> fixed, std::span<const std::uint8_t> given,
+                          std::span<const double> mass) {
   using linear::Index;
   const std::size_t rows = st.rows();
   // D M^-1/2: row r holds the divergence coefficients of the free velocity
@@ -30,10 +31,7 @@ void InertialSchur::build(const GradientStencil& st, std::span<const std::array<
     auto vals = d.row_vals_mut(r);
     std::size_t n = 0;
     std::array<double, 3> own{0.0, 0.0, 0.0};
-    // A particle whose velocity is given (an inlet's buffer) has no
-    // constraint: its row stays out of the coupling, as a wall's.
-    const bool given = fixed[i] == 7;  // all three components
-    for (std::size_t k = st.begin(r); k < st.end(r) && !given; ++k) {
+    for (std::size_t k = st.begin(r); k < st.end(r) && !given[r]; ++k) {
       const std::uint32_t j = st.neighbor(k);
       for (int c = 0; c < 3; ++c) {
         const double coef = pair_scale[k][c] * st.a(k)[c];

@@ -39,9 +39,12 @@ namespace mpsoil {
 class InertialSchur {
  public:
   // Builds S_in for the stencil's fluid rows. `pair_scale` and `fixed` as
-  // in StokesStep; `mass` the inertia V rho / dt per row.
+  // in StokesStep; `given` per row: 1 where the particle's velocity is
+  // given (no constraint, so the row stays out of the coupling, as a
+  // wall's); `mass` the inertia V rho / dt per row.
   void build(const GradientStencil& st, std::span<const std::array<double, 3>> pair_scale,
-             std::span<const std::uint8_t> fixed, std::span<const double> mass);
+             std::span<const std::uint8_t> fixed, std::span<const std::uint8_t> given,
+             std::span<const double> mass);
   // y = S_in^-1 div (approximately: block-Jacobi IC(0) CG to `tolerance`).
   linear::SolveResult solve(std::span<const double> div, std::span<double> y);
 

@@ -456,7 +456,7 @@ StokesResult StokesStep::solve(ParticleSet& ps, const NeighborList& nl, const Pa
 
   compute_block_jacobi();
   const bool poisson = s.inertial_pressure && needs_inertial_schur(c, props, dt);
-  if (poisson) schur_.build(st_, pair_scale_, fixed_, v_rho_dt_);
+  if (poisson) schur_.build(st_, pair_scale_, fixed_, given_rows_, v_rho_dt_);
   divergence_.resize(rows);
   correction_.resize(rows);
   set_density_source(c, dt, poisson ? s.density_relaxation : 0.0, surface, solid.solid);

@@ -106,7 +106,7 @@ class StokesStep {
   void set_wall_factors(const ParticleSet& ps, const MpsConstants& c, const WallDistance& walls,
                         std::span<const Vec3> body_offsets);
   // Rows of particles whose velocity is prescribed: they carry no
-  // divergence constraint (their pressure stays as it came in).
+  // divergence constraint and no penalty (their pressure stays as it came in).
   void mark_given_rows();
   // Gives every constrained row the largest penalty among its stencil's
   // constrained rows (see solve()).

@@ -27,11 +27,11 @@ Vec3 surface_normal(const WallDistance& walls, std::size_t b, const Vec3& x, con
 
 }  // namespace
 
-WallGuardReport guard_walls(ParticleSet& ps, const NeighborList& nl, const WallDistance& walls,
-                            std::span<const Vec3> offsets, double spacing, int dimension) {
+std::size_t guard_walls(ParticleSet& ps, const NeighborList& nl, const WallDistance& walls,
+                        std::span<const Vec3> offsets, double spacing, int dimension) {
   const double guard = 0.25 * spacing;
   const double h = 0.01 * spacing;
-  std::vector<double> moved(ps.size(), 0.0);
+  std::vector<std::uint8_t> moved(ps.size(), 0);
   parallel_for(ps.size(), [&](std::size_t i) {
     if (ps.role[i] != ParticleRole::Fluid) return;
     // Each wall the particle had a particle of as neighbour, once.
@@ -58,16 +58,10 @@ WallGuardReport guard_walls(ParticleSet& ps, const NeighborList& nl, const WallD
         ps.vy[i] -= into * n[1];
         if (dimension == 3) ps.vz[i] -= into * n[2];
       }
-      moved[i] = std::max(moved[i], guard - d);
+      moved[i] = 1;
     }
   });
-  WallGuardReport report;
-  for (const double m : moved)
-    if (m > 0.0) {
-      ++report.corrected;
-      report.deepest = std::max(report.deepest, m);
-    }
-  return report;
+  return static_cast<std::size_t>(std::count(moved.begin(), moved.end(), std::uint8_t{1}));
 }
 
 }  // namespace mpsoil

@@ -27,15 +27,10 @@
 
 namespace mpsoil {
 
-struct WallGuardReport {
-  std::size_t corrected = 0;  // particles put back this step
-  double deepest = 0.0;       // the largest correction [m]
-};
-
-// `nl`: the neighbour list of the step (before the move), whose wall
-// neighbours name the walls each particle may have reached; `offsets`:
-// each body's displacement after the move.
-WallGuardReport guard_walls(ParticleSet& ps, const NeighborList& nl, const WallDistance& walls,
-                            std::span<const Vec3> offsets, double spacing, int dimension);
+// Returns the number of particles put back. `nl`: the neighbour list of
+// the step (before the move), whose wall neighbours name the walls each
+// particle may have reached; `offsets`: each body's displacement after the move.
+std::size_t guard_walls(ParticleSet& ps, const NeighborList& nl, const WallDistance& walls,
+                        std::span<const Vec3> offsets, double spacing, int dimension);
 
 }  // namespace mpsoil
